@@ -1,0 +1,180 @@
+//! Dense LU with partial pivoting (faer) and a 1-norm condition estimate.
+//!
+//! The RSS matrix is not symmetric, so LU with partial pivoting is the right factorisation
+//! (never LDLT or Cholesky, MODEL.md section 2). The parallelism is passed in explicitly
+//! (`faer::Par::Seq` inside parallel sweeps) so results never depend on the thread count.
+//! The condition number is estimated with Hager's method as refined by Higham (1988,
+//! LAPACK `dlacon`): a few solves with `A` and `A^T`, `O(n^2)` each.
+
+use crate::{FlagellaError, Result};
+use dyn_stack::{MemBuffer, MemStack};
+use faer::linalg::lu::partial_pivoting::{factor, solve};
+use faer::perm::PermRef;
+use faer::{Mat, MatMut, Par};
+
+/// An LU factorisation `P A = L U` held in place.
+#[derive(Debug, Clone)]
+pub struct LuFactor {
+    lu: Mat<f64>,
+    perm: Vec<usize>,
+    perm_inv: Vec<usize>,
+    par: Par,
+    norm_1: f64,
+}
+
+impl LuFactor {
+    /// Factorises the square matrix `a` (consumed) with the given parallelism.
+    pub fn new(mut a: Mat<f64>, par: Par) -> Result<Self> {
+        let n = a.nrows();
+        assert_eq!(n, a.ncols(), "LU needs a square matrix");
+        let norm_1 = (0..n)
+            .map(|j| a.col(j).iter().map(|x| x.abs()).sum::<f64>())
+            .fold(0.0, f64::max);
+        if !norm_1.is_finite() {
+            return Err(FlagellaError::NonFinite { quantity: "hydrodynamic matrix".into() });
+        }
+        let mut perm = vec![0usize; n];
+        let mut perm_inv = vec![0usize; n];
+        let mut buffer = MemBuffer::new(factor::lu_in_place_scratch::<usize, f64>(n, n, par, Default::default()));
+        factor::lu_in_place(
+            a.as_mut(),
+            &mut perm,
+            &mut perm_inv,
+            par,
+            MemStack::new(&mut buffer),
+            Default::default(),
+        );
+        if let Some(row) = (0..n).find(|&i| a[(i, i)] == 0.0 || !a[(i, i)].is_finite()) {
+            return Err(FlagellaError::Singular { row });
+        }
+        Ok(LuFactor {
+            lu: a,
+            perm,
+            perm_inv,
+            par,
+            norm_1,
+        })
+    }
+
+    /// Dimension of the system.
+    pub fn dim(&self) -> usize {
+        self.lu.nrows()
+    }
+
+    fn perm(&self) -> PermRef<'_, usize> {
+        PermRef::new_checked(&self.perm, &self.perm_inv, self.perm.len())
+    }
+
+    /// Overwrites the columns of `rhs` with the solutions of `A x = rhs`.
+    pub fn solve_in_place(&self, rhs: MatMut<'_, f64>) {
+        let n = self.dim();
+        let k = rhs.ncols();
+        let mut buffer = MemBuffer::new(solve::solve_in_place_scratch::<usize, f64>(n, k, self.par));
+        solve::solve_in_place(
+            self.lu.as_ref(),
+            self.lu.as_ref(),
+            self.perm(),
+            rhs,
+            self.par,
+            MemStack::new(&mut buffer),
+        );
+    }
+
+    /// Overwrites the columns of `rhs` with the solutions of `A^T x = rhs`.
+    pub fn solve_transpose_in_place(&self, rhs: MatMut<'_, f64>) {
+        let n = self.dim();
+        let k = rhs.ncols();
+        let mut buffer = MemBuffer::new(solve::solve_transpose_in_place_scratch::<usize, f64>(n, k, self.par));
+        solve::solve_transpose_in_place(
+            self.lu.as_ref(),
+            self.lu.as_ref(),
+            self.perm(),
+            rhs,
+            self.par,
+            MemStack::new(&mut buffer),
+        );
+    }
+
+    /// Solves `A x = b` for one right-hand side.
+    pub fn solve_vec(&self, b: &[f64]) -> Vec<f64> {
+        let mut rhs = Mat::from_fn(b.len(), 1, |i, _| b[i]);
+        self.solve_in_place(rhs.as_mut());
+        (0..b.len()).map(|i| rhs[(i, 0)]).collect()
+    }
+
+    /// 1-norm of the factorised matrix.
+    pub fn norm_1(&self) -> f64 {
+        self.norm_1
+    }
+
+    /// Estimate of `cond_1(A) = |A|_1 |A^-1|_1` (a lower bound, usually within a factor 3).
+    pub fn condition_estimate(&self) -> f64 {
+        self.norm_1 * self.inverse_norm_1_estimate()
+    }
+
+    /// Hager-Higham estimate of `|A^-1|_1`.
+    fn inverse_norm_1_estimate(&self) -> f64 {
+        let n = self.dim();
+        if n == 0 {
+            return 0.0;
+        }
+        let mut x = Mat::from_fn(n, 1, |_, _| 1.0 / n as f64);
+        let mut estimate = 0.0;
+        let mut last_index = usize::MAX;
+        for _ in 0..5 {
+            self.solve_in_place(x.as_mut());
+            let norm: f64 = (0..n).map(|i| x[(i, 0)].abs()).sum();
+            if norm <= estimate {
+                break;
+            }
+            estimate = norm;
+            let mut z = Mat::from_fn(n, 1, |i, _| if x[(i, 0)] >= 0.0 { 1.0 } else { -1.0 });
+            self.solve_transpose_in_place(z.as_mut());
+            let (j, zmax) = (0..n)
+                .map(|i| (i, z[(i, 0)].abs()))
+                .fold((0, -1.0), |best, c| if c.1 > best.1 { c } else { best });
+            if j == last_index {
+                break;
+            }
+            last_index = j;
+            let _ = zmax;
+            x = Mat::from_fn(n, 1, |i, _| if i == j { 1.0 } else { 0.0 });
+        }
+        // Higham's alternative vector guards against the worst cases of the iteration.
+        let mut alt = Mat::from_fn(n, 1, |i, _| {
+            let sign = if i % 2 == 0 { 1.0 } else { -1.0 };
+            sign * (1.0 + i as f64 / (n.max(2) - 1) as f64)
+        });
+        self.solve_in_place(alt.as_mut());
+        let alt_norm = 2.0 * (0..n).map(|i| alt[(i, 0)].abs()).sum::<f64>() / (3.0 * n as f64);
+        estimate.max(alt_norm)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn solves_a_nonsymmetric_system_and_estimates_condition() {
+        let n = 40;
+        let a = Mat::from_fn(n, n, |i, j| if i == j { 4.0 } else { 1.0 / (1.0 + i as f64 + 2.0 * j as f64) });
+        let b: Vec<f64> = (0..n).map(|i| (i as f64).sin()).collect();
+        let lu = LuFactor::new(a.clone(), Par::Seq).unwrap();
+        let x = lu.solve_vec(&b);
+        for i in 0..n {
+            let ax: f64 = (0..n).map(|j| a[(i, j)] * x[j]).sum();
+            assert!((ax - b[i]).abs() < 1e-13);
+        }
+        // A diagonal matrix has an exactly known condition number.
+        let d = Mat::from_fn(n, n, |i, j| if i == j { 1.0 + i as f64 } else { 0.0 });
+        let c = LuFactor::new(d, Par::Seq).unwrap().condition_estimate();
+        assert!((c - n as f64).abs() < 1e-9 * n as f64, "{c}");
+    }
+
+    #[test]
+    fn singular_matrix_is_an_error() {
+        let a = Mat::<f64>::zeros(3, 3);
+        assert!(matches!(LuFactor::new(a, Par::Seq), Err(FlagellaError::Singular { .. })));
+    }
+}

@@ -1,0 +1,25 @@
+//! Hydrodynamics of rigid filaments in Stokes flow: from prescribed node velocities to the
+//! force densities the filaments exert on the fluid.
+//!
+//! * [`kernel`]: the regularized Stokeslet segment blocks `A1, A2` (Cortez 2018).
+//! * [`rss`]: assembly of the dense `3N x 3N` RSS system over all filaments at once, so the
+//!   long-range interaction between filaments is included (`8 pi mu U = A F`).
+//! * [`rft`]: resistive force theory with Gray-Hancock or Lighthill coefficients.
+//! * [`system`]: one interface over both ([`HydroModel`], [`HydroSystem`]).
+//! * [`totals`]: exact integrals of linear force densities (force, torque) and the rotlet
+//!   correction for spin about the tangent.
+//! * [`resistance`]: the 6x6 grand resistance matrix `[F; T] = -K [U; Omega]`.
+//! * [`linear`]: LU with partial pivoting and a condition estimate.
+
+pub mod kernel;
+pub mod linear;
+pub mod resistance;
+pub mod rft;
+pub mod rss;
+pub mod system;
+pub mod totals;
+
+pub use kernel::{segment_kernel, SegmentKernel};
+pub use resistance::{resistance_matrix, ResistanceMatrix};
+pub use rft::RftCoefficients;
+pub use system::{HydroModel, HydroSystem, Regularization, RssOptions};
