@@ -93,7 +93,11 @@ pub fn require_positive(field: &str, value: f64) -> Result<f64> {
     if value.is_finite() && value > 0.0 {
         Ok(value)
     } else {
-        Err(FlagellaError::invalid(field, value, "must be a finite number > 0"))
+        Err(FlagellaError::invalid(
+            field,
+            value,
+            "must be a finite number > 0",
+        ))
     }
 }
 
@@ -102,7 +106,11 @@ pub fn require_non_negative(field: &str, value: f64) -> Result<f64> {
     if value.is_finite() && value >= 0.0 {
         Ok(value)
     } else {
-        Err(FlagellaError::invalid(field, value, "must be a finite number >= 0"))
+        Err(FlagellaError::invalid(
+            field,
+            value,
+            "must be a finite number >= 0",
+        ))
     }
 }
 

@@ -5,7 +5,9 @@
 
 mod common;
 
-use flagella::hydro::kernel::{regularized_stokeslet, segment_kernel, segment_kernel_analytic, segment_kernel_far};
+use flagella::hydro::kernel::{
+    regularized_stokeslet, segment_kernel, segment_kernel_analytic, segment_kernel_far,
+};
 use flagella::{Mat3, Vec3};
 
 fn quadrature_blocks(target: &Vec3, start: &Vec3, end: &Vec3, eps: f64) -> (Mat3, Mat3) {
@@ -52,7 +54,10 @@ fn check(target: Vec3, eps: f64, label: &str) -> f64 {
     let (a1, a2) = quadrature_blocks(&target, &start, &end, eps);
     let e1 = relative_error(&kernel.a1, &a1);
     let e2 = relative_error(&kernel.a2, &a2);
-    assert!(e1 < 1e-10 && e2 < 1e-10, "{label}: A1 error {e1:.2e}, A2 error {e2:.2e}");
+    assert!(
+        e1 < 1e-10 && e2 < 1e-10,
+        "{label}: A1 error {e1:.2e}, A2 error {e2:.2e}"
+    );
     e1.max(e2)
 }
 
@@ -101,7 +106,11 @@ fn near_and_far_branches_agree_at_the_switch() {
     let start = Vec3::new(0.0, 0.0, 0.0);
     let end = Vec3::new(5e-3, 0.0, 0.0);
     let v = start - end;
-    for dir in [Vec3::new(0.0, 1.0, 0.0), Vec3::new(1.0, 1.0, 0.3).normalize(), Vec3::new(1.0, 0.0, 0.0)] {
+    for dir in [
+        Vec3::new(0.0, 1.0, 0.0),
+        Vec3::new(1.0, 1.0, 0.3).normalize(),
+        Vec3::new(1.0, 0.0, 0.0),
+    ] {
         let t = Vec3::new(2.5e-3, 0.0, 0.0) + dir * 5.0 * 5e-3;
         let near = segment_kernel_analytic(&t, &start, &v, 1.6e-3);
         let far = segment_kernel_far(&t, &start, &v, 1.6e-3);

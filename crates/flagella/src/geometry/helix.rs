@@ -63,7 +63,13 @@ pub struct Helix {
 
 impl Helix {
     /// A helix on the `z` axis starting at the origin, with no shaft and zero phase.
-    pub fn new(helix_radius: f64, pitch: f64, axial_length: f64, filament_radius: f64, handedness: Handedness) -> Self {
+    pub fn new(
+        helix_radius: f64,
+        pitch: f64,
+        axial_length: f64,
+        filament_radius: f64,
+        handedness: Handedness,
+    ) -> Self {
         Helix {
             helix_radius,
             pitch,
@@ -167,7 +173,8 @@ impl Helix {
             nodes,
             vec![self.filament_radius; count],
             vec![self.filament_radius; count - 1],
-        ))
+        )
+        .with_rft_wavelength(self.pitch, self.contour_length_per_turn()))
     }
 }
 
@@ -196,7 +203,10 @@ mod tests {
     #[test]
     fn left_handed_is_the_mirror_image() {
         let right = Helix::paper_table1();
-        let left = Helix { handedness: Handedness::Left, ..right.clone() };
+        let left = Helix {
+            handedness: Handedness::Left,
+            ..right.clone()
+        };
         let fr = right.discretize(5e-3, "f").unwrap();
         let fl = left.discretize(5e-3, "f").unwrap();
         for (a, b) in fr.nodes.iter().zip(&fl.nodes) {

@@ -100,8 +100,16 @@ impl Filament {
         let n = self.nodes.len();
         (0..n)
             .map(|i| {
-                let before = if i > 0 { self.segment_tangent(i - 1) } else { Vec3::zeros() };
-                let after = if i + 1 < n { self.segment_tangent(i) } else { Vec3::zeros() };
+                let before = if i > 0 {
+                    self.segment_tangent(i - 1)
+                } else {
+                    Vec3::zeros()
+                };
+                let after = if i + 1 < n {
+                    self.segment_tangent(i)
+                } else {
+                    Vec3::zeros()
+                };
                 let sum = before + after;
                 if sum.norm() > 0.0 {
                     sum.normalize()

@@ -27,7 +27,10 @@ impl Rod {
             return Err(FlagellaError::invalid(
                 f("filament_radius"),
                 self.filament_radius,
-                format!("must be less than half the length ({}) for a slender rod", self.length / 2.0),
+                format!(
+                    "must be less than half the length ({}) for a slender rod",
+                    self.length / 2.0
+                ),
             ));
         }
         finite_point(&f("origin"), &self.origin)?;
@@ -46,6 +49,10 @@ impl Rod {
                 self.origin + rotation * Vec3::new(0.0, 0.0, s)
             })
             .collect();
-        Ok(Filament::new(nodes, vec![self.filament_radius; n + 1], vec![self.filament_radius; n]))
+        Ok(Filament::new(
+            nodes,
+            vec![self.filament_radius; n + 1],
+            vec![self.filament_radius; n],
+        ))
     }
 }

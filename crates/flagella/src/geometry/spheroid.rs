@@ -14,10 +14,13 @@ use std::f64::consts::PI;
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
 #[serde(rename_all = "lowercase")]
 pub enum SpheroidSpacing {
-    /// Equal axial steps.
-    #[default]
+    /// Equal axial steps of at most `segment_length`.
     Uniform,
-    /// Chebyshev (cosine) spacing, finer towards the tips.
+    /// Chebyshev (cosine) spacing `s_i = -a cos(pi i / n)`, finer towards the tips, with the
+    /// middle (longest) segment at most `segment_length`. Because the local radius also
+    /// vanishes like `sin`, the ratio segment length / radius is nearly uniform: the tips are
+    /// resolved and the RSS matrix stays well conditioned. The default.
+    #[default]
     Cosine,
 }
 
@@ -57,7 +60,10 @@ impl Spheroid {
             return Err(FlagellaError::invalid(
                 f("semi_minor"),
                 self.semi_minor,
-                format!("must be smaller than semi_major = {} (prolate spheroid)", self.semi_major),
+                format!(
+                    "must be smaller than semi_major = {} (prolate spheroid)",
+                    self.semi_major
+                ),
             ));
         }
         finite_point(&f("origin"), &self.origin)?;
@@ -65,20 +71,31 @@ impl Spheroid {
         Ok(())
     }
 
-    /// Discretises the axis into `ceil(2a / segment_length)` segments.
+    /// Discretises the axis: `ceil(2a / segment_length)` uniform segments, or
+    /// `ceil(pi a / segment_length)` cosine-spaced ones (longest segment `<= segment_length`).
     pub fn discretize(&self, segment_length: f64, field: &str) -> Result<Filament> {
         self.validate(field)?;
         let a = self.semi_major;
-        let n = segment_count_for(2.0 * a, segment_length, field)?;
+        let uniform = segment_count_for(2.0 * a, segment_length, field)?;
+        let n = match self.spacing {
+            SpheroidSpacing::Uniform => uniform,
+            SpheroidSpacing::Cosine => ((PI * a / segment_length) * (1.0 - 1e-12)).ceil().max(2.0) as usize,
+        };
         let s_of = |i: usize| match self.spacing {
             SpheroidSpacing::Uniform => -a + 2.0 * a * i as f64 / n as f64,
             SpheroidSpacing::Cosine => -a * (PI * i as f64 / n as f64).cos(),
         };
         let rotation = axis_rotation(&self.axis);
         let s: Vec<f64> = (0..=n).map(s_of).collect();
-        let nodes = s.iter().map(|&si| self.origin + rotation * Vec3::new(0.0, 0.0, si)).collect();
+        let nodes = s
+            .iter()
+            .map(|&si| self.origin + rotation * Vec3::new(0.0, 0.0, si))
+            .collect();
         let node_radius = s.iter().map(|&si| self.local_radius(si)).collect();
-        let segment_radius = s.windows(2).map(|w| self.local_radius(0.5 * (w[0] + w[1]))).collect();
+        let segment_radius = s
+            .windows(2)
+            .map(|w| self.local_radius(0.5 * (w[0] + w[1])))
+            .collect();
         Ok(Filament::new(nodes, node_radius, segment_radius))
     }
 }

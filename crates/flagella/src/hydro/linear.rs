@@ -31,11 +31,18 @@ impl LuFactor {
             .map(|j| a.col(j).iter().map(|x| x.abs()).sum::<f64>())
             .fold(0.0, f64::max);
         if !norm_1.is_finite() {
-            return Err(FlagellaError::NonFinite { quantity: "hydrodynamic matrix".into() });
+            return Err(FlagellaError::NonFinite {
+                quantity: "hydrodynamic matrix".into(),
+            });
         }
         let mut perm = vec![0usize; n];
         let mut perm_inv = vec![0usize; n];
-        let mut buffer = MemBuffer::new(factor::lu_in_place_scratch::<usize, f64>(n, n, par, Default::default()));
+        let mut buffer = MemBuffer::new(factor::lu_in_place_scratch::<usize, f64>(
+            n,
+            n,
+            par,
+            Default::default(),
+        ));
         factor::lu_in_place(
             a.as_mut(),
             &mut perm,
@@ -84,7 +91,9 @@ impl LuFactor {
     pub fn solve_transpose_in_place(&self, rhs: MatMut<'_, f64>) {
         let n = self.dim();
         let k = rhs.ncols();
-        let mut buffer = MemBuffer::new(solve::solve_transpose_in_place_scratch::<usize, f64>(n, k, self.par));
+        let mut buffer = MemBuffer::new(solve::solve_transpose_in_place_scratch::<usize, f64>(
+            n, k, self.par,
+        ));
         solve::solve_transpose_in_place(
             self.lu.as_ref(),
             self.lu.as_ref(),
@@ -130,9 +139,10 @@ impl LuFactor {
             estimate = norm;
             let mut z = Mat::from_fn(n, 1, |i, _| if x[(i, 0)] >= 0.0 { 1.0 } else { -1.0 });
             self.solve_transpose_in_place(z.as_mut());
-            let (j, zmax) = (0..n)
-                .map(|i| (i, z[(i, 0)].abs()))
-                .fold((0, -1.0), |best, c| if c.1 > best.1 { c } else { best });
+            let (j, zmax) =
+                (0..n)
+                    .map(|i| (i, z[(i, 0)].abs()))
+                    .fold((0, -1.0), |best, c| if c.1 > best.1 { c } else { best });
             if j == last_index {
                 break;
             }
@@ -158,7 +168,13 @@ mod tests {
     #[test]
     fn solves_a_nonsymmetric_system_and_estimates_condition() {
         let n = 40;
-        let a = Mat::from_fn(n, n, |i, j| if i == j { 4.0 } else { 1.0 / (1.0 + i as f64 + 2.0 * j as f64) });
+        let a = Mat::from_fn(n, n, |i, j| {
+            if i == j {
+                4.0
+            } else {
+                1.0 / (1.0 + i as f64 + 2.0 * j as f64)
+            }
+        });
         let b: Vec<f64> = (0..n).map(|i| (i as f64).sin()).collect();
         let lu = LuFactor::new(a.clone(), Par::Seq).unwrap();
         let x = lu.solve_vec(&b);
@@ -175,6 +191,9 @@ mod tests {
     #[test]
     fn singular_matrix_is_an_error() {
         let a = Mat::<f64>::zeros(3, 3);
-        assert!(matches!(LuFactor::new(a, Par::Seq), Err(FlagellaError::Singular { .. })));
+        assert!(matches!(
+            LuFactor::new(a, Par::Seq),
+            Err(FlagellaError::Singular { .. })
+        ));
     }
 }

@@ -27,7 +27,13 @@ pub enum RftCoefficients {
 
 impl RftCoefficients {
     /// `(C_t, C_n)` in N s / m^2 for a filament of radius `radius` and the given wavelengths.
-    pub fn coefficients(self, viscosity: f64, radius: f64, axial_wavelength: f64, contour_wavelength: f64) -> Result<(f64, f64)> {
+    pub fn coefficients(
+        self,
+        viscosity: f64,
+        radius: f64,
+        axial_wavelength: f64,
+        contour_wavelength: f64,
+    ) -> Result<(f64, f64)> {
         let (c_t, c_n) = match self {
             RftCoefficients::GrayHancock => {
                 let log = (2.0 * axial_wavelength / radius).ln();
@@ -35,10 +41,16 @@ impl RftCoefficients {
                     return Err(FlagellaError::invalid(
                         "filament.filament_radius",
                         radius,
-                        format!("Gray-Hancock RFT needs ln(2 lambda / r) > 1/2, i.e. r < {:.4e} m", 2.0 * axial_wavelength * (-0.5f64).exp()),
+                        format!(
+                            "Gray-Hancock RFT needs ln(2 lambda / r) > 1/2, i.e. r < {:.4e} m",
+                            2.0 * axial_wavelength * (-0.5f64).exp()
+                        ),
                     ));
                 }
-                (2.0 * PI * viscosity / (log - 0.5), 4.0 * PI * viscosity / (log + 0.5))
+                (
+                    2.0 * PI * viscosity / (log - 0.5),
+                    4.0 * PI * viscosity / (log + 0.5),
+                )
             }
             RftCoefficients::Lighthill => {
                 let q = 0.09 * contour_wavelength;
@@ -68,7 +80,12 @@ impl RftCoefficients {
                     // coefficients vanish.
                     return Ok(Mat3::zeros());
                 }
-                let (c_t, c_n) = self.coefficients(viscosity, r, filament.rft_wavelength.axial, filament.rft_wavelength.contour)?;
+                let (c_t, c_n) = self.coefficients(
+                    viscosity,
+                    r,
+                    filament.rft_wavelength.axial,
+                    filament.rft_wavelength.contour,
+                )?;
                 let tt = t * t.transpose();
                 Ok(tt * c_t + (Mat3::identity() - tt) * c_n)
             })

@@ -120,7 +120,7 @@ impl HydroSystem {
                 let lu = LuFactor::new(a, par)?;
                 let condition = if options.check_condition {
                     let c = lu.condition_estimate();
-                    if !(c <= options.max_condition) {
+                    if c.is_nan() || c > options.max_condition {
                         let ratio = min_length_over_epsilon(filaments, &epsilon);
                         return Err(FlagellaError::IllConditioned {
                             condition: c,
@@ -236,21 +236,34 @@ impl HydroSystem {
 
     /// Force densities on the fluid for one set of node velocities.
     pub fn force_densities(&self, velocities: &[Vec<Vec3>]) -> Vec<Vec<Vec3>> {
-        self.force_densities_multi(&[velocities.to_vec()]).pop().unwrap_or_default()
+        self.force_densities_multi(&[velocities.to_vec()])
+            .pop()
+            .unwrap_or_default()
     }
 
     /// Node velocities of a rigid motion `u = U + Omega x (x - about)` of every filament.
     pub fn rigid_velocities(&self, velocity: &Vec3, angular_velocity: &Vec3, about: &Vec3) -> Vec<Vec<Vec3>> {
         self.filaments
             .iter()
-            .map(|f| f.nodes.iter().map(|x| velocity + angular_velocity.cross(&(x - about))).collect())
+            .map(|f| {
+                f.nodes
+                    .iter()
+                    .map(|x| velocity + angular_velocity.cross(&(x - about)))
+                    .collect()
+            })
             .collect()
     }
 
     /// Total force and torque about `about` on the fluid from filament `index` with the given
     /// force densities, including the rotlet torque of `angular_velocity` when the model
     /// applies the correction.
-    pub fn filament_totals(&self, index: usize, density: &[Vec3], about: &Vec3, angular_velocity: &Vec3) -> (Vec3, Vec3) {
+    pub fn filament_totals(
+        &self,
+        index: usize,
+        density: &[Vec3],
+        about: &Vec3,
+        angular_velocity: &Vec3,
+    ) -> (Vec3, Vec3) {
         let f = &self.filaments[index];
         let force = totals::total_force(f, density);
         let mut torque = totals::total_torque(f, density, about);
@@ -273,7 +286,12 @@ pub fn segment_epsilons(filaments: &[Filament], regularization: &Regularization)
     }
     Ok(filaments
         .iter()
-        .map(|f| f.segment_radius.iter().map(|&r| regularization.epsilon(r)).collect())
+        .map(|f| {
+            f.segment_radius
+                .iter()
+                .map(|&r| regularization.epsilon(r))
+                .collect()
+        })
         .collect())
 }
 

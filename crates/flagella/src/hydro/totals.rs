@@ -29,7 +29,8 @@ pub fn total_torque(filament: &Filament, density: &[Vec3], about: &Vec3) -> Vec3
             let xk1 = filament.nodes[k + 1];
             let lever_first = 2.0 * xk + xk1 - 3.0 * about;
             let lever_second = xk + 2.0 * xk1 - 3.0 * about;
-            (filament.segment_length(k) / 6.0) * (lever_first.cross(&density[k]) + lever_second.cross(&density[k + 1]))
+            (filament.segment_length(k) / 6.0)
+                * (lever_first.cross(&density[k]) + lever_second.cross(&density[k + 1]))
         })
         .sum()
 }

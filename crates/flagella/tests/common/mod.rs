@@ -36,7 +36,11 @@ fn gk15<F: Fn(f64) -> [f64; 18]>(f: &F, a: f64, b: f64) -> ([f64; 18], f64) {
     let mut kronrod = [0.0; 18];
     let mut gauss = [0.0; 18];
     for i in 0..8 {
-        let pts: Vec<f64> = if i == 7 { vec![c] } else { vec![c - h * XGK[i], c + h * XGK[i]] };
+        let pts: Vec<f64> = if i == 7 {
+            vec![c]
+        } else {
+            vec![c - h * XGK[i], c + h * XGK[i]]
+        };
         for x in pts {
             let v = f(x);
             for j in 0..18 {
@@ -59,13 +63,25 @@ fn gk15<F: Fn(f64) -> [f64; 18]>(f: &F, a: f64, b: f64) -> ([f64; 18], f64) {
 /// Adaptive G7-K15 quadrature of a vector-valued integrand over [a, b], bisecting until the
 /// Kronrod-Gauss difference on every piece is below `tol * scale * (b - a)`, `scale` being
 /// the size of the whole integral (an absolute tolerance fixed by the caller's estimate).
-pub fn adaptive_integral<F: Fn(f64) -> [f64; 18]>(f: &F, a: f64, b: f64, tol: f64, depth: usize) -> [f64; 18] {
+pub fn adaptive_integral<F: Fn(f64) -> [f64; 18]>(
+    f: &F,
+    a: f64,
+    b: f64,
+    tol: f64,
+    depth: usize,
+) -> [f64; 18] {
     let (whole, _) = gk15(f, a, b);
     let scale = whole.iter().fold(0.0f64, |m, v| m.max(v.abs())) / (b - a);
     adaptive_piece(f, a, b, tol * scale.max(f64::MIN_POSITIVE), depth)
 }
 
-fn adaptive_piece<F: Fn(f64) -> [f64; 18]>(f: &F, a: f64, b: f64, abs_density_tol: f64, depth: usize) -> [f64; 18] {
+fn adaptive_piece<F: Fn(f64) -> [f64; 18]>(
+    f: &F,
+    a: f64,
+    b: f64,
+    abs_density_tol: f64,
+    depth: usize,
+) -> [f64; 18] {
     let (val, err) = gk15(f, a, b);
     if err <= abs_density_tol * (b - a) || depth == 0 {
         return val;
@@ -89,7 +105,8 @@ pub fn chwang_wu(a: f64, b: f64, mu: f64) -> (f64, f64, f64, f64) {
     let le = ((1.0 + e) / (1.0 - e)).ln();
     let axial = 16.0 * PI * mu * a * e.powi(3) / ((1.0 + e * e) * le - 2.0 * e);
     let transverse = 32.0 * PI * mu * a * e.powi(3) / (2.0 * e + (3.0 * e * e - 1.0) * le);
-    let rot_transverse = 32.0 / 3.0 * PI * mu * a.powi(3) * e.powi(3) * (2.0 - e * e) / ((1.0 + e * e) * le - 2.0 * e);
+    let rot_transverse =
+        32.0 / 3.0 * PI * mu * a.powi(3) * e.powi(3) * (2.0 - e * e) / ((1.0 + e * e) * le - 2.0 * e);
     let rot_axial = 32.0 / 3.0 * PI * mu * a * b * b * e.powi(3) / (2.0 * e - (1.0 - e * e) * le);
     (axial, transverse, rot_transverse, rot_axial)
 }

@@ -1,0 +1,33 @@
+//! Error rendering: library errors that name a config field are shown with the file, line
+//! and a pointer at the offending value (miette).
+
+use flagella::config::field_location;
+use flagella::FlagellaError;
+use miette::{miette, LabeledSpan, NamedSource, Report};
+use std::path::Path;
+
+/// Reads a config file, with a clear error if it cannot be read.
+pub fn read_config(path: &Path) -> miette::Result<String> {
+    std::fs::read_to_string(path).map_err(|e| miette!("cannot read config file {}: {e}", path.display()))
+}
+
+/// Turns a library error into a report that points into `source` where possible.
+pub fn report(error: FlagellaError, path: &Path, source: &str) -> Report {
+    let named = NamedSource::new(path.display().to_string(), source.to_string());
+    match &error {
+        FlagellaError::InvalidParameter { field, .. } => {
+            if let Some(loc) = field_location(source, field) {
+                let label = LabeledSpan::at(loc.offset..loc.offset + loc.length.max(1), format!("`{field}`"));
+                return miette!(
+                    labels = vec![label],
+                    "{error} (line {}, column {})",
+                    loc.line,
+                    loc.column
+                )
+                .with_source_code(named);
+            }
+            miette!("{error}")
+        }
+        _ => miette!("{error}"),
+    }
+}

@@ -1,0 +1,87 @@
+//! Maps a dotted field path such as `filament[1].helix_radius` to its place in the TOML
+//! source, so range errors found after parsing can point at the offending line.
+
+use toml::de::{DeTable, DeValue};
+
+/// A position in the source text.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct FieldLocation {
+    /// Byte offset of the value's start.
+    pub offset: usize,
+    /// Length of the value in bytes.
+    pub length: usize,
+    /// 1-based line.
+    pub line: usize,
+    /// 1-based column.
+    pub column: usize,
+}
+
+/// Finds the value of `field` (dotted path with `[i]` array indices) in `source`; if the
+/// field is absent (a default was used), finds its closest present parent.
+pub fn field_location(source: &str, field: &str) -> Option<FieldLocation> {
+    let root = DeTable::parse(source).ok()?;
+    let mut span: Option<std::ops::Range<usize>> = None;
+    let mut table: Option<&DeTable> = Some(root.get_ref());
+    let mut value: Option<&DeValue> = None;
+    for part in field.split('.') {
+        let (key, index) = match part.find('[') {
+            Some(open) => (
+                &part[..open],
+                part[open + 1..part.len() - 1].parse::<usize>().ok(),
+            ),
+            None => (part, None),
+        };
+        let current = match (table, value) {
+            (Some(t), _) => t,
+            (None, Some(DeValue::Table(t))) => t,
+            _ => break,
+        };
+        let Some(entry) = current
+            .iter()
+            .find(|(k, _)| k.get_ref().as_ref() == key)
+            .map(|(_, v)| v)
+        else {
+            break;
+        };
+        span = Some(entry.span());
+        let mut v = entry.get_ref();
+        if let Some(i) = index {
+            match v {
+                DeValue::Array(items) if i < items.len() => {
+                    span = Some(items[i].span());
+                    v = items[i].get_ref();
+                }
+                _ => break,
+            }
+        }
+        table = None;
+        value = Some(v);
+    }
+    let range = span?;
+    let before = &source[..range.start.min(source.len())];
+    let line = before.matches('\n').count() + 1;
+    let column = before.rfind('\n').map_or(before.len(), |p| before.len() - p - 1) + 1;
+    Some(FieldLocation {
+        offset: range.start,
+        length: range.end.saturating_sub(range.start),
+        line,
+        column,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn finds_nested_and_array_fields() {
+        let src = "model = \"rss\"\n[fluid]\nviscosity = -1.0\n[[filament]]\nshape = \"rod\"\n[[filament]]\nshape = \"helix\"\npitch = 0.0\n";
+        let loc = field_location(src, "fluid.viscosity").unwrap();
+        assert_eq!((loc.line, loc.column), (3, 13));
+        let loc = field_location(src, "filament[1].pitch").unwrap();
+        assert_eq!(loc.line, 8);
+        // An absent key points at its parent.
+        let loc = field_location(src, "filament[1].helix_radius").unwrap();
+        assert_eq!(loc.line, 6);
+    }
+}
