@@ -7,11 +7,15 @@
 
 mod hydro;
 mod locate;
+mod robot;
 
 pub use hydro::{
     DiscretizationConfig, FilamentConfig, FluidConfig, ModelName, ResistanceConfig, ResistanceProblem,
 };
 pub use locate::{field_location, FieldLocation};
+pub use robot::{
+    FlagellaConfig, FreeConfig, HeadConfig, PivotConfig, RunConfig, RunProblem, Setup, SetupName, SpinConfig, TimeConfig,
+};
 
 use crate::{FlagellaError, Result};
 use serde::de::DeserializeOwned;

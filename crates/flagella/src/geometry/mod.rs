@@ -229,7 +229,7 @@ pub(crate) fn unit_axis(field: &str, axis: &Vec3) -> Result<Vec3> {
 }
 
 /// Validates a position vector (finite).
-pub(crate) fn finite_point(field: &str, p: &Vec3) -> Result<()> {
+pub fn finite_point(field: &str, p: &Vec3) -> Result<()> {
     if p.iter().all(|c| c.is_finite()) {
         Ok(())
     } else {

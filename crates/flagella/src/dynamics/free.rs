@@ -1,0 +1,232 @@
+//! The free swimmer: 6 degrees of freedom with a unit quaternion (paper's `Q = [x, x', q,
+//! omega_B]`, MODEL.md section 3).
+//!
+//! With body-frame velocities `nu = [V_B; W_B]` of the COG,
+//! `m (V_B' + W_B x V_B) = F_B`, `J W_B' + W_B x J W_B = T_B`, where the wrench on the body is
+//! the spin-induced flagellar wrench, the drag `-D nu` and the gravity-buoyancy couple
+//! `m g r_m (z_B x z_I)` of the offset centre of mass (neutral buoyancy: no net force).
+//! `D` is the head drag `diag(c_t, c_t, c_t, c_r, c_r, c_r)` (paper) or, coupled, the
+//! head-only drag plus the flagella's resistance matrix about the COG.
+//!
+//! Step (semi-implicit Euler, first order, stable for any `dt c / m`):
+//! `(M/dt + D) nu_{n+1} = M nu_n / dt + W_spin(t_{n+1}) + W_g(q_n) - gyro(nu_n)`, then
+//! `q_{n+1} = q_n exp(W_{n+1} dt / 2)` (unit by construction, renormalised) and
+//! `x_{n+1} = x_n + dt R(q_{n+1}) V_{n+1}`. Overdamped limit: `D nu = W_spin + W_g`.
+
+use super::integrator::Integrator;
+use super::loads::{LoadProvider, LoadRequest, PhaseResponse};
+use super::pivot::TimeStepping;
+use super::Coupling;
+use crate::body::{Robot, SpinSchedule};
+use crate::{FlagellaError, Mat6, Result, Vec3};
+use nalgebra::{UnitQuaternion, Vector6};
+
+/// Initial conditions of the free swimmer.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FreeSetup {
+    /// Initial COG position, inertial frame (m).
+    pub position: Vec3,
+    /// Initial orientation (body to inertial).
+    pub orientation: UnitQuaternion<f64>,
+}
+
+impl Default for FreeSetup {
+    fn default() -> Self {
+        FreeSetup {
+            position: Vec3::zeros(),
+            orientation: UnitQuaternion::identity(),
+        }
+    }
+}
+
+/// The free-swimming state.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FreeState {
+    /// COG position, inertial (m).
+    pub position: Vec3,
+    /// Orientation, body to inertial.
+    pub orientation: UnitQuaternion<f64>,
+    /// COG velocity, body frame (m/s).
+    pub velocity: Vec3,
+    /// Angular velocity, body frame (rad/s).
+    pub angular_velocity: Vec3,
+}
+
+impl FreeState {
+    /// The body axis `z_B` in the inertial frame.
+    pub fn axis(&self) -> Vec3 {
+        self.orientation * Vec3::z()
+    }
+
+    /// Pitch angle between `z_B` and `z_I` (rad).
+    pub fn tilt(&self) -> f64 {
+        self.axis().z.clamp(-1.0, 1.0).acos()
+    }
+}
+
+/// One recorded level of a free run.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FreeSample {
+    /// Time (s).
+    pub time: f64,
+    /// State.
+    pub state: FreeState,
+    /// Spin rates (rad/s).
+    pub omega: [f64; 2],
+    /// Spin-induced force on the body from each flagellum, body frame (N).
+    pub force: [Vec3; 2],
+    /// Spin-induced torque on the body from each flagellum about the COG, body frame (N m).
+    pub torque: [Vec3; 2],
+}
+
+/// The free swimmer assembled from its parts.
+#[derive(Debug, Clone)]
+pub struct FreeModel {
+    /// The robot.
+    pub robot: Robot,
+    /// Coupling.
+    pub coupling: Coupling,
+    /// Viscosity (Pa s).
+    pub viscosity: f64,
+    /// Initial conditions.
+    pub setup: FreeSetup,
+    /// Spin rates.
+    pub spin: SpinSchedule,
+    /// Time stepping.
+    pub time: TimeStepping,
+}
+
+impl FreeModel {
+    /// Loads about the COG; the resistance if coupled.
+    pub fn load_request(&self) -> LoadRequest {
+        LoadRequest {
+            reference: Vec3::zeros(),
+            resistance: self.coupling == Coupling::Coupled,
+            check_condition: true,
+        }
+    }
+
+    /// The drag matrix `D` of the body at a phase response (body frame, about the COG).
+    pub fn drag_matrix(&self, response: &PhaseResponse) -> Mat6 {
+        let coupled = self.coupling == Coupling::Coupled;
+        let c_t = self.robot.head.translational_drag(self.viscosity, coupled);
+        let c_r = self.robot.head.rotational_drag(self.viscosity, coupled);
+        let mut d = Mat6::from_diagonal(&Vector6::new(c_t, c_t, c_t, c_r, c_r, c_r));
+        if let Some(k) = response.resistance {
+            d += k;
+        }
+        d
+    }
+
+    /// The generalised mass matrix `diag(m, m, m, J)`.
+    pub fn mass_matrix(&self) -> Mat6 {
+        let m = self.robot.head.mass;
+        let j = self.robot.head.inertia;
+        Mat6::from_diagonal(&Vector6::new(m, m, m, j[0], j[1], j[2]))
+    }
+
+    /// Gravity-buoyancy couple on the body (body frame, N m).
+    pub fn righting_torque(&self, orientation: &UnitQuaternion<f64>) -> Vec3 {
+        let up_in_body = orientation.inverse() * Vec3::z();
+        self.robot.head.righting_stiffness() * Vec3::z().cross(&up_in_body)
+    }
+
+    /// Integrates the motion; `progress(step, total)` after every step.
+    pub fn simulate(&self, loads: &mut dyn LoadProvider, progress: &mut dyn FnMut(usize, usize)) -> Result<Vec<FreeSample>> {
+        self.time.validate()?;
+        self.spin.validate()?;
+        self.robot.validate()?;
+        crate::geometry::finite_point("free.position", &self.setup.position)?;
+        let steps = self.time.steps();
+        let dt = self.time.dt;
+        let overdamped = self.time.integrator == Integrator::Overdamped;
+        let mass = self.mass_matrix();
+        let mut state = FreeState {
+            position: self.setup.position,
+            orientation: self.setup.orientation,
+            velocity: Vec3::zeros(),
+            angular_velocity: Vec3::zeros(),
+        };
+        let evaluate = |loads: &mut dyn LoadProvider, t: f64| -> Result<(PhaseResponse, [f64; 2])> {
+            let omega = self.spin.omega(t);
+            let phase = self.robot.phase_after(self.spin.turned(t));
+            Ok((loads.response(phase)?, omega))
+        };
+        let sample = |t: f64, state: &FreeState, response: &PhaseResponse, omega: [f64; 2]| {
+            let l = response.loads(omega);
+            FreeSample {
+                time: t,
+                state: *state,
+                omega,
+                force: l.force,
+                torque: l.torque,
+            }
+        };
+        let (response, omega) = evaluate(loads, 0.0)?;
+        if overdamped {
+            let nu = self.overdamped_velocity(&response, omega, &state.orientation)?;
+            state.velocity = Vec3::new(nu[0], nu[1], nu[2]);
+            state.angular_velocity = Vec3::new(nu[3], nu[4], nu[5]);
+        }
+        let mut samples = vec![sample(0.0, &state, &response, omega)];
+        for n in 1..=steps {
+            let t = (n as f64 * dt).min(self.time.duration);
+            let h = t - (n - 1) as f64 * dt;
+            let (response, omega) = evaluate(loads, t)?;
+            let nu = if overdamped {
+                self.overdamped_velocity(&response, omega, &state.orientation)?
+            } else {
+                let (f, tq) = response.loads(omega).total();
+                let tq = tq + self.righting_torque(&state.orientation);
+                let v = state.velocity;
+                let w = state.angular_velocity;
+                let j = Vec3::from(self.robot.head.inertia);
+                let momentum = mass * Vector6::new(v.x, v.y, v.z, w.x, w.y, w.z);
+                let gyro_force = self.robot.head.mass * w.cross(&v);
+                let gyro_torque = w.cross(&j.component_mul(&w));
+                let rhs = momentum / h
+                    + Vector6::new(
+                        f.x - gyro_force.x,
+                        f.y - gyro_force.y,
+                        f.z - gyro_force.z,
+                        tq.x - gyro_torque.x,
+                        tq.y - gyro_torque.y,
+                        tq.z - gyro_torque.z,
+                    );
+                let system = mass / h + self.drag_matrix(&response);
+                system
+                    .lu()
+                    .solve(&rhs)
+                    .ok_or_else(|| FlagellaError::NonFinite { quantity: "free-swimming velocity (singular drag)".into() })?
+            };
+            let w = Vec3::new(nu[3], nu[4], nu[5]);
+            let v = Vec3::new(nu[0], nu[1], nu[2]);
+            let rotation = UnitQuaternion::from_scaled_axis(w * h);
+            let orientation = UnitQuaternion::new_normalize((state.orientation * rotation).into_inner());
+            state = FreeState {
+                position: state.position + h * (orientation * v),
+                orientation,
+                velocity: v,
+                angular_velocity: w,
+            };
+            if !state.position.iter().chain(v.iter()).chain(w.iter()).all(|c| c.is_finite()) {
+                return Err(FlagellaError::NonFinite { quantity: format!("free-swimming state at t = {t:.4} s") });
+            }
+            if n % self.time.output_every == 0 || n == steps {
+                samples.push(sample(t, &state, &response, omega));
+            }
+            progress(n, steps);
+        }
+        Ok(samples)
+    }
+
+    /// Overdamped body velocity `D^-1 (W_spin + W_g)`.
+    pub fn overdamped_velocity(&self, response: &PhaseResponse, omega: [f64; 2], orientation: &UnitQuaternion<f64>) -> Result<Vector6<f64>> {
+        let (f, t) = response.loads(omega).total();
+        let t = t + self.righting_torque(orientation);
+        self.drag_matrix(response)
+            .lu()
+            .solve(&Vector6::new(f.x, f.y, f.z, t.x, t.y, t.z))
+            .ok_or_else(|| FlagellaError::NonFinite { quantity: "free-swimming velocity (singular drag)".into() })
+    }
+}

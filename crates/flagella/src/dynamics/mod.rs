@@ -1,0 +1,63 @@
+//! Rigid-body dynamics of the robot driven by the hydrodynamic loads of its flagella
+//! (MODEL.md sections 3, 4).
+//!
+//! * [`loads`]: the body-frame loads at given flagellar phases: the force and torque of each
+//!   flagellum per unit spin rate of each flagellum (linearity of Stokes flow), and, for the
+//!   rigorous `coupled` model, the flagella's resistance to the body's own motion.
+//! * [`pivot`]: the 1-DOF pitch about `y_B` through a pivot (the paper's steering joint).
+//! * [`free`]: the 6-DOF free swimmer with a unit quaternion.
+//! * [`integrator`]: the time-stepping schemes (BDF2, explicit Euler, overdamped limit).
+//! * [`modes`]: the four locomotion modes of the sign combinations of the spins.
+//!
+//! Fluid inertia is neglected (Stokes flow); the head's own inertia is kept.
+
+pub mod free;
+pub mod integrator;
+pub mod loads;
+pub mod modes;
+pub mod pivot;
+
+use serde::{Deserialize, Serialize};
+
+/// How the flagella's hydrodynamics enter the body's equations (MODEL.md section 3).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "lowercase")]
+pub enum Coupling {
+    /// The paper: hydrodynamics sees only the spin velocities; the flagellar forces and their
+    /// exact torque drive the head's equations with the fitted head drag `C_t`, `C_r`.
+    #[default]
+    Paper,
+    /// The rigorous mobility problem: node velocities are spin plus the body's rigid motion;
+    /// the flagella resist the body's motion through their resistance matrix; the head uses
+    /// head-only drag coefficients.
+    Coupled,
+}
+
+impl Coupling {
+    /// The config word.
+    pub fn name(self) -> &'static str {
+        match self {
+            Coupling::Paper => "paper",
+            Coupling::Coupled => "coupled",
+        }
+    }
+}
+
+/// Reynolds numbers of a run: `rho omega R r0 / mu` (the paper's) and `rho omega R^2 / mu`.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct ReynoldsNumbers {
+    /// `rho omega R r0 / mu`.
+    pub filament: f64,
+    /// `rho omega R^2 / mu`.
+    pub helix: f64,
+}
+
+impl ReynoldsNumbers {
+    /// From density, the largest spin rate, helix radius, filament radius and viscosity.
+    pub fn new(density: f64, omega: f64, helix_radius: f64, filament_radius: f64, viscosity: f64) -> Self {
+        ReynoldsNumbers {
+            filament: density * omega.abs() * helix_radius * filament_radius / viscosity,
+            helix: density * omega.abs() * helix_radius * helix_radius / viscosity,
+        }
+    }
+}
