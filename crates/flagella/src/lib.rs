@@ -17,10 +17,13 @@
 //! a hydrodynamic model is the force per unit length exerted **by the filament on the
 //! fluid**; the force on the body is its negative.
 
+pub mod body;
 pub mod config;
+pub mod dynamics;
 pub mod error;
 pub mod geometry;
 pub mod hydro;
+pub mod io;
 
 pub use error::{FlagellaError, Result};
 

@@ -33,8 +33,14 @@ fn free(omega: [f64; 2], coupling: Coupling, duration: f64) -> FreeModel {
 }
 
 fn run(model: &FreeModel) -> Vec<flagella::dynamics::free::FreeSample> {
-    let mut loads = DirectLoads::new(model.robot.clone(), HydroModel::Rss(RssOptions::default()), 1.0, 0.005, model.load_request());
-    model.simulate(&mut loads, &mut |_, _| {}).unwrap()
+    let mut loads = DirectLoads::new(
+        model.robot.clone(),
+        HydroModel::Rss(RssOptions::default()),
+        1.0,
+        0.005,
+        model.load_request(),
+    );
+    model.simulate(&mut loads, 0, &mut |_, _| {}).unwrap().samples
 }
 
 #[test]
@@ -44,10 +50,18 @@ fn co_rotating_swimmer_translates_along_its_axis() {
         let last = samples.last().unwrap();
         for s in &samples {
             assert!((s.state.orientation.quaternion().norm() - 1.0).abs() < 1e-12);
-            assert!((s.state.axis() - Vec3::z()).norm() < 1e-9, "axis drifted: {:?}", s.state.axis());
+            assert!(
+                (s.state.axis() - Vec3::z()).norm() < 1e-9,
+                "axis drifted: {:?}",
+                s.state.axis()
+            );
         }
         let displacement = last.state.position;
-        eprintln!("{}: displacement after 2 s {displacement:?}, roll rate {:.4} rad/s", coupling.name(), last.state.angular_velocity.z);
+        eprintln!(
+            "{}: displacement after 2 s {displacement:?}, roll rate {:.4} rad/s",
+            coupling.name(),
+            last.state.angular_velocity.z
+        );
         // Both negative: up (+z_B = +z_I here), with no sideways drift.
         assert!(displacement.z > 0.0);
         assert!(displacement.xy().norm() < 1e-9 * displacement.z);
@@ -61,7 +75,14 @@ fn counter_rotation_tumbles_the_free_swimmer() {
     let mut model = free([20.94, -20.94], Coupling::Paper, 20.0);
     model.robot.head.com_offset = 0.0; // no righting moment: nothing stops the tumble
     let samples = run(&model);
-    let turned = samples.last().unwrap().state.axis().dot(&Vec3::z()).clamp(-1.0, 1.0).acos();
+    let turned = samples
+        .last()
+        .unwrap()
+        .state
+        .axis()
+        .dot(&Vec3::z())
+        .clamp(-1.0, 1.0)
+        .acos();
     eprintln!("axis turned by {:.1} deg in 20 s", turned.to_degrees());
     // The overdamped tumble rate of the paper robot is about 0.1 rad/s (mode 1).
     assert!(turned > 90f64.to_radians());
@@ -76,7 +97,14 @@ fn counter_rotation_tumbles_the_free_swimmer() {
     let tilt = |s: &flagella::dynamics::free::FreeSample| s.state.tilt();
     let end = tilt(samples.last().unwrap());
     let before = tilt(&samples[samples.len() - 101]);
-    eprintln!("with righting: tilt {:.2} deg (1 s earlier {:.2} deg)", end.to_degrees(), before.to_degrees());
+    eprintln!(
+        "with righting: tilt {:.2} deg (1 s earlier {:.2} deg)",
+        end.to_degrees(),
+        before.to_degrees()
+    );
     let max_tilt = samples.iter().map(tilt).fold(0.0, f64::max);
-    assert!(end > 1f64.to_radians() && max_tilt < 30f64.to_radians(), "max tilt {max_tilt}");
+    assert!(
+        end > 1f64.to_radians() && max_tilt < 30f64.to_radians(),
+        "max tilt {max_tilt}"
+    );
 }

@@ -31,7 +31,10 @@ fn free_model(coupling: Coupling) -> FreeModel {
 
 #[test]
 fn four_modes_match_the_paper() {
-    for model in [HydroModel::Rss(RssOptions::default()), HydroModel::Rft(RftCoefficients::Lighthill)] {
+    for model in [
+        HydroModel::Rss(RssOptions::default()),
+        HydroModel::Rft(RftCoefficients::Lighthill),
+    ] {
         for coupling in [Coupling::Paper, Coupling::Coupled] {
             let free = free_model(coupling);
             let mut loads = DirectLoads::new(free.robot.clone(), model, 1.0, 0.005, free.load_request());
@@ -40,7 +43,10 @@ fn four_modes_match_the_paper() {
             for m in &modes {
                 eprintln!("{} {}: {m:?}", model.name(), coupling.name());
             }
-            assert_eq!(motions, vec![Motion::LeftTurn, Motion::RightTurn, Motion::Up, Motion::Down]);
+            assert_eq!(
+                motions,
+                vec![Motion::LeftTurn, Motion::RightTurn, Motion::Up, Motion::Down]
+            );
             // Turning modes: torque about y with opposite signs, little net thrust.
             assert!(modes[0].torque[1] > 0.0 && modes[1].torque[1] < 0.0);
             assert!(modes[0].force[2].abs() < 0.2 * modes[2].force[2].abs());

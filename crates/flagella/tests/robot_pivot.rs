@@ -28,7 +28,13 @@ fn pivot(omega: f64, coupling: Coupling, integrator: Integrator, dt: f64, durati
 }
 
 fn loads(model: &PivotModel) -> DirectLoads {
-    DirectLoads::new(model.robot.clone(), HydroModel::Rss(RssOptions::default()), 1.0, 0.005, model.load_request())
+    DirectLoads::new(
+        model.robot.clone(),
+        HydroModel::Rss(RssOptions::default()),
+        1.0,
+        0.005,
+        model.load_request(),
+    )
 }
 
 #[test]
@@ -43,8 +49,12 @@ fn plateau_equals_the_analytic_steady_state() {
             let run = model.simulate(&mut provider, 0, &mut |_, _| {}).unwrap();
             // Mean pitch over the last three full periods of the spin (whole numbers of steps).
             let period = 2.0 * PI / omega;
-            let last: Vec<f64> =
-                run.samples.iter().filter(|s| s.time > 20.0 - 3.0 * period + 1e-9).map(|s| s.beta).collect();
+            let last: Vec<f64> = run
+                .samples
+                .iter()
+                .filter(|s| s.time > 20.0 - 3.0 * period + 1e-9)
+                .map(|s| s.beta)
+                .collect();
             let mean = last.iter().sum::<f64>() / last.len() as f64;
             eprintln!(
                 "{} omega {omega}: simulated {mean:.6} rad, analytic {:.6} rad, tau_c {:.3} s",
@@ -55,7 +65,11 @@ fn plateau_equals_the_analytic_steady_state() {
             // After 20 s > 8 time constants the transient is below 3e-4 of the plateau; the
             // quasi-static closure of the steady state errs by O((omega tau_c)^-2) times the
             // relative oscillation, and BDF2 by O((omega dt)^2) ~ 1e-3 of the oscillation.
-            assert!((mean - steady.pitch).abs() < 1e-3 * steady.pitch.abs(), "{mean} vs {}", steady.pitch);
+            assert!(
+                (mean - steady.pitch).abs() < 1e-3 * steady.pitch.abs(),
+                "{mean} vs {}",
+                steady.pitch
+            );
         }
     }
 }
@@ -76,7 +90,8 @@ fn forces_are_periodic_with_the_spin_period() {
         assert!(diff < 1e-9 * scale, "step {i}: {diff:e}");
     }
     let fz: Vec<f64> = (0..n).map(|i| force(i).z).collect();
-    let amplitude = 0.5 * (fz.iter().cloned().fold(f64::MIN, f64::max) - fz.iter().cloned().fold(f64::MAX, f64::min));
+    let amplitude =
+        0.5 * (fz.iter().cloned().fold(f64::MIN, f64::max) - fz.iter().cloned().fold(f64::MAX, f64::min));
     let mean = fz.iter().sum::<f64>() / n as f64;
     eprintln!("flagellum 1 thrust: mean {mean:.5e} N, oscillation amplitude {amplitude:.3e} N");
     assert!(amplitude > 1e-3 * mean.abs(), "no oscillation");
@@ -86,13 +101,14 @@ fn forces_are_periodic_with_the_spin_period() {
 fn thrust_is_linear_in_omega() {
     let model = pivot(1.0, Coupling::Paper, Integrator::Bdf2, 0.01, 1.0);
     let mut provider = loads(&model);
-    let omegas = [6.28, 10.47, 15.71, 20.94];
+    let omegas = [2.0 * PI, 10.47, 15.71, 20.94];
     let thrust: Vec<f64> = omegas
         .iter()
         .map(|&w| model.period_average(&mut provider, [w, -w], 32).unwrap().thrust[0])
         .collect();
     // Least-squares slope through the origin; Stokes flow makes the relation exactly linear.
-    let slope = omegas.iter().zip(&thrust).map(|(w, f)| w * f).sum::<f64>() / omegas.iter().map(|w| w * w).sum::<f64>();
+    let slope = omegas.iter().zip(&thrust).map(|(w, f)| w * f).sum::<f64>()
+        / omegas.iter().map(|w| w * w).sum::<f64>();
     for (w, f) in omegas.iter().zip(&thrust) {
         assert!((f - slope * w).abs() < 1e-10 * f.abs());
     }
@@ -107,10 +123,19 @@ fn second_order_convergence_in_dt() {
     let at_end = |dt: f64| {
         let model = pivot(omega, Coupling::Paper, Integrator::Bdf2, dt, 0.6);
         let mut provider = loads(&model);
-        model.simulate(&mut provider, 0, &mut |_, _| {}).unwrap().samples.last().unwrap().beta
+        model
+            .simulate(&mut provider, 0, &mut |_, _| {})
+            .unwrap()
+            .samples
+            .last()
+            .unwrap()
+            .beta
     };
     let reference = at_end(0.3 / 256.0);
-    let errors: Vec<f64> = [0.3 / 16.0, 0.3 / 32.0, 0.3 / 64.0].iter().map(|&dt| (at_end(dt) - reference).abs()).collect();
+    let errors: Vec<f64> = [0.3 / 16.0, 0.3 / 32.0, 0.3 / 64.0]
+        .iter()
+        .map(|&dt| (at_end(dt) - reference).abs())
+        .collect();
     let orders: Vec<f64> = errors.windows(2).map(|e| (e[0] / e[1]).log2()).collect();
     eprintln!("BDF2 errors {errors:?}, observed orders {orders:?}");
     assert!(orders.iter().all(|&p| p > 1.7 && p < 2.5), "orders {orders:?}");
@@ -118,11 +143,21 @@ fn second_order_convergence_in_dt() {
 
 #[test]
 fn explicit_euler_diverges_beyond_its_limit_and_bdf2_does_not() {
-    let base = pivot(2.0 * PI / 0.3, Coupling::Paper, Integrator::ExplicitEuler, 0.01, 3.0);
+    let base = pivot(
+        2.0 * PI / 0.3,
+        Coupling::Paper,
+        Integrator::ExplicitEuler,
+        0.01,
+        3.0,
+    );
     let inertia = base.inertia();
     let damping = base.head_damping();
     let limit = 2.0 * inertia / damping;
-    eprintln!("paper robot: I/c = {:.2} ms, explicit Euler limit dt < {:.2} ms", 1e3 * inertia / damping, 1e3 * limit);
+    eprintln!(
+        "paper robot: I/c = {:.2} ms, explicit Euler limit dt < {:.2} ms",
+        1e3 * inertia / damping,
+        1e3 * limit
+    );
     // At the paper's dt = 10 ms the paper robot is inside the limit but rings...
     let mut provider = loads(&base);
     assert!(base.simulate(&mut provider, 0, &mut |_, _| {}).is_ok());
@@ -139,7 +174,10 @@ fn explicit_euler_diverges_beyond_its_limit_and_bdf2_does_not() {
         let mut stable = model.clone();
         stable.time.integrator = Integrator::Bdf2;
         let run = stable.simulate(&mut provider, 0, &mut |_, _| {}).unwrap();
-        assert!(run.samples.iter().all(|s| s.beta.is_finite() && s.beta.abs() < 0.2));
+        assert!(run
+            .samples
+            .iter()
+            .all(|s| s.beta.is_finite() && s.beta.abs() < 0.2));
     }
 }
 
@@ -150,7 +188,9 @@ fn interaction_raises_counter_rotating_thrust_and_lowers_co_rotating() {
     // The isolated flagellum: one helix (with its shaft) spinning alone; its axial force is
     // constant in time because its configuration only rotates about the axis.
     let robot = Robot::paper();
-    let helix = Shape::Helix(robot.flagellum.helix(robot.attachment(0), 0.0)).discretize(0.005, "f").unwrap();
+    let helix = Shape::Helix(robot.flagellum.helix(robot.attachment(0), 0.0))
+        .discretize(0.005, "f")
+        .unwrap();
     let model = HydroModel::Rss(RssOptions {
         regularization: Regularization::paper(),
         ..RssOptions::default()
@@ -158,7 +198,11 @@ fn interaction_raises_counter_rotating_thrust_and_lowers_co_rotating() {
     let system = HydroSystem::new(&model, std::slice::from_ref(&helix), 1.0, faer::Par::Seq).unwrap();
     let spin = Robot::spin_vector(1.0);
     let axis = robot.attachment(0);
-    let velocities = vec![helix.nodes.iter().map(|x| spin.cross(&(x - axis))).collect::<Vec<_>>()];
+    let velocities = vec![helix
+        .nodes
+        .iter()
+        .map(|x| spin.cross(&(x - axis)))
+        .collect::<Vec<_>>()];
     let density = system.force_densities(&velocities);
     let isolated = -system.filament_totals(0, &density[0], &axis, &spin).0.z;
     for spacing in [0.016, 0.022, 0.044, 0.088] {
@@ -172,7 +216,13 @@ fn interaction_raises_counter_rotating_thrust_and_lowers_co_rotating() {
             counter / isolated,
             co / isolated
         );
-        assert!(counter / isolated > 1.0, "counter-rotating thrust not raised at d = {spacing}");
-        assert!(co / isolated < 1.0, "co-rotating thrust not lowered at d = {spacing}");
+        assert!(
+            counter / isolated > 1.0,
+            "counter-rotating thrust not raised at d = {spacing}"
+        );
+        assert!(
+            co / isolated < 1.0,
+            "co-rotating thrust not lowered at d = {spacing}"
+        );
     }
 }

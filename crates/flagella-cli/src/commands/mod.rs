@@ -1,3 +1,5 @@
 //! One module per CLI verb.
 
+pub mod modes;
 pub mod resistance;
+pub mod run;

@@ -44,7 +44,15 @@ impl Head {
     }
 
     /// A head with solid-cylinder inertia and volume-equivalent-sphere coupled coefficients.
-    pub fn new(radius: f64, height: f64, mass: f64, com_offset: f64, c_t: f64, c_r: f64, gravity: f64) -> Self {
+    pub fn new(
+        radius: f64,
+        height: f64,
+        mass: f64,
+        com_offset: f64,
+        c_t: f64,
+        c_r: f64,
+        gravity: f64,
+    ) -> Self {
         let (c_t_coupled, c_r_coupled) = Head::sphere_equivalent(radius, height);
         Head {
             radius,
@@ -90,7 +98,10 @@ impl Head {
             return Err(FlagellaError::invalid(
                 "head.com_offset",
                 self.com_offset,
-                format!("must be smaller than half the head height ({})", 0.5 * self.height),
+                format!(
+                    "must be smaller than half the head height ({})",
+                    0.5 * self.height
+                ),
             ));
         }
         Ok(())

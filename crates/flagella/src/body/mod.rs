@@ -126,7 +126,11 @@ impl Robot {
 
     /// Point on the head face where flagellum `j` (0 or 1) starts, body frame (m).
     pub fn attachment(&self, j: usize) -> Vec3 {
-        let x = if j == 0 { 0.5 * self.spacing } else { -0.5 * self.spacing };
+        let x = if j == 0 {
+            0.5 * self.spacing
+        } else {
+            -0.5 * self.spacing
+        };
         Vec3::new(x, 0.0, 0.5 * self.head.height)
     }
 
@@ -143,7 +147,10 @@ impl Robot {
     /// Phase of each flagellum after the spins have turned it by `turned[j] = int omega_j dt`:
     /// the angular velocity is `-omega_j z_B`, so the phase decreases.
     pub fn phase_after(&self, turned: [f64; 2]) -> [f64; 2] {
-        [self.initial_phase[0] - turned[0], self.initial_phase[1] - turned[1]]
+        [
+            self.initial_phase[0] - turned[0],
+            self.initial_phase[1] - turned[1],
+        ]
     }
 
     /// Spin angular velocity of flagellum `j` relative to the head, body frame (rad/s).

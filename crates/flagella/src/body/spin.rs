@@ -48,10 +48,14 @@ impl SpinSchedule {
                     ));
                 }
                 if times[0] != 0.0 {
-                    return Err(FlagellaError::invalid("spin.table_time", times[0], "the first time must be 0"));
+                    return Err(FlagellaError::invalid(
+                        "spin.table_time",
+                        times[0],
+                        "the first time must be 0",
+                    ));
                 }
                 for w in times.windows(2) {
-                    if !(w[1] > w[0]) || !w[1].is_finite() {
+                    if w[1].is_nan() || w[1] <= w[0] || !w[1].is_finite() {
                         return Err(FlagellaError::invalid(
                             "spin.table_time",
                             format!("{} after {}", w[1], w[0]),
@@ -98,7 +102,11 @@ impl SpinSchedule {
     pub fn turned(&self, t: f64) -> [f64; 2] {
         match self {
             SpinSchedule::Constant(w) => [w[0] * t, w[1] * t],
-            SpinSchedule::Table { times, omegas, interpolation } => {
+            SpinSchedule::Table {
+                times,
+                omegas,
+                interpolation,
+            } => {
                 let mut total = [0.0; 2];
                 for i in 0..times.len() {
                     let start = times[i];

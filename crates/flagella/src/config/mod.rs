@@ -14,7 +14,8 @@ pub use hydro::{
 };
 pub use locate::{field_location, FieldLocation};
 pub use robot::{
-    FlagellaConfig, FreeConfig, HeadConfig, PivotConfig, RunConfig, RunProblem, Setup, SetupName, SpinConfig, TimeConfig,
+    FlagellaConfig, FreeConfig, HeadConfig, PivotConfig, RunConfig, RunProblem, Setup, SetupName, SpinConfig,
+    TimeConfig,
 };
 
 use crate::{FlagellaError, Result};

@@ -345,7 +345,11 @@ impl RunConfig {
                 let point = Vec3::new(p[0], p[1], p[2]);
                 crate::geometry::finite_point("pivot.point", &point)?;
                 if p[1] != 0.0 {
-                    return Err(FlagellaError::invalid("pivot.point", format!("{p:?}"), "y must be 0 (the pivot axis is y_B)"));
+                    return Err(FlagellaError::invalid(
+                        "pivot.point",
+                        format!("{p:?}"),
+                        "y must be 0 (the pivot axis is y_B)",
+                    ));
                 }
                 crate::error::require_finite("pivot.initial_pitch", self.pivot.initial_pitch)?;
                 crate::error::require_finite("pivot.initial_rate", self.pivot.initial_rate)?;
@@ -363,7 +367,11 @@ impl RunConfig {
                     Some(q) => {
                         let quaternion = nalgebra::Quaternion::new(q[0], q[1], q[2], q[3]);
                         if !q.iter().all(|c| c.is_finite()) || quaternion.norm() == 0.0 {
-                            return Err(FlagellaError::invalid("free.orientation", format!("{q:?}"), "must be a finite, non-zero quaternion [w, x, y, z]"));
+                            return Err(FlagellaError::invalid(
+                                "free.orientation",
+                                format!("{q:?}"),
+                                "must be a finite, non-zero quaternion [w, x, y, z]",
+                            ));
                         }
                         UnitQuaternion::new_normalize(quaternion)
                     }
@@ -372,7 +380,10 @@ impl RunConfig {
                         UnitQuaternion::from_axis_angle(&Vec3::y_axis(), self.free.initial_pitch)
                     }
                 };
-                Setup::Free(FreeSetup { position, orientation })
+                Setup::Free(FreeSetup {
+                    position,
+                    orientation,
+                })
             }
         };
         Ok(RunProblem {

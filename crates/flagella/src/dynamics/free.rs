@@ -15,7 +15,7 @@
 
 use super::integrator::Integrator;
 use super::loads::{LoadProvider, LoadRequest, PhaseResponse};
-use super::pivot::TimeStepping;
+use super::pivot::{Frame, TimeStepping};
 use super::Coupling;
 use crate::body::{Robot, SpinSchedule};
 use crate::{FlagellaError, Mat6, Result, Vec3};
@@ -79,6 +79,15 @@ pub struct FreeSample {
     pub torque: [Vec3; 2],
 }
 
+/// Output of a free run.
+#[derive(Debug, Clone)]
+pub struct FreeRun {
+    /// Recorded samples.
+    pub samples: Vec<FreeSample>,
+    /// Snapshots for visualisation.
+    pub frames: Vec<Frame>,
+}
+
 /// The free swimmer assembled from its parts.
 #[derive(Debug, Clone)]
 pub struct FreeModel {
@@ -131,8 +140,14 @@ impl FreeModel {
         self.robot.head.righting_stiffness() * Vec3::z().cross(&up_in_body)
     }
 
-    /// Integrates the motion; `progress(step, total)` after every step.
-    pub fn simulate(&self, loads: &mut dyn LoadProvider, progress: &mut dyn FnMut(usize, usize)) -> Result<Vec<FreeSample>> {
+    /// Integrates the motion, recording a [`Frame`] every `frame_every` steps (0: none);
+    /// `progress(step, total)` after every step.
+    pub fn simulate(
+        &self,
+        loads: &mut dyn LoadProvider,
+        frame_every: usize,
+        progress: &mut dyn FnMut(usize, usize),
+    ) -> Result<FreeRun> {
         self.time.validate()?;
         self.spin.validate()?;
         self.robot.validate()?;
@@ -162,7 +177,18 @@ impl FreeModel {
                 torque: l.torque,
             }
         };
+        let frame = |t: f64, state: &FreeState, response: &PhaseResponse, omega: [f64; 2]| Frame {
+            time: t,
+            rotation: state.orientation,
+            translation: state.position,
+            filaments: response.filaments.clone(),
+            densities: response.densities(omega),
+        };
+        let mut frames = Vec::new();
         let (response, omega) = evaluate(loads, 0.0)?;
+        if frame_every > 0 {
+            frames.push(frame(0.0, &state, &response, omega));
+        }
         if overdamped {
             let nu = self.overdamped_velocity(&response, omega, &state.orientation)?;
             state.velocity = Vec3::new(nu[0], nu[1], nu[2]);
@@ -194,10 +220,9 @@ impl FreeModel {
                         tq.z - gyro_torque.z,
                     );
                 let system = mass / h + self.drag_matrix(&response);
-                system
-                    .lu()
-                    .solve(&rhs)
-                    .ok_or_else(|| FlagellaError::NonFinite { quantity: "free-swimming velocity (singular drag)".into() })?
+                system.lu().solve(&rhs).ok_or_else(|| FlagellaError::NonFinite {
+                    quantity: "free-swimming velocity (singular drag)".into(),
+                })?
             };
             let w = Vec3::new(nu[3], nu[4], nu[5]);
             let v = Vec3::new(nu[0], nu[1], nu[2]);
@@ -209,24 +234,42 @@ impl FreeModel {
                 velocity: v,
                 angular_velocity: w,
             };
-            if !state.position.iter().chain(v.iter()).chain(w.iter()).all(|c| c.is_finite()) {
-                return Err(FlagellaError::NonFinite { quantity: format!("free-swimming state at t = {t:.4} s") });
+            if !state
+                .position
+                .iter()
+                .chain(v.iter())
+                .chain(w.iter())
+                .all(|c| c.is_finite())
+            {
+                return Err(FlagellaError::NonFinite {
+                    quantity: format!("free-swimming state at t = {t:.4} s"),
+                });
             }
             if n % self.time.output_every == 0 || n == steps {
                 samples.push(sample(t, &state, &response, omega));
             }
+            if frame_every > 0 && (n % frame_every == 0 || n == steps) {
+                frames.push(frame(t, &state, &response, omega));
+            }
             progress(n, steps);
         }
-        Ok(samples)
+        Ok(FreeRun { samples, frames })
     }
 
     /// Overdamped body velocity `D^-1 (W_spin + W_g)`.
-    pub fn overdamped_velocity(&self, response: &PhaseResponse, omega: [f64; 2], orientation: &UnitQuaternion<f64>) -> Result<Vector6<f64>> {
+    pub fn overdamped_velocity(
+        &self,
+        response: &PhaseResponse,
+        omega: [f64; 2],
+        orientation: &UnitQuaternion<f64>,
+    ) -> Result<Vector6<f64>> {
         let (f, t) = response.loads(omega).total();
         let t = t + self.righting_torque(orientation);
         self.drag_matrix(response)
             .lu()
             .solve(&Vector6::new(f.x, f.y, f.z, t.x, t.y, t.z))
-            .ok_or_else(|| FlagellaError::NonFinite { quantity: "free-swimming velocity (singular drag)".into() })
+            .ok_or_else(|| FlagellaError::NonFinite {
+                quantity: "free-swimming velocity (singular drag)".into(),
+            })
     }
 }

@@ -111,7 +111,11 @@ pub fn phase_response(
 }
 
 /// Computes the loads from a prepared hydrodynamic system of the two flagella.
-pub fn response_from_system(robot: &Robot, system: &HydroSystem, request: &LoadRequest) -> Result<PhaseResponse> {
+pub fn response_from_system(
+    robot: &Robot,
+    system: &HydroSystem,
+    request: &LoadRequest,
+) -> Result<PhaseResponse> {
     let filaments = system.filaments().to_vec();
     // Unit spin of flagellum j, the other at rest.
     let mut sets: Vec<Vec<Vec<Vec3>>> = (0..2)
@@ -120,7 +124,11 @@ pub fn response_from_system(robot: &Robot, system: &HydroSystem, request: &LoadR
                 .iter()
                 .enumerate()
                 .map(|(i, f)| {
-                    let spin = if i == j { Robot::spin_vector(1.0) } else { Vec3::zeros() };
+                    let spin = if i == j {
+                        Robot::spin_vector(1.0)
+                    } else {
+                        Vec3::zeros()
+                    };
                     let axis_point = robot.attachment(i);
                     f.nodes.iter().map(|x| spin.cross(&(x - axis_point))).collect()
                 })
@@ -146,7 +154,11 @@ pub fn response_from_system(robot: &Robot, system: &HydroSystem, request: &LoadR
     let mut torque = [[Vec3::zeros(); 2]; 2];
     for j in 0..2 {
         for i in 0..2 {
-            let spin = if i == j { Robot::spin_vector(1.0) } else { Vec3::zeros() };
+            let spin = if i == j {
+                Robot::spin_vector(1.0)
+            } else {
+                Vec3::zeros()
+            };
             let (f, t) = system.filament_totals(i, &densities[j][i], &request.reference, &spin);
             force[i][j] = -f;
             torque[i][j] = -t;
@@ -210,7 +222,13 @@ pub struct DirectLoads {
 impl DirectLoads {
     /// A direct provider; the condition number is checked on the first call only (the
     /// geometry only rotates, so it does not change).
-    pub fn new(robot: Robot, model: HydroModel, viscosity: f64, segment_length: f64, request: LoadRequest) -> Self {
+    pub fn new(
+        robot: Robot,
+        model: HydroModel,
+        viscosity: f64,
+        segment_length: f64,
+        request: LoadRequest,
+    ) -> Self {
         DirectLoads {
             robot,
             model,
@@ -228,7 +246,14 @@ impl LoadProvider for DirectLoads {
             check_condition: !self.checked,
             ..self.request
         };
-        let r = phase_response(&self.robot, &self.model, self.viscosity, self.segment_length, phase, &request)?;
+        let r = phase_response(
+            &self.robot,
+            &self.model,
+            self.viscosity,
+            self.segment_length,
+            phase,
+            &request,
+        )?;
         self.checked = true;
         Ok(r)
     }

@@ -57,7 +57,12 @@ pub fn mode_rates(omega: f64) -> [[f64; 2]; 4] {
 }
 
 /// Evaluates the four modes, averaging over `samples` phases of one period.
-pub fn four_modes(model: &FreeModel, loads: &mut dyn LoadProvider, omega: f64, samples: usize) -> Result<Vec<ModeResult>> {
+pub fn four_modes(
+    model: &FreeModel,
+    loads: &mut dyn LoadProvider,
+    omega: f64,
+    samples: usize,
+) -> Result<Vec<ModeResult>> {
     crate::error::require_positive("spin.omega", omega.abs())?;
     let period = 2.0 * std::f64::consts::PI / omega.abs();
     let length = model.robot.head.height + model.robot.flagellum.axial_length;
@@ -82,7 +87,9 @@ pub fn four_modes(model: &FreeModel, loads: &mut dyn LoadProvider, omega: f64, s
             drag /= n;
             let nu = drag
                 .lu()
-                .solve(&nalgebra::Vector6::new(force.x, force.y, force.z, torque.x, torque.y, torque.z))
+                .solve(&nalgebra::Vector6::new(
+                    force.x, force.y, force.z, torque.x, torque.y, torque.z,
+                ))
                 .unwrap_or_else(nalgebra::Vector6::zeros);
             let velocity = Vec3::new(nu[0], nu[1], nu[2]);
             let angular = Vec3::new(nu[3], nu[4], nu[5]);

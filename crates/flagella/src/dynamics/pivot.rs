@@ -40,13 +40,25 @@ impl TimeStepping {
         require_positive("time.dt", self.dt)?;
         require_positive("time.duration", self.duration)?;
         if self.dt > self.duration {
-            return Err(FlagellaError::invalid("time.dt", self.dt, format!("must not exceed time.duration = {}", self.duration)));
+            return Err(FlagellaError::invalid(
+                "time.dt",
+                self.dt,
+                format!("must not exceed time.duration = {}", self.duration),
+            ));
         }
         if self.output_every == 0 {
-            return Err(FlagellaError::invalid("time.output_every", 0, "must be at least 1"));
+            return Err(FlagellaError::invalid(
+                "time.output_every",
+                0,
+                "must be at least 1",
+            ));
         }
         if self.duration / self.dt > 5e7 {
-            return Err(FlagellaError::invalid("time.dt", self.dt, "more than 5e7 steps: use a larger dt"));
+            return Err(FlagellaError::invalid(
+                "time.dt",
+                self.dt,
+                "more than 5e7 steps: use a larger dt",
+            ));
         }
         Ok(())
     }
@@ -102,13 +114,16 @@ pub struct PivotSample {
     pub damping: f64,
 }
 
-/// A body-frame snapshot for visualisation.
+/// A body-frame snapshot for visualisation, with the pose mapping body to inertial
+/// coordinates: `x_I = rotation x_B + translation`.
 #[derive(Debug, Clone)]
 pub struct Frame {
     /// Time (s).
     pub time: f64,
-    /// Pitch (rad).
-    pub beta: f64,
+    /// Orientation of the body (body to inertial).
+    pub rotation: nalgebra::UnitQuaternion<f64>,
+    /// Inertial position of the body-frame origin (m).
+    pub translation: Vec3,
     /// Flagella, body frame.
     pub filaments: Vec<Filament>,
     /// Force densities exerted on the fluid (N/m) at their nodes.
@@ -195,29 +210,38 @@ impl PivotModel {
         crate::error::require_finite("pivot.initial_pitch", self.setup.initial_pitch)?;
         crate::error::require_finite("pivot.initial_rate", self.setup.initial_rate)?;
         if p.y != 0.0 {
-            return Err(FlagellaError::invalid("pivot.point", format!("{p:?}"), "the pivot must lie in the x_B z_B plane (y = 0)"));
+            return Err(FlagellaError::invalid(
+                "pivot.point",
+                format!("{p:?}"),
+                "the pivot must lie in the x_B z_B plane (y = 0)",
+            ));
         }
         let steps = self.time.steps();
         let dt = self.time.dt;
         let inertia = self.inertia();
         let stiffness = self.robot.head.righting_stiffness();
-        let evaluate = |loads: &mut dyn LoadProvider, t: f64| -> Result<(PhaseResponse, [f64; 2], PitchCoefficients)> {
-            let omega = self.spin.omega(t);
-            let phase = self.robot.phase_after(self.spin.turned(t));
-            let response = loads.response(phase)?;
-            let (torque, damping) = self.torque_and_damping(&response, omega);
-            Ok((
-                response,
-                omega,
-                PitchCoefficients {
-                    inertia,
-                    damping,
-                    stiffness,
-                    torque,
-                },
-            ))
-        };
-        let record = |t: f64, state: &PitchState, response: &PhaseResponse, omega: [f64; 2], coefficients: &PitchCoefficients| {
+        let evaluate =
+            |loads: &mut dyn LoadProvider, t: f64| -> Result<(PhaseResponse, [f64; 2], PitchCoefficients)> {
+                let omega = self.spin.omega(t);
+                let phase = self.robot.phase_after(self.spin.turned(t));
+                let response = loads.response(phase)?;
+                let (torque, damping) = self.torque_and_damping(&response, omega);
+                Ok((
+                    response,
+                    omega,
+                    PitchCoefficients {
+                        inertia,
+                        damping,
+                        stiffness,
+                        torque,
+                    },
+                ))
+            };
+        let record = |t: f64,
+                      state: &PitchState,
+                      response: &PhaseResponse,
+                      omega: [f64; 2],
+                      coefficients: &PitchCoefficients| {
             let l = response.loads(omega);
             let resistance_torque = response.resistance.map_or(0.0, |k| -k[(4, 4)] * state.rate);
             PivotSample {
@@ -232,15 +256,24 @@ impl PivotModel {
                 damping: coefficients.damping,
             }
         };
-        let frame = |t: f64, state: &PitchState, response: &PhaseResponse, omega: [f64; 2]| Frame {
-            time: t,
-            beta: state.beta,
-            filaments: response.filaments.clone(),
-            densities: response.densities(omega),
+        let frame = |t: f64, state: &PitchState, response: &PhaseResponse, omega: [f64; 2]| {
+            // The inertial origin is the pivot: x_I = R_y(beta) (x_B - p).
+            let rotation = nalgebra::UnitQuaternion::from_axis_angle(&Vec3::y_axis(), state.beta);
+            Frame {
+                time: t,
+                rotation,
+                translation: -(rotation * p),
+                filaments: response.filaments.clone(),
+                densities: response.densities(omega),
+            }
         };
         let mut state = PitchState {
             beta: self.setup.initial_pitch,
-            rate: if self.time.integrator == Integrator::Overdamped { 0.0 } else { self.setup.initial_rate },
+            rate: if self.time.integrator == Integrator::Overdamped {
+                0.0
+            } else {
+                self.setup.initial_rate
+            },
         };
         let (mut response, mut omega, mut coefficients) = evaluate(loads, 0.0)?;
         if self.time.integrator == Integrator::Overdamped {
@@ -257,8 +290,19 @@ impl PivotModel {
             let h = t - (n - 1) as f64 * dt;
             let (new_response, new_omega, new_coefficients) = evaluate(loads, t)?;
             // BDF2 needs equal steps: the shortened last step restarts with implicit Euler.
-            let prev = if (h - dt).abs() < 1e-12 * dt { previous } else { None };
-            let next = step(self.time.integrator, h, prev, state, &coefficients, &new_coefficients);
+            let prev = if (h - dt).abs() < 1e-12 * dt {
+                previous
+            } else {
+                None
+            };
+            let next = step(
+                self.time.integrator,
+                h,
+                prev,
+                state,
+                &coefficients,
+                &new_coefficients,
+            );
             if !next.beta.is_finite() || !next.rate.is_finite() || next.rate.abs() > 1e6 {
                 return Err(FlagellaError::NonFinite {
                     quantity: format!(
@@ -290,7 +334,12 @@ impl PivotModel {
     /// for the periodic loads). Equal magnitudes give the period `2 pi / |omega|`; otherwise the
     /// average runs over both phases independently (the long-time average for incommensurate
     /// rates).
-    pub fn period_average(&self, loads: &mut dyn LoadProvider, omega: [f64; 2], samples: usize) -> Result<PeriodAverage> {
+    pub fn period_average(
+        &self,
+        loads: &mut dyn LoadProvider,
+        omega: [f64; 2],
+        samples: usize,
+    ) -> Result<PeriodAverage> {
         let mut torque = Vec::new();
         let mut damping = Vec::new();
         let mut thrust = [0.0; 2];
@@ -307,7 +356,11 @@ impl PivotModel {
             || omega[1] == 0.0;
         if equal {
             let w = omega[0].abs().max(omega[1].abs());
-            let period = if w > 0.0 { 2.0 * std::f64::consts::PI / w } else { 1.0 };
+            let period = if w > 0.0 {
+                2.0 * std::f64::consts::PI / w
+            } else {
+                1.0
+            };
             for m in 0..samples {
                 let t = period * m as f64 / samples as f64;
                 let phase = self.robot.phase_after([omega[0] * t, omega[1] * t]);

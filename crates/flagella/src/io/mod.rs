@@ -1,0 +1,4 @@
+//! Output writers (VTK for ParaView).
+
+pub mod frames;
+pub mod vtk;
