@@ -123,71 +123,55 @@ impl DiscretizationConfig {
     }
 }
 
-/// One `[[filament]]` entry; `shape` selects the kind.
+/// The kind of a filament.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum ShapeName {
+    /// A helix.
+    Helix,
+    /// A straight rod.
+    Rod,
+    /// A prolate spheroid.
+    Spheroid,
+}
+
+/// One `[[filament]]` entry; `shape` selects the kind and which keys apply. The table is
+/// flat (rather than an internally tagged enum) so that the TOML parser can point at a
+/// mistyped value itself; the keys that do not belong to the shape are rejected by name.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(tag = "shape", rename_all = "lowercase", deny_unknown_fields)]
-pub enum FilamentConfig {
-    /// `shape = "helix"`.
-    Helix {
-        /// Helix radius R (m).
-        helix_radius: f64,
-        /// Pitch lambda (m).
-        pitch: f64,
-        /// Axial length l (m).
-        axial_length: f64,
-        /// Cross-section radius r0 (m).
-        filament_radius: f64,
-        /// `"right"` (default) or `"left"`.
-        #[serde(default)]
-        handedness: Handedness,
-        /// Start of the axis (m). Default origin.
-        #[serde(default)]
-        origin: [f64; 3],
-        /// Axis direction. Default `[0, 0, 1]`.
-        #[serde(default = "default_axis")]
-        axis: [f64; 3],
-        /// Phase about the axis (rad). Default 0.
-        #[serde(default)]
-        phase: f64,
-        /// Straight shaft before the helix (m). Default 0 (none).
-        #[serde(default)]
-        shaft_length: f64,
-    },
-    /// `shape = "rod"`, centred on `origin`.
-    Rod {
-        /// Length (m).
-        length: f64,
-        /// Cross-section radius (m).
-        filament_radius: f64,
-        /// Centre (m).
-        #[serde(default)]
-        origin: [f64; 3],
-        /// Direction. Default `[0, 0, 1]`.
-        #[serde(default = "default_axis")]
-        axis: [f64; 3],
-        /// Ignored for a rod (axisymmetric); accepted for uniformity.
-        #[serde(default)]
-        phase: f64,
-    },
-    /// `shape = "spheroid"`, centred on `origin`.
-    Spheroid {
-        /// Semi-major axis a (m).
-        semi_major: f64,
-        /// Semi-minor axis b (m).
-        semi_minor: f64,
-        /// Centre (m).
-        #[serde(default)]
-        origin: [f64; 3],
-        /// Major-axis direction. Default `[0, 0, 1]`.
-        #[serde(default = "default_axis")]
-        axis: [f64; 3],
-        /// Ignored (axisymmetric).
-        #[serde(default)]
-        phase: f64,
-        /// `"cosine"` (default) or `"uniform"` node spacing.
-        #[serde(default)]
-        spacing: SpheroidSpacing,
-    },
+#[serde(deny_unknown_fields)]
+pub struct FilamentConfig {
+    /// `"helix"`, `"rod"` or `"spheroid"`.
+    pub shape: ShapeName,
+    /// Helix radius R (m). Helix only.
+    pub helix_radius: Option<f64>,
+    /// Pitch lambda (m). Helix only.
+    pub pitch: Option<f64>,
+    /// Axial length l (m). Helix only.
+    pub axial_length: Option<f64>,
+    /// Cross-section radius r0 (m). Helix and rod.
+    pub filament_radius: Option<f64>,
+    /// `"right"` (default) or `"left"`. Helix only.
+    pub handedness: Option<Handedness>,
+    /// Straight shaft before the helix (m). Helix only; default 0.
+    pub shaft_length: Option<f64>,
+    /// Rod length (m). Rod only.
+    pub length: Option<f64>,
+    /// Semi-major axis a (m). Spheroid only.
+    pub semi_major: Option<f64>,
+    /// Semi-minor axis b (m). Spheroid only.
+    pub semi_minor: Option<f64>,
+    /// `"cosine"` (default) or `"uniform"` node spacing. Spheroid only.
+    pub spacing: Option<SpheroidSpacing>,
+    /// A helix starts at `origin` on its axis; a rod or spheroid is centred on it (m).
+    #[serde(default)]
+    pub origin: [f64; 3],
+    /// Axis direction. Default `[0, 0, 1]`.
+    #[serde(default = "default_axis")]
+    pub axis: [f64; 3],
+    /// Phase about the axis (rad); irrelevant for the axisymmetric rod and spheroid.
+    #[serde(default)]
+    pub phase: f64,
 }
 
 fn default_axis() -> [f64; 3] {
@@ -195,65 +179,94 @@ fn default_axis() -> [f64; 3] {
 }
 
 impl FilamentConfig {
-    /// The geometric shape.
-    pub fn shape(&self) -> Shape {
+    /// The geometric shape; `field` (e.g. `filament[0]`) prefixes error messages.
+    pub fn shape(&self, field: &str) -> Result<Shape> {
         let v = |a: &[f64; 3]| Vec3::new(a[0], a[1], a[2]);
-        match self {
-            FilamentConfig::Helix {
-                helix_radius,
-                pitch,
-                axial_length,
-                filament_radius,
-                handedness,
-                origin,
-                axis,
-                phase,
-                shaft_length,
-            } => Shape::Helix(Helix {
-                helix_radius: *helix_radius,
-                pitch: *pitch,
-                axial_length: *axial_length,
-                filament_radius: *filament_radius,
-                handedness: *handedness,
-                origin: v(origin),
-                axis: v(axis),
-                phase: *phase,
-                shaft_length: *shaft_length,
-            }),
-            FilamentConfig::Rod {
-                length,
-                filament_radius,
-                origin,
-                axis,
-                ..
-            } => Shape::Rod(Rod {
-                length: *length,
-                filament_radius: *filament_radius,
-                origin: v(origin),
-                axis: v(axis),
-            }),
-            FilamentConfig::Spheroid {
-                semi_major,
-                semi_minor,
-                origin,
-                axis,
-                spacing,
-                ..
-            } => Shape::Spheroid(Spheroid {
-                semi_major: *semi_major,
-                semi_minor: *semi_minor,
-                origin: v(origin),
-                axis: v(axis),
-                spacing: *spacing,
-            }),
+        let name = match self.shape {
+            ShapeName::Helix => "helix",
+            ShapeName::Rod => "rod",
+            ShapeName::Spheroid => "spheroid",
+        };
+        let require = |key: &str, value: Option<f64>| {
+            value.ok_or_else(|| {
+                FlagellaError::invalid(
+                    format!("{field}.{key}"),
+                    "missing",
+                    format!("is required for shape = \"{name}\""),
+                )
+            })
+        };
+        let reject = |key: &str, present: bool| {
+            if present {
+                Err(FlagellaError::invalid(
+                    format!("{field}.{key}"),
+                    "given",
+                    format!("is not a key of shape = \"{name}\""),
+                ))
+            } else {
+                Ok(())
+            }
+        };
+        require_finite(&format!("{field}.phase"), self.phase)?;
+        match self.shape {
+            ShapeName::Helix => {
+                reject("length", self.length.is_some())?;
+                reject("semi_major", self.semi_major.is_some())?;
+                reject("semi_minor", self.semi_minor.is_some())?;
+                reject("spacing", self.spacing.is_some())?;
+                Ok(Shape::Helix(Helix {
+                    helix_radius: require("helix_radius", self.helix_radius)?,
+                    pitch: require("pitch", self.pitch)?,
+                    axial_length: require("axial_length", self.axial_length)?,
+                    filament_radius: require("filament_radius", self.filament_radius)?,
+                    handedness: self.handedness.unwrap_or_default(),
+                    origin: v(&self.origin),
+                    axis: v(&self.axis),
+                    phase: self.phase,
+                    shaft_length: self.shaft_length.unwrap_or(0.0),
+                }))
+            }
+            ShapeName::Rod => {
+                for (key, present) in [
+                    ("helix_radius", self.helix_radius.is_some()),
+                    ("pitch", self.pitch.is_some()),
+                    ("axial_length", self.axial_length.is_some()),
+                    ("handedness", self.handedness.is_some()),
+                    ("shaft_length", self.shaft_length.is_some()),
+                    ("semi_major", self.semi_major.is_some()),
+                    ("semi_minor", self.semi_minor.is_some()),
+                    ("spacing", self.spacing.is_some()),
+                ] {
+                    reject(key, present)?;
+                }
+                Ok(Shape::Rod(Rod {
+                    length: require("length", self.length)?,
+                    filament_radius: require("filament_radius", self.filament_radius)?,
+                    origin: v(&self.origin),
+                    axis: v(&self.axis),
+                }))
+            }
+            ShapeName::Spheroid => {
+                for (key, present) in [
+                    ("helix_radius", self.helix_radius.is_some()),
+                    ("pitch", self.pitch.is_some()),
+                    ("axial_length", self.axial_length.is_some()),
+                    ("handedness", self.handedness.is_some()),
+                    ("shaft_length", self.shaft_length.is_some()),
+                    ("length", self.length.is_some()),
+                    ("filament_radius", self.filament_radius.is_some()),
+                ] {
+                    reject(key, present)?;
+                }
+                Ok(Shape::Spheroid(Spheroid {
+                    semi_major: require("semi_major", self.semi_major)?,
+                    semi_minor: require("semi_minor", self.semi_minor)?,
+                    origin: v(&self.origin),
+                    axis: v(&self.axis),
+                    spacing: self.spacing.unwrap_or_default(),
+                }))
+            }
         }
-    }
-
-    fn validate(&self, field: &str) -> Result<()> {
-        if let FilamentConfig::Rod { phase, .. } | FilamentConfig::Spheroid { phase, .. } = self {
-            require_finite(&format!("{field}.phase"), *phase)?;
-        }
-        self.shape().validate(field)
     }
 }
 
@@ -319,8 +332,9 @@ impl ResistanceConfig {
         let mut filaments = Vec::with_capacity(self.filament.len());
         for (i, f) in self.filament.iter().enumerate() {
             let field = format!("filament[{i}]");
-            f.validate(&field)?;
-            filaments.push(f.shape().discretize(self.discretization.segment_length, &field)?);
+            let shape = f.shape(&field)?;
+            shape.validate(&field)?;
+            filaments.push(shape.discretize(self.discretization.segment_length, &field)?);
         }
         Ok(ResistanceProblem {
             model: self.discretization.model(self.model)?,
