@@ -12,6 +12,11 @@ use flagella::dynamics::free::{FreeModel, FreeRun};
 use flagella::dynamics::loads::DirectLoads;
 use flagella::dynamics::pivot::{PivotModel, PivotRun};
 use flagella::dynamics::ReynoldsNumbers;
+use flagella::studies::phase_table::provider_for;
+
+/// Samples of the phase table (spectral interpolation: 64 reproduce the direct solve to
+/// rounding for the paper's robot, see tests/fast_paths.rs).
+pub const PHASE_SAMPLES: usize = 64;
 use serde_json::json;
 use std::path::Path;
 
@@ -88,21 +93,22 @@ fn final_constant_rates(spin: &SpinSchedule, duration: f64) -> Option<[f64; 2]> 
 
 /// Runs the pivot model and writes its outputs; returns the summary JSON.
 pub fn run_pivot(problem: &RunProblem, model: &PivotModel, out: &Path) -> anyhow::Result<serde_json::Value> {
-    let mut loads = DirectLoads::new(
+    let mut direct = DirectLoads::new(
         model.robot.clone(),
         problem.model,
         problem.viscosity,
         problem.segment_length,
         model.load_request(),
     );
+    let mut loads = provider_for(direct.clone(), &model.spin, PHASE_SAMPLES).map_err(anyhow::Error::msg)?;
     let progress = bar(model.time.steps() as u64, "pivot");
     let run = model
-        .simulate(&mut loads, problem.vtk_every, &mut |n, _| {
+        .simulate(loads.as_mut(), problem.vtk_every, &mut |n, _| {
             progress.set_position(n as u64)
         })
         .map_err(anyhow::Error::msg)?;
     progress.finish_and_clear();
-    let summary = pivot_summary(problem, model, &mut loads, &run)?;
+    let summary = pivot_summary(problem, model, &mut direct, &run)?;
     write_pivot_outputs(out, model, &run, &summary)?;
     Ok(summary)
 }
@@ -313,16 +319,17 @@ fn write_pivot_outputs(
 
 /// Runs the free swimmer and writes its outputs.
 pub fn run_free(problem: &RunProblem, model: &FreeModel, out: &Path) -> anyhow::Result<serde_json::Value> {
-    let mut loads = DirectLoads::new(
+    let direct = DirectLoads::new(
         model.robot.clone(),
         problem.model,
         problem.viscosity,
         problem.segment_length,
         model.load_request(),
     );
+    let mut loads = provider_for(direct, &model.spin, PHASE_SAMPLES).map_err(anyhow::Error::msg)?;
     let progress = bar(model.time.steps() as u64, "free swimming");
     let run: FreeRun = model
-        .simulate(&mut loads, problem.vtk_every, &mut |n, _| {
+        .simulate(loads.as_mut(), problem.vtk_every, &mut |n, _| {
             progress.set_position(n as u64)
         })
         .map_err(anyhow::Error::msg)?;

@@ -17,8 +17,9 @@
 //! `L R + x_a.v = (L^2 eps^2 + |x_a x v|^2) / (L R - x_a.v)` where `x_a.v < 0` (points
 //! collinear with the segment beyond its start). Far from the segment (distance to the
 //! midpoint above [`FAR_FIELD_RATIO`] segment lengths) the recursions lose digits to
-//! cancellation while the integrand is smooth, so a 6-point Gauss-Legendre rule is used:
-//! its error there is below `(2 D/L)^-12 ~ 1e-15` relative.
+//! cancellation while the integrand is smooth, so Gauss-Legendre rules are used: an
+//! `n`-point rule errs by about `(4 D/L)^-2n` (Bernstein-ellipse bound), so 6 points beyond
+//! 5 segment lengths (`< 3e-16`), 4 beyond 12 (`< 4e-14`) and 3 beyond 40 (`< 6e-14`).
 
 use crate::{Mat3, Vec3};
 
@@ -34,6 +35,33 @@ pub struct SegmentKernel {
     /// Block multiplying the force density at the segment's second node.
     pub a2: Mat3,
 }
+
+/// Beyond this many segment lengths the 4-point rule is used.
+pub const FAR_FIELD_RATIO_4: f64 = 12.0;
+/// Beyond this many segment lengths the 3-point rule is used.
+pub const FAR_FIELD_RATIO_3: f64 = 40.0;
+
+/// Nodes and weights of 3-point Gauss-Legendre quadrature mapped to `[0, 1]`.
+const GAUSS_3: [(f64, f64); 3] = {
+    const X: f64 = 0.774_596_669_241_483_4;
+    [
+        (0.5 - 0.5 * X, 5.0 / 18.0),
+        (0.5, 8.0 / 18.0),
+        (0.5 + 0.5 * X, 5.0 / 18.0),
+    ]
+};
+
+/// Nodes and weights of 4-point Gauss-Legendre quadrature mapped to `[0, 1]`.
+const GAUSS_4: [(f64, f64); 4] = {
+    const X: [f64; 2] = [0.339_981_043_584_856_3, 0.861_136_311_594_052_6];
+    const W: [f64; 2] = [0.652_145_154_862_546_1, 0.347_854_845_137_453_9];
+    [
+        (0.5 - 0.5 * X[1], 0.5 * W[1]),
+        (0.5 - 0.5 * X[0], 0.5 * W[0]),
+        (0.5 + 0.5 * X[0], 0.5 * W[0]),
+        (0.5 + 0.5 * X[1], 0.5 * W[1]),
+    ]
+};
 
 /// Nodes and weights of 6-point Gauss-Legendre quadrature mapped to `[0, 1]`.
 const GAUSS_6: [(f64, f64); 6] = {
@@ -64,9 +92,13 @@ const GAUSS_6: [(f64, f64); 6] = {
 pub fn segment_kernel(target: &Vec3, start: &Vec3, end: &Vec3, epsilon: f64) -> SegmentKernel {
     let v = start - end;
     let length_sq = v.norm_squared();
-    let midpoint_offset = target - 0.5 * (start + end);
-    if midpoint_offset.norm_squared() > FAR_FIELD_RATIO * FAR_FIELD_RATIO * length_sq {
-        segment_kernel_far(target, start, &v, epsilon)
+    let distance_sq = (target - 0.5 * (start + end)).norm_squared();
+    if distance_sq > FAR_FIELD_RATIO_3 * FAR_FIELD_RATIO_3 * length_sq {
+        segment_kernel_gauss(target, start, &v, epsilon, &GAUSS_3)
+    } else if distance_sq > FAR_FIELD_RATIO_4 * FAR_FIELD_RATIO_4 * length_sq {
+        segment_kernel_gauss(target, start, &v, epsilon, &GAUSS_4)
+    } else if distance_sq > FAR_FIELD_RATIO * FAR_FIELD_RATIO * length_sq {
+        segment_kernel_gauss(target, start, &v, epsilon, &GAUSS_6)
     } else {
         segment_kernel_analytic(target, start, &v, epsilon)
     }
@@ -119,12 +151,24 @@ pub fn segment_kernel_analytic(target: &Vec3, start: &Vec3, v: &Vec3, epsilon: f
 /// Far-field evaluation by 6-point Gauss-Legendre quadrature; `v = start - end`.
 #[inline]
 pub fn segment_kernel_far(target: &Vec3, start: &Vec3, v: &Vec3, epsilon: f64) -> SegmentKernel {
+    segment_kernel_gauss(target, start, v, epsilon, &GAUSS_6)
+}
+
+/// Gauss-Legendre evaluation with the given nodes and weights on `[0, 1]`.
+#[inline]
+fn segment_kernel_gauss(
+    target: &Vec3,
+    start: &Vec3,
+    v: &Vec3,
+    epsilon: f64,
+    rule: &[(f64, f64)],
+) -> SegmentKernel {
     let eps_sq = epsilon * epsilon;
     let length = v.norm();
     let x0 = target - start;
     let mut a1 = Mat3::zeros();
     let mut a2 = Mat3::zeros();
-    for &(a, w) in GAUSS_6.iter() {
+    for &(a, w) in rule.iter() {
         let x = x0 + a * v;
         let r_sq = x.norm_squared() + eps_sq;
         let inv_r = 1.0 / r_sq.sqrt();

@@ -8,6 +8,7 @@
 
 use super::kernel::segment_kernel;
 use crate::geometry::Filament;
+use crate::Vec3;
 use faer::Mat;
 
 /// Global index of the first node of each filament, plus the total node count at the end.
@@ -20,6 +21,27 @@ pub fn node_offsets(filaments: &[Filament]) -> Vec<usize> {
     }
     offsets.push(total);
     offsets
+}
+
+/// Assembles the block of `A` mapping the nodal force densities of `source` to the
+/// velocities at `targets` (`3 targets x 3 source nodes`), `epsilon[k]` the regularization
+/// of segment `k` of `source`.
+pub fn assemble_block(targets: &[Vec3], source: &Filament, epsilon: &[f64]) -> Mat<f64> {
+    let mut a = Mat::<f64>::zeros(3 * targets.len(), 3 * source.node_count());
+    for k in 0..source.segment_count() {
+        let start = source.nodes[k];
+        let end = source.nodes[k + 1];
+        for (m, target) in targets.iter().enumerate() {
+            let blocks = segment_kernel(target, &start, &end, epsilon[k]);
+            for j in 0..3 {
+                for i in 0..3 {
+                    a[(3 * m + i, 3 * k + j)] += blocks.a1[(i, j)];
+                    a[(3 * m + i, 3 * k + 3 + j)] += blocks.a2[(i, j)];
+                }
+            }
+        }
+    }
+    a
 }
 
 /// Assembles `A` (without the factor `8 pi mu`) for all `filaments`, where
