@@ -5,10 +5,12 @@
 //! [`FlagellaError::InvalidParameter`] naming the dotted field path, which
 //! [`field_location`] maps back to a line and column of the source.
 
+mod control;
 mod hydro;
 mod locate;
 mod robot;
 
+pub use control::{ControlConfig, ControlProblem, ControlSection, ControllerName};
 pub use hydro::{
     DiscretizationConfig, FilamentConfig, FluidConfig, ModelName, ResistanceConfig, ResistanceProblem,
 };

@@ -1,0 +1,363 @@
+//! Configuration of `flagella control`: a run configuration (every section of
+//! [`RunConfig`]) plus a `[control]` section ([`ControlSection`]). The file is parsed twice:
+//! the `[control]` table into [`ControlSection`], the rest into [`RunConfig`], both rejecting
+//! unknown keys. When `[time] duration` is absent the run lasts until the reference's last
+//! time (pivot; at least 1 s) or 20 s (free).
+
+use super::robot::{RunConfig, RunProblem, Setup};
+use crate::control::{
+    ClosedLoopOptions, ControllerKind, Disturbance, FreeControlOptions, LqrWeights, MotorLimits, PidGains,
+    Reference, ReferenceInterpolation,
+};
+use crate::{FlagellaError, Result};
+use serde::{Deserialize, Serialize};
+
+const DEG: f64 = std::f64::consts::PI / 180.0;
+
+/// Which controller.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "kebab-case")]
+pub enum ControllerName {
+    /// The inverse-problem rates of the current reference (the paper's scheme).
+    OpenLoop,
+    /// PID with anti-windup (plus the feedforward).
+    #[default]
+    Pid,
+    /// LQR / LQI on the linearised model (plus the feedforward).
+    Lqr,
+}
+
+/// `[control]`: every key optional, SI units (angles in rad).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct ControlSection {
+    /// `"open-loop"`, `"pid"` (default) or `"lqr"`.
+    pub controller: ControllerName,
+    /// Reference points `[time s, pitch rad]`, times non-decreasing (a repeated time is a
+    /// step). Default: 5 deg at 0 s, a step to 2 deg at 8 s, a ramp to 6 deg over 14-20 s,
+    /// held to 28 s (reachable at 30 rad/s: at most 8.68 deg for the paper's robot).
+    pub reference: Vec<[f64; 2]>,
+    /// `"linear"` (default) or `"step"`.
+    pub reference_interpolation: ReferenceInterpolation,
+    /// PID proportional gain (rad/s per rad). Default 2000.
+    pub kp: f64,
+    /// PID integral gain (rad/s per rad s). Default 850 (`k_i/k_p = k/c`, cancelling the
+    /// righting pole).
+    pub ki: f64,
+    /// PID derivative gain on the measured rate (rad/s per rad/s). Default 0.
+    pub kd: f64,
+    /// LQR weights `[pitch 1/rad^2, rate s^2/rad^2, integral 1/(rad^2 s^2)]`; integral 0: no
+    /// integral state. Default `[1/(0.5 deg)^2, 0, 1/(0.5 deg)^2]`.
+    pub lqr_q: [f64; 3],
+    /// LQR input weight (s^2/rad^2). Default `1/(30 rad/s)^2`.
+    pub lqr_r: f64,
+    /// Add the inverse-problem feedforward `k sin(beta_ref)/G` (pid, lqr). Default true.
+    pub feedforward: bool,
+    /// Controller sample period (s). Default: `time.dt`.
+    pub sample_period: Option<f64>,
+    /// Pitch measurement noise, standard deviation (rad). Default 0.
+    pub sensor_noise_std: f64,
+    /// Pitch-rate measurement noise, standard deviation (rad/s). Default 0.
+    pub rate_noise_std: f64,
+    /// Noise seed. Default 1.
+    pub noise_seed: u64,
+    /// Disturbance torque pulse `[t_start s, t_end s, torque N m]` about `y_B`. Default none.
+    pub disturbance: Option<[f64; 3]>,
+    /// Motor limit |omega_j| (rad/s). Default 30 (the paper's test platform, 0-30 rad/s).
+    pub max_spin_rate: f64,
+    /// Motor rate limit |d omega_j/dt| (rad/s^2). Default 200.
+    pub max_spin_acceleration: f64,
+    /// Thrust limit |f_j| (N). Default none.
+    pub f_max: Option<f64>,
+    /// Settling band |beta - beta_ref| (rad). Default 0.5 deg.
+    pub settle_tolerance: f64,
+    /// Rates of the identification of the torque and thrust slopes (rad/s). Default [10, 20.94].
+    pub identification_omegas: Vec<f64>,
+    /// Phases per period in the identification. Default 32.
+    pub identification_samples: usize,
+    /// Reference of the paper's example for the inverse-problem report (rad). Default 35 deg.
+    pub paper_reference: f64,
+    /// Free setup: target direction of the axis `z_B`, inertial. Default [1, 1, 1].
+    pub target_direction: [f64; 3],
+    /// Free setup: tilt gain (1/s). Default 1.
+    pub turn_gain: f64,
+    /// Free setup: roll gain (1/s). Default 1.
+    pub roll_gain: f64,
+    /// Free setup: co-rotation rate once aligned (rad/s). Default 20.
+    pub swim_rate: f64,
+    /// Free setup: angle to the target below which it starts swimming (rad). Default 2 deg.
+    pub align_tolerance: f64,
+}
+
+impl Default for ControlSection {
+    fn default() -> Self {
+        ControlSection {
+            controller: ControllerName::Pid,
+            reference: vec![
+                [0.0, 5.0 * DEG],
+                [8.0, 5.0 * DEG],
+                [8.0, 2.0 * DEG],
+                [14.0, 2.0 * DEG],
+                [20.0, 6.0 * DEG],
+                [28.0, 6.0 * DEG],
+            ],
+            reference_interpolation: ReferenceInterpolation::Linear,
+            kp: 2000.0,
+            ki: 850.0,
+            kd: 0.0,
+            lqr_q: [1.0 / (0.5 * DEG).powi(2), 0.0, 1.0 / (0.5 * DEG).powi(2)],
+            lqr_r: 1.0 / 900.0,
+            feedforward: true,
+            sample_period: None,
+            sensor_noise_std: 0.0,
+            rate_noise_std: 0.0,
+            noise_seed: 1,
+            disturbance: None,
+            max_spin_rate: 30.0,
+            max_spin_acceleration: 200.0,
+            f_max: None,
+            settle_tolerance: 0.5 * DEG,
+            identification_omegas: vec![10.0, 20.94],
+            identification_samples: 32,
+            paper_reference: 35.0 * DEG,
+            target_direction: [1.0, 1.0, 1.0],
+            turn_gain: 1.0,
+            roll_gain: 1.0,
+            swim_rate: 20.0,
+            align_tolerance: 2.0 * DEG,
+        }
+    }
+}
+
+/// The whole `flagella control` configuration.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct ControlConfig {
+    /// Every section of a run configuration.
+    pub run: RunConfig,
+    /// `[control]`.
+    pub control: ControlSection,
+    /// Whether `[time] duration` was given.
+    pub duration_given: bool,
+}
+
+/// A validated control problem.
+#[derive(Debug, Clone)]
+pub struct ControlProblem {
+    /// The run (robot, hydrodynamics, time, set-up).
+    pub run: RunProblem,
+    /// Pivot options (pivot set-up).
+    pub pivot: Option<ClosedLoopOptions>,
+    /// Free-swimming options (free set-up).
+    pub free: Option<FreeControlOptions>,
+    /// The section, validated.
+    pub section: ControlSection,
+}
+
+impl ControlConfig {
+    /// Parses TOML (a run configuration plus `[control]`).
+    pub fn from_toml(source: &str) -> Result<Self> {
+        let mut table: toml::Table = super::from_toml_str(source)?;
+        let section = match table.remove("control") {
+            None => ControlSection::default(),
+            Some(v) => v.try_into().map_err(|e: toml::de::Error| FlagellaError::Parse {
+                message: format!("in [control]: {}", e.message()),
+            })?,
+        };
+        let duration_given = table
+            .get("time")
+            .and_then(|t| t.as_table())
+            .is_some_and(|t| t.contains_key("duration"));
+        let run: RunConfig = toml::Value::Table(table)
+            .try_into()
+            .map_err(|e: toml::de::Error| FlagellaError::Parse {
+                message: e.message().to_string(),
+            })?;
+        Ok(ControlConfig {
+            run,
+            control: section,
+            duration_given,
+        })
+    }
+
+    /// The configuration as TOML (the run sections and `[control]`).
+    pub fn to_toml_string(&self) -> Result<String> {
+        let err = |e: toml::ser::Error| FlagellaError::Parse {
+            message: e.to_string(),
+        };
+        let mut table = toml::Table::try_from(&self.run).map_err(err)?;
+        table.insert(
+            "control".into(),
+            toml::Value::try_from(&self.control).map_err(err)?,
+        );
+        toml::to_string_pretty(&table).map_err(err)
+    }
+
+    /// Validates everything.
+    pub fn build(&self) -> Result<ControlProblem> {
+        let c = &self.control;
+        let mut run = self.run.clone();
+        if !self.duration_given {
+            run.time.duration = match run.setup {
+                super::SetupName::Pivot => c.reference.last().map_or(15.0, |p| p[0]).max(1.0),
+                super::SetupName::Free => 20.0,
+            };
+        }
+        let problem = run.build()?;
+        crate::error::require_positive("control.max_spin_rate", c.max_spin_rate)?;
+        crate::error::require_positive("control.max_spin_acceleration", c.max_spin_acceleration)?;
+        if let Some(f) = c.f_max {
+            crate::error::require_positive("control.f_max", f)?;
+        }
+        for (name, v) in [("control.kp", c.kp), ("control.ki", c.ki), ("control.kd", c.kd)] {
+            crate::error::require_non_negative(name, v)?;
+        }
+        for (i, v) in c.lqr_q.iter().enumerate() {
+            crate::error::require_non_negative(&format!("control.lqr_q[{i}]"), *v)?;
+        }
+        crate::error::require_positive("control.lqr_r", c.lqr_r)?;
+        let sample_period = c.sample_period.unwrap_or(problem.time.dt);
+        crate::error::require_positive("control.sample_period", sample_period)?;
+        crate::error::require_non_negative("control.sensor_noise_std", c.sensor_noise_std)?;
+        crate::error::require_non_negative("control.rate_noise_std", c.rate_noise_std)?;
+        crate::error::require_positive("control.settle_tolerance", c.settle_tolerance)?;
+        crate::error::require_finite("control.paper_reference", c.paper_reference)?;
+        if c.identification_omegas.len() < 2
+            || c.identification_omegas
+                .iter()
+                .any(|w| !w.is_finite() || *w == 0.0)
+        {
+            return Err(FlagellaError::invalid(
+                "control.identification_omegas",
+                format!("{:?}", c.identification_omegas),
+                "needs two or more finite, non-zero rates (rad/s)",
+            ));
+        }
+        if c.identification_samples < 4 {
+            return Err(FlagellaError::invalid(
+                "control.identification_samples",
+                c.identification_samples,
+                "must be at least 4",
+            ));
+        }
+        let limits = MotorLimits {
+            max_spin_rate: c.max_spin_rate,
+            max_spin_acceleration: c.max_spin_acceleration,
+            f_max: c.f_max,
+        };
+        let disturbance = match c.disturbance {
+            None => None,
+            Some([start, end, torque]) => {
+                if !(start.is_finite() && end.is_finite() && torque.is_finite()) || start < 0.0 || end < start
+                {
+                    return Err(FlagellaError::invalid(
+                        "control.disturbance",
+                        format!("[{start}, {end}, {torque}]"),
+                        "must be [t_start >= 0 s, t_end >= t_start s, torque N m]",
+                    ));
+                }
+                Some(Disturbance { start, end, torque })
+            }
+        };
+        let reference = Reference {
+            points: c.reference.iter().map(|p| (p[0], p[1])).collect(),
+            interpolation: c.reference_interpolation,
+        };
+        let (pivot, free) = match problem.setup {
+            Setup::Pivot(_) => {
+                reference.validate()?;
+                let controller = match c.controller {
+                    ControllerName::OpenLoop => ControllerKind::OpenLoop,
+                    ControllerName::Pid => ControllerKind::Pid(PidGains {
+                        kp: c.kp,
+                        ki: c.ki,
+                        kd: c.kd,
+                    }),
+                    ControllerName::Lqr => {
+                        if c.lqr_q[0] <= 0.0 {
+                            return Err(FlagellaError::invalid(
+                                "control.lqr_q[0]",
+                                c.lqr_q[0],
+                                "the pitch weight must be > 0",
+                            ));
+                        }
+                        ControllerKind::Lqr(LqrWeights {
+                            q_pitch: c.lqr_q[0],
+                            q_rate: c.lqr_q[1],
+                            q_integral: c.lqr_q[2],
+                            r: c.lqr_r,
+                        })
+                    }
+                };
+                let options = ClosedLoopOptions {
+                    controller,
+                    reference,
+                    limits,
+                    feedforward: c.feedforward,
+                    sample_period,
+                    sensor_noise_std: c.sensor_noise_std,
+                    rate_noise_std: c.rate_noise_std,
+                    noise_seed: c.noise_seed,
+                    disturbance,
+                    settle_tolerance: c.settle_tolerance,
+                };
+                options.validate()?;
+                (Some(options), None)
+            }
+            Setup::Free(_) => {
+                let t = c.target_direction;
+                if !t.iter().all(|v| v.is_finite()) || t.iter().all(|v| *v == 0.0) {
+                    return Err(FlagellaError::invalid(
+                        "control.target_direction",
+                        format!("{t:?}"),
+                        "must be a finite, non-zero vector",
+                    ));
+                }
+                crate::error::require_positive("control.turn_gain", c.turn_gain)?;
+                crate::error::require_positive("control.roll_gain", c.roll_gain)?;
+                crate::error::require_non_negative("control.swim_rate", c.swim_rate)?;
+                crate::error::require_positive("control.align_tolerance", c.align_tolerance)?;
+                (
+                    None,
+                    Some(FreeControlOptions {
+                        target: t,
+                        limits,
+                        turn_gain: c.turn_gain,
+                        roll_gain: c.roll_gain,
+                        swim_rate: c.swim_rate,
+                        align_tolerance: c.align_tolerance,
+                        sample_period,
+                    }),
+                )
+            }
+        };
+        Ok(ControlProblem {
+            run: problem,
+            pivot,
+            free,
+            section: c.clone(),
+        })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn control_section_parses_and_names_fields() {
+        let c = ControlConfig::from_toml("[control]\ncontroller = \"lqr\"\nkp = -1.0\n").unwrap();
+        assert_eq!(c.build().unwrap_err().field(), Some("control.kp"));
+        let c =
+            ControlConfig::from_toml("[time]\ndt = 0.01\n[control]\nreference = [[0.0, 0.1], [5.0, 0.05]]\n")
+                .unwrap();
+        let p = c.build().unwrap();
+        assert_eq!(p.run.time.duration, 5.0);
+        assert!(ControlConfig::from_toml("[control]\nbogus = 1\n").is_err());
+        assert!(ControlConfig::from_toml("[bogus]\n").is_err());
+        let text = ControlConfig::default().to_toml_string().unwrap();
+        assert_eq!(
+            ControlConfig::from_toml(&text).unwrap().control,
+            ControlSection::default()
+        );
+    }
+}

@@ -1,0 +1,384 @@
+//! Free swimming: turn the axis `z_B` to a target direction with the two spin rates, then
+//! swim along it (the paper's future work; beyond the paper).
+//!
+//! Write `omega = u_c (1, 1) + u_d (1, -1)`. A short identification ([`FreeTurnMap`])
+//! period-averages the overdamped body velocity `D^-1 W` per unit `u_d` and per unit `u_c`
+//! at the reference orientation: counter-rotation rotates the body about a fixed body axis
+//! `n` (mostly in the `x_B y_B` plane: for the paper's robot its `x_B` part is twice its
+//! `y_B` part, from the lateral forces of the interacting pair), co-rotation rolls it about
+//! `z_B` (rate `r_z` per unit `u_c`) and swims along `z_B`.
+//!
+//! Law, at every sample, with `t_B` the target in the body frame, `theta = angle(z_B, t_B)`
+//! and `a = z_B x t_B / |z_B x t_B|` the axis that turns `z_B` onto the target:
+//!
+//! * `psi` = angle from `+-n` (whichever is closer) to `a` about `z_B`, `s = +-1`;
+//! * turning phase: roll `u_c = lambda_r psi / r_z` (an inertially fixed `a` turns by
+//!   `-Omega_z` in the body frame: `psi' = -lambda_r psi`) and tilt
+//!   `u_d = s lambda_t theta cos^2(psi) / |n_perp|` (tilting only once rolled into place);
+//! * swimming phase (after `theta < align_tolerance`): `u_c` = the swimming rate with the
+//!   sign that swims along `+z_B`, and `u_d = s lambda_t theta cos(psi) / |n_perp|` to hold
+//!   the axis;
+//! * both rates are scaled together to `|omega_j| <= omega_max` and follow with
+//!   `|omega_j'| <= max_spin_acceleration`.
+//!
+//! The plant is the 6-DOF model of [`crate::dynamics::free`] (semi-implicit Euler with the
+//! head's inertia, or overdamped), with the loads at the integrated phases. Gravity's
+//! righting couple `m g r_m z_B x z_I` limits the tilt that can be held; a neutrally
+//! balanced robot (`com_offset = 0`) can point anywhere.
+
+use super::inverse::MotorLimits;
+use crate::dynamics::free::{FreeModel, FreeState};
+use crate::dynamics::integrator::Integrator;
+use crate::dynamics::loads::LoadProvider;
+use crate::{FlagellaError, Result, Vec3};
+use nalgebra::{UnitQuaternion, Vector6};
+
+/// Period-averaged overdamped response of the free swimmer to the two input modes.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct FreeTurnMap {
+    /// Rate used (rad/s).
+    pub omega: f64,
+    /// Mean body torque per unit `u_d` (N m s/rad), body frame.
+    pub differential_torque: [f64; 3],
+    /// Mean body torque per unit `u_c` (N m s/rad), body frame.
+    pub common_torque: [f64; 3],
+    /// Mean body angular velocity per unit `u_d` (1), body frame.
+    pub differential_rotation: [f64; 3],
+    /// Mean body angular velocity per unit `u_c` (1), body frame.
+    pub common_rotation: [f64; 3],
+    /// Mean body velocity per unit `u_c` (m/rad), body frame.
+    pub common_velocity: [f64; 3],
+    /// Mean body velocity per unit `u_d` (m/rad), body frame.
+    pub differential_velocity: [f64; 3],
+}
+
+impl FreeTurnMap {
+    /// Identifies the map at rate `omega` with `samples` phases per period.
+    pub fn identify(
+        model: &FreeModel,
+        loads: &mut dyn LoadProvider,
+        omega: f64,
+        samples: usize,
+    ) -> Result<Self> {
+        crate::error::require_positive("control.identification_omegas", omega.abs())?;
+        let period = 2.0 * std::f64::consts::PI / omega.abs();
+        let mut run = |w: [f64; 2]| -> Result<(Vec3, Vec3, Vec3)> {
+            let mut torque = Vec3::zeros();
+            let mut rotation = Vec3::zeros();
+            let mut velocity = Vec3::zeros();
+            for m in 0..samples {
+                let t = period * m as f64 / samples as f64;
+                let response = loads.response(model.robot.phase_after([w[0] * t, w[1] * t]))?;
+                torque += response.loads(w).total().1;
+                let nu = model.overdamped_velocity(&response, w, &UnitQuaternion::identity())?;
+                velocity += Vec3::new(nu[0], nu[1], nu[2]);
+                rotation += Vec3::new(nu[3], nu[4], nu[5]);
+            }
+            let s = samples as f64 * omega;
+            Ok((torque / s, rotation / s, velocity / s))
+        };
+        let (td, rd, vd) = run([omega, -omega])?;
+        let (tc, rc, vc) = run([omega, omega])?;
+        Ok(FreeTurnMap {
+            omega,
+            differential_torque: td.into(),
+            common_torque: tc.into(),
+            differential_rotation: rd.into(),
+            common_rotation: rc.into(),
+            common_velocity: vc.into(),
+            differential_velocity: vd.into(),
+        })
+    }
+}
+
+/// Options of the free-swimming controller.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct FreeControlOptions {
+    /// Target direction (inertial, normalised on use).
+    pub target: [f64; 3],
+    /// Motor limits.
+    pub limits: MotorLimits,
+    /// Tilt gain `lambda_t` (1/s).
+    pub turn_gain: f64,
+    /// Roll gain `lambda_r` (1/s).
+    pub roll_gain: f64,
+    /// Swimming rate `|u_c|` once aligned (rad/s).
+    pub swim_rate: f64,
+    /// Angle below which the swimmer starts swimming (rad).
+    pub align_tolerance: f64,
+    /// Controller sample period (s).
+    pub sample_period: f64,
+}
+
+/// One recorded level.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FreeControlSample {
+    /// Time (s).
+    pub time: f64,
+    /// State.
+    pub state: FreeState,
+    /// Commanded rates after saturation (rad/s).
+    pub omega_cmd: [f64; 2],
+    /// Applied rates (rad/s).
+    pub omega: [f64; 2],
+    /// Angle between `z_B` and the target (rad).
+    pub angle_to_target: f64,
+    /// Roll misalignment `psi` (rad).
+    pub roll_error: f64,
+    /// 0 turning, 1 swimming.
+    pub phase: u8,
+    /// Spin-induced force of each flagellum, body frame (N).
+    pub force: [Vec3; 2],
+    /// Total spin-induced torque about the COG, body frame (N m).
+    pub torque: Vec3,
+}
+
+/// Output of a free-swimming control run.
+#[derive(Debug, Clone)]
+pub struct FreeControlRun {
+    /// Samples.
+    pub samples: Vec<FreeControlSample>,
+    /// Time the axis first came within `align_tolerance` (s).
+    pub aligned_at: Option<f64>,
+    /// Final angle to the target (rad).
+    pub final_angle: f64,
+    /// Displacement along the target during the swimming phase (m).
+    pub swim_distance: f64,
+    /// Angle between the swimming phase's mean velocity and the target (rad).
+    pub swim_direction_error: Option<f64>,
+    /// Largest applied |omega_j| (rad/s).
+    pub peak_spin_rate: f64,
+    /// Largest applied |d omega_j/dt| (rad/s^2).
+    pub peak_spin_acceleration: f64,
+}
+
+/// Runs the controller on `model` (its `spin` schedule is ignored).
+pub fn simulate_free(
+    model: &FreeModel,
+    loads: &mut dyn LoadProvider,
+    map: &FreeTurnMap,
+    options: &FreeControlOptions,
+    progress: &mut dyn FnMut(usize, usize),
+) -> Result<FreeControlRun> {
+    model.time.validate()?;
+    model.robot.validate()?;
+    let target = Vec3::from(options.target);
+    if !target.iter().all(|c| c.is_finite()) || target.norm() == 0.0 {
+        return Err(FlagellaError::invalid(
+            "control.target_direction",
+            format!("{:?}", options.target),
+            "must be a finite, non-zero vector",
+        ));
+    }
+    let target = target.normalize();
+    crate::error::require_positive("control.turn_gain", options.turn_gain)?;
+    crate::error::require_positive("control.roll_gain", options.roll_gain)?;
+    crate::error::require_non_negative("control.swim_rate", options.swim_rate)?;
+    crate::error::require_positive("control.align_tolerance", options.align_tolerance)?;
+    crate::error::require_positive("control.sample_period", options.sample_period)?;
+    crate::error::require_positive("control.max_spin_rate", options.limits.max_spin_rate)?;
+    crate::error::require_positive(
+        "control.max_spin_acceleration",
+        options.limits.max_spin_acceleration,
+    )?;
+    let z = Vec3::z();
+    let rd = Vec3::from(map.differential_rotation);
+    let n_perp = rd - z * rd.z;
+    let n_norm = n_perp.norm();
+    let roll = map.common_rotation[2];
+    if n_norm == 0.0 || roll == 0.0 {
+        return Err(FlagellaError::Unreachable {
+            message: "the identified turning map has no tilting or no rolling authority".into(),
+        });
+    }
+    let n = n_perp / n_norm;
+    let swim_sign = if map.common_velocity[2] >= 0.0 { 1.0 } else { -1.0 };
+    let w_max = options.limits.max_spin_rate;
+    let dw_max = options.limits.max_spin_acceleration;
+    let dt = model.time.dt;
+    let steps = model.time.steps();
+    let overdamped = model.time.integrator == Integrator::Overdamped;
+    let mass = model.mass_matrix();
+    let mut state = FreeState {
+        position: model.setup.position,
+        orientation: model.setup.orientation,
+        velocity: Vec3::zeros(),
+        angular_velocity: Vec3::zeros(),
+    };
+    let law = |state: &FreeState, swimming: bool| -> (f64, f64, f64, [f64; 2]) {
+        let t_b = state.orientation.inverse() * target;
+        let theta = z.dot(&t_b).clamp(-1.0, 1.0).acos();
+        let e = z.cross(&t_b);
+        let a = if e.norm() > 1e-12 { e / e.norm() } else { n };
+        let mut psi = z.dot(&n.cross(&a)).atan2(n.dot(&a));
+        let mut s = 1.0;
+        if psi > 0.5 * std::f64::consts::PI {
+            psi -= std::f64::consts::PI;
+            s = -1.0;
+        } else if psi < -0.5 * std::f64::consts::PI {
+            psi += std::f64::consts::PI;
+            s = -1.0;
+        }
+        let (uc, ud) = if swimming {
+            (
+                swim_sign * options.swim_rate,
+                s * options.turn_gain * theta * psi.cos() / n_norm,
+            )
+        } else {
+            (
+                options.roll_gain * psi / roll,
+                s * options.turn_gain * theta * psi.cos().powi(2) / n_norm,
+            )
+        };
+        let mut w = [uc + ud, uc - ud];
+        let big = w[0].abs().max(w[1].abs());
+        if big > w_max {
+            w = w.map(|v| v * w_max / big);
+        }
+        (theta, psi, 0.0, w)
+    };
+    let mut turned = [0.0; 2];
+    let mut omega = [0.0; 2];
+    let response = loads.response(model.robot.phase_after(turned))?;
+    let mut swimming = false;
+    let (theta0, psi0, _, _) = law(&state, false);
+    let l = response.loads(omega);
+    let mut samples = vec![FreeControlSample {
+        time: 0.0,
+        state,
+        omega_cmd: [0.0; 2],
+        omega,
+        angle_to_target: theta0,
+        roll_error: psi0,
+        phase: 0,
+        force: l.force,
+        torque: l.total().1,
+    }];
+    let mut aligned_at = None;
+    let mut swim_start: Option<(f64, Vec3)> = None;
+    let mut next_sample = 0.0;
+    let mut command = [0.0; 2];
+    let mut theta = theta0;
+    let mut psi = psi0;
+    let mut peak: f64 = 0.0;
+    let mut peak_acc: f64 = 0.0;
+    for step_index in 1..=steps {
+        let t_old = (step_index - 1) as f64 * dt;
+        let t = (step_index as f64 * dt).min(model.time.duration);
+        let h = t - t_old;
+        if t_old >= next_sample - 1e-9 * dt {
+            let (th, ps, _, w) = law(&state, swimming);
+            theta = th;
+            psi = ps;
+            if !swimming && theta < options.align_tolerance {
+                swimming = true;
+                aligned_at = Some(t_old);
+                swim_start = Some((t_old, state.position));
+                command = law(&state, true).3;
+            } else {
+                command = w;
+            }
+            while next_sample <= t_old + 1e-9 * dt {
+                next_sample += options.sample_period;
+            }
+        }
+        let mut new_omega = [0.0; 2];
+        for j in 0..2 {
+            let d = (command[j] - omega[j]).clamp(-dw_max * h, dw_max * h);
+            new_omega[j] = omega[j] + d;
+            peak_acc = peak_acc.max(d.abs() / h);
+            turned[j] += 0.5 * (omega[j] + new_omega[j]) * h;
+            peak = peak.max(new_omega[j].abs());
+        }
+        omega = new_omega;
+        let response = loads.response(model.robot.phase_after(turned))?;
+        let nu = if overdamped {
+            model.overdamped_velocity(&response, omega, &state.orientation)?
+        } else {
+            let (f, tq) = response.loads(omega).total();
+            let tq = tq + model.righting_torque(&state.orientation);
+            let v = state.velocity;
+            let w = state.angular_velocity;
+            let j = Vec3::from(model.robot.head.inertia);
+            let momentum = mass * Vector6::new(v.x, v.y, v.z, w.x, w.y, w.z);
+            let gf = model.robot.head.mass * w.cross(&v);
+            let gt = w.cross(&j.component_mul(&w));
+            let rhs = momentum / h
+                + Vector6::new(
+                    f.x - gf.x,
+                    f.y - gf.y,
+                    f.z - gf.z,
+                    tq.x - gt.x,
+                    tq.y - gt.y,
+                    tq.z - gt.z,
+                );
+            (mass / h + model.drag_matrix(&response))
+                .lu()
+                .solve(&rhs)
+                .ok_or_else(|| FlagellaError::NonFinite {
+                    quantity: "free-swimming velocity (singular drag)".into(),
+                })?
+        };
+        let w = Vec3::new(nu[3], nu[4], nu[5]);
+        let v = Vec3::new(nu[0], nu[1], nu[2]);
+        let orientation = UnitQuaternion::new_normalize(
+            (state.orientation * UnitQuaternion::from_scaled_axis(w * h)).into_inner(),
+        );
+        state = FreeState {
+            position: state.position + h * (orientation * v),
+            orientation,
+            velocity: v,
+            angular_velocity: w,
+        };
+        if !state
+            .position
+            .iter()
+            .chain(v.iter())
+            .chain(w.iter())
+            .all(|c| c.is_finite())
+        {
+            return Err(FlagellaError::NonFinite {
+                quantity: format!("free-swimming state at t = {t:.4} s"),
+            });
+        }
+        if step_index % model.time.output_every == 0 || step_index == steps {
+            let l = response.loads(omega);
+            let t_b = state.orientation.inverse() * target;
+            samples.push(FreeControlSample {
+                time: t,
+                state,
+                omega_cmd: command,
+                omega,
+                angle_to_target: z.dot(&t_b).clamp(-1.0, 1.0).acos(),
+                roll_error: psi,
+                phase: u8::from(swimming),
+                force: l.force,
+                torque: l.total().1,
+            });
+        }
+        progress(step_index, steps);
+    }
+    let _ = theta;
+    let final_angle = (state.orientation * z).dot(&target).clamp(-1.0, 1.0).acos();
+    let (swim_distance, swim_direction_error) = match swim_start {
+        Some((t0, p0)) if model.time.duration > t0 => {
+            let d = state.position - p0;
+            let err = if d.norm() > 0.0 {
+                Some(d.normalize().dot(&target).clamp(-1.0, 1.0).acos())
+            } else {
+                None
+            };
+            (d.dot(&target), err)
+        }
+        _ => (0.0, None),
+    };
+    Ok(FreeControlRun {
+        samples,
+        aligned_at,
+        final_angle,
+        swim_distance,
+        swim_direction_error,
+        peak_spin_rate: peak,
+        peak_spin_acceleration: peak_acc,
+    })
+}

@@ -1,0 +1,173 @@
+//! Attitude control of the bi-flagellated robot (the paper's sections "Control scheme of
+//! pivot tumbling" and "Attitude control of bi-flagellated robot", and beyond them).
+//!
+//! * [`state_space`]: the paper's linear model `x' = A x + B u`, `x = [beta, beta']`, its
+//!   eigenvalues and steady state, with the torque and thrust slopes identified from
+//!   simulated period averages ([`Identification`]).
+//! * [`inverse`]: the spin rates that hold `beta_ref` under `f_1 + f_2 = 0` and the motor and
+//!   thrust limits, with the largest reachable pitch when the reference is beyond them.
+//! * [`pid`], [`lqr`]: feedback laws (PID with anti-windup; LQR/LQI from the CARE).
+//! * [`closed_loop`]: the full nonlinear pivot simulation (RSS forces at the current phases,
+//!   `sin(beta)`, BDF2) driven by a controller with sampling, sensor noise, motor saturation,
+//!   a rate limit and a disturbance torque; tracking metrics.
+//! * [`free_swimming`]: turning the free swimmer's axis to a target direction with the two
+//!   spin rates, then swimming along it (the paper's future work).
+//!
+//! The commands change in time, so the flagellar phases are integrated here from the applied
+//! rates, `phase_j(t) = phase_j(0) - int omega_j dt` ([`crate::body::Robot::phase_after`]).
+
+pub mod closed_loop;
+pub mod free_swimming;
+pub mod inverse;
+pub mod lqr;
+pub mod pid;
+pub mod state_space;
+
+pub use closed_loop::{
+    simulate_pivot, ClosedLoopOptions, ClosedLoopRun, ControlSample, ControllerKind, Disturbance,
+    SegmentMetrics, TrackingMetrics,
+};
+pub use free_swimming::{simulate_free, FreeControlOptions, FreeControlRun, FreeControlSample, FreeTurnMap};
+pub use inverse::{InverseSolution, MotorLimits};
+pub use lqr::{Lqr, LqrWeights};
+pub use pid::{Pid, PidGains};
+pub use state_space::{Identification, StateSpace};
+
+use crate::{FlagellaError, Result};
+use serde::{Deserialize, Serialize};
+
+/// How a reference schedule is read between its points.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "lowercase")]
+pub enum ReferenceInterpolation {
+    /// Hold each point's value until the next point's time.
+    Step,
+    /// Linear between points (a repeated time makes a step); constant beyond the ends.
+    #[default]
+    Linear,
+}
+
+/// A piecewise reference pitch `beta_ref(t)` (rad): points `(t, beta)` with non-decreasing
+/// times (a repeated time is a jump: the later point holds from that time on).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Reference {
+    /// `(time s, pitch rad)` points.
+    pub points: Vec<(f64, f64)>,
+    /// Interpolation.
+    pub interpolation: ReferenceInterpolation,
+}
+
+impl Reference {
+    /// A constant reference.
+    pub fn constant(beta: f64) -> Self {
+        Reference {
+            points: vec![(0.0, beta)],
+            interpolation: ReferenceInterpolation::Step,
+        }
+    }
+
+    /// Checks ordering and finiteness (field `control.reference`).
+    pub fn validate(&self) -> Result<()> {
+        if self.points.is_empty() {
+            return Err(FlagellaError::invalid(
+                "control.reference",
+                "[]",
+                "needs at least one [time, pitch] point",
+            ));
+        }
+        for (i, (t, b)) in self.points.iter().enumerate() {
+            if !t.is_finite() || !b.is_finite() || *t < 0.0 {
+                return Err(FlagellaError::invalid(
+                    "control.reference",
+                    format!("point {i}: [{t}, {b}]"),
+                    "times must be finite and >= 0, pitches finite (rad)",
+                ));
+            }
+        }
+        for w in self.points.windows(2) {
+            if w[1].0 < w[0].0 {
+                return Err(FlagellaError::invalid(
+                    "control.reference",
+                    format!("time {} after {}", w[1].0, w[0].0),
+                    "times must be non-decreasing (a repeated time is a step)",
+                ));
+            }
+        }
+        Ok(())
+    }
+
+    /// `beta_ref(t)` (rad).
+    pub fn value(&self, t: f64) -> f64 {
+        let p = &self.points;
+        let i = p.partition_point(|&(ti, _)| ti <= t);
+        if i == 0 {
+            return p[0].1;
+        }
+        let (t0, b0) = p[i - 1];
+        match self.interpolation {
+            ReferenceInterpolation::Step => b0,
+            ReferenceInterpolation::Linear => match p.get(i) {
+                Some(&(t1, b1)) if t1 > t0 => b0 + (b1 - b0) * (t - t0) / (t1 - t0),
+                _ => b0,
+            },
+        }
+    }
+
+    /// Distinct point times: the starts of the reference's segments.
+    pub fn segment_starts(&self) -> Vec<f64> {
+        let mut starts: Vec<f64> = Vec::new();
+        for &(t, _) in &self.points {
+            if starts.last().is_none_or(|&l| t > l) {
+                starts.push(t);
+            }
+        }
+        if starts.first().is_none_or(|&f| f > 0.0) {
+            starts.insert(0, 0.0);
+        }
+        starts
+    }
+
+    /// Largest |beta_ref| (rad).
+    pub fn max_abs(&self) -> f64 {
+        self.points.iter().fold(0.0, |m, p| m.max(p.1.abs()))
+    }
+}
+
+/// Deterministic Gaussian noise: xorshift64* with the Box-Muller transform.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Noise {
+    state: u64,
+    spare: Option<f64>,
+}
+
+impl Noise {
+    /// Seeded generator (seed 0 is replaced by a fixed non-zero value).
+    pub fn new(seed: u64) -> Self {
+        Noise {
+            state: if seed == 0 { 0x9E37_79B9_7F4A_7C15 } else { seed },
+            spare: None,
+        }
+    }
+
+    fn uniform(&mut self) -> f64 {
+        let mut x = self.state;
+        x ^= x >> 12;
+        x ^= x << 25;
+        x ^= x >> 27;
+        self.state = x;
+        let r = x.wrapping_mul(0x2545_F491_4F6C_DD1D);
+        ((r >> 11) as f64 + 0.5) / (1u64 << 53) as f64
+    }
+
+    /// A standard normal sample.
+    pub fn gaussian(&mut self) -> f64 {
+        if let Some(s) = self.spare.take() {
+            return s;
+        }
+        let (u1, u2) = (self.uniform(), self.uniform());
+        let r = (-2.0 * u1.ln()).sqrt();
+        let a = 2.0 * std::f64::consts::PI * u2;
+        self.spare = Some(r * a.sin());
+        r * a.cos()
+    }
+}
