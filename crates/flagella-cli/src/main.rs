@@ -36,6 +36,16 @@ enum Command {
         #[arg(long, default_value = "out/run")]
         out: PathBuf,
     },
+    /// Attitude control (docs/control.md): identify the linear model, solve the paper's
+    /// inverse problem, run the open-loop, PID or LQR controller on the pivot (or turn and
+    /// swim the free swimmer) and write the outputs of `run` plus the reference and commands.
+    Control {
+        /// TOML configuration with a `[control]` section (see examples/control_pid.toml).
+        config: Option<PathBuf>,
+        /// Output directory.
+        #[arg(long, default_value = "out/control")]
+        out: PathBuf,
+    },
     /// The four locomotion modes of the spin-sign combinations (paper Fig. 4).
     Modes {
         /// TOML configuration; the paper robot if absent.
@@ -44,6 +54,40 @@ enum Command {
         #[arg(long)]
         json: bool,
     },
+    /// Evaluate a grid over config parameters (docs/sweeps.md): one file per point under
+    /// DIR/points, resumable; an unsharded sweep is merged into DIR/results.csv at the end.
+    Sweep {
+        /// Sweep file (see examples/sweep_pitch_vs_omega.toml).
+        sweep: PathBuf,
+        /// Output directory; default `out/sweep/NAME`.
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Run only the points with index % K == I (0-based); default from
+        /// SLURM_ARRAY_TASK_ID and SLURM_ARRAY_TASK_COUNT (or _MIN/_MAX).
+        #[arg(long, value_name = "I/K")]
+        shard: Option<String>,
+        /// Worker threads; default SLURM_CPUS_PER_TASK, else the number of CPUs.
+        #[arg(long)]
+        threads: Option<usize>,
+    },
+    /// Regenerate the paper's figures (CSV with units, PNG, SVG), report.md and figures.json.
+    Figures {
+        /// Only this figure (e.g. fig6b_steady_vs_omega); all if absent.
+        #[arg(long)]
+        only: Option<String>,
+        /// Output directory.
+        #[arg(long, default_value = "out/figures")]
+        out: PathBuf,
+    },
+    /// Merge the point files of a sweep directory into results.csv and results.json
+    /// (refuses if points are missing).
+    Merge {
+        /// Sweep output directory.
+        dir: PathBuf,
+        /// CSV file to write (the JSON summary goes next to it); default DIR/results.csv.
+        #[arg(long)]
+        out: Option<PathBuf>,
+    },
 }
 
 fn main() -> ExitCode {
@@ -51,7 +95,16 @@ fn main() -> ExitCode {
     let result = match &cli.command {
         Command::Resistance { config } => commands::resistance::run(config),
         Command::Run { config, out } => commands::run::run(config.as_deref(), out),
+        Command::Control { config, out } => commands::control::run(config.as_deref(), out),
         Command::Modes { config, json } => commands::modes::run(config.as_deref(), *json),
+        Command::Sweep {
+            sweep,
+            out,
+            shard,
+            threads,
+        } => commands::sweep::run(sweep, out.as_deref(), shard.as_deref(), *threads),
+        Command::Figures { only, out } => commands::figures::run(only.as_deref(), out),
+        Command::Merge { dir, out } => commands::sweep::merge(dir, out.as_deref()),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -19,11 +19,13 @@
 
 pub mod body;
 pub mod config;
+pub mod control;
 pub mod dynamics;
 pub mod error;
 pub mod geometry;
 pub mod hydro;
 pub mod io;
+pub mod studies;
 
 pub use error::{FlagellaError, Result};
 

@@ -129,3 +129,35 @@ fn tabulated_loads_equal_the_direct_solve() {
         assert_eq!(table.fallbacks(), 0);
     }
 }
+
+#[test]
+fn counter_rotating_pair_symmetry_halves_the_phase_solves() {
+    // T_y(s) = T_y(-s - pi) and F_1(s) = -F_2(-s - pi) (half turn about the central axis
+    // with both spins reversed): the averaged loads with the symmetry equal those solved at
+    // every sample.
+    let design = FlagellumDesign::paper();
+    let solver = PairSolver::new(&design, 0.022, Regularization::paper(), 1.0, 0.005).unwrap();
+    let s: f64 = 0.7;
+    let torque_at = |s: f64| {
+        let phase = [-s, s];
+        let (density, filaments, _) = solver.solve(phase, [1.0, -1.0], 1e-13).unwrap();
+        let t: f64 = (0..2)
+            .map(|j| -totals::total_torque(&filaments[j], &density[j], &Vec3::zeros()).y)
+            .sum();
+        let f: Vec<f64> = (0..2)
+            .map(|j| -totals::total_force(&filaments[j], &density[j]).z)
+            .collect();
+        (t, f)
+    };
+    let (t1, f1) = torque_at(s);
+    let (t2, f2) = torque_at(-s - std::f64::consts::PI);
+    assert!((t1 - t2).abs() < 1e-10 * t1.abs(), "{t1} vs {t2}");
+    assert!((f1[0] + f2[1]).abs() < 1e-10 * f1[0].abs() && (f1[1] + f2[0]).abs() < 1e-10 * f1[1].abs());
+    // Averages with the symmetry (5 solves of 8) equal a full 8-sample average by hand.
+    let loads = solver.pair_loads([1.0, -1.0], 8, 1e-13).unwrap();
+    let full: f64 = (0..8)
+        .map(|m| torque_at(2.0 * std::f64::consts::PI * m as f64 / 8.0).0)
+        .sum::<f64>()
+        / 8.0;
+    assert!((loads.torque_y - full).abs() < 1e-10 * full.abs());
+}

@@ -1,5 +1,8 @@
 //! One module per CLI verb.
 
+pub mod control;
+pub mod figures;
 pub mod modes;
 pub mod resistance;
 pub mod run;
+pub mod sweep;

@@ -27,21 +27,40 @@ pub fn node_offsets(filaments: &[Filament]) -> Vec<usize> {
 /// velocities at `targets` (`3 targets x 3 source nodes`), `epsilon[k]` the regularization
 /// of segment `k` of `source`.
 pub fn assemble_block(targets: &[Vec3], source: &Filament, epsilon: &[f64]) -> Mat<f64> {
-    let mut a = Mat::<f64>::zeros(3 * targets.len(), 3 * source.node_count());
+    let mut data = Vec::new();
+    let (rows, cols) = assemble_block_into(&mut data, targets, source, epsilon);
+    Mat::from_fn(rows, cols, |i, j| data[j * rows + i])
+}
+
+/// [`assemble_block`] into a reusable column-major buffer (resized and zeroed; the hot loop
+/// of long filaments writes with plain index arithmetic). Returns `(rows, cols)`; view the
+/// result with `faer::MatRef::from_column_major_slice(data, rows, cols)`.
+pub fn assemble_block_into(
+    data: &mut Vec<f64>,
+    targets: &[Vec3],
+    source: &Filament,
+    epsilon: &[f64],
+) -> (usize, usize) {
+    let rows = 3 * targets.len();
+    let cols = 3 * source.node_count();
+    data.clear();
+    data.resize(rows * cols, 0.0);
     for k in 0..source.segment_count() {
         let start = source.nodes[k];
         let end = source.nodes[k + 1];
         for (m, target) in targets.iter().enumerate() {
             let blocks = segment_kernel(target, &start, &end, epsilon[k]);
             for j in 0..3 {
+                let first = (3 * k + j) * rows + 3 * m;
+                let second = (3 * k + 3 + j) * rows + 3 * m;
                 for i in 0..3 {
-                    a[(3 * m + i, 3 * k + j)] += blocks.a1[(i, j)];
-                    a[(3 * m + i, 3 * k + 3 + j)] += blocks.a2[(i, j)];
+                    data[first + i] += blocks.a1[(i, j)];
+                    data[second + i] += blocks.a2[(i, j)];
                 }
             }
         }
     }
-    a
+    (rows, cols)
 }
 
 /// Assembles `A` (without the factor `8 pi mu`) for all `filaments`, where

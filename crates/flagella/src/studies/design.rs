@@ -12,22 +12,25 @@
 //! [ C21         Q2 S Q2^T] [f2] = 8 pi mu  [u2]
 //! ```
 //!
-//! is solved by block Gauss-Seidel sweeps with the exact (rotated, factorised) diagonal
-//! blocks: `O(N^2)` per sweep instead of the `O(N^3)` of a fresh LU. The isolated flagellum's
+//! is solved by GMRES on the system preconditioned by the exact (rotated, factorised)
+//! block diagonal: `O(N^2)` per iteration instead of the `O(N^3)` of a fresh LU . The isolated flagellum's
 //! thrust is a single solve with `S`. (RFT has no interaction: its "pair" is two isolated
 //! flagella.)
 
 use crate::body::FlagellumDesign;
 use crate::geometry::{Filament, Shape};
 use crate::hydro::linear::LuFactor;
-use crate::hydro::rss::assemble_block;
+use crate::hydro::rss::{assemble_block, assemble_block_into};
 use crate::hydro::system::segment_epsilons;
 use crate::hydro::{totals, HydroModel, HydroSystem, Regularization};
 use crate::{FlagellaError, Mat3, Result, Vec3};
 use faer::linalg::matmul::matmul;
-use faer::reborrow::ReborrowMut;
 use faer::{Accum, Mat, MatMut, MatRef, Par};
 use std::f64::consts::PI;
+
+/// Relative residual to which the design-space pair solves are converged: far below the
+/// discretisation error (about 1 %) of the 5 mm segments.
+pub const MAP_TOLERANCE: f64 = 1e-8;
 
 /// Period-averaged loads of a pair per unit spin rate, about the midpoint of the two
 /// attachment points (the head face centre).
@@ -61,7 +64,6 @@ pub struct PairSolver {
     viscosity: f64,
     base: Filament,
     epsilon: Vec<f64>,
-    self_block: Mat<f64>,
     lu: LuFactor,
     regularization: Regularization,
 }
@@ -99,14 +101,13 @@ impl PairSolver {
         let base = Shape::Helix(design.helix(Vec3::zeros(), 0.0)).discretize(segment_length, "flagellum")?;
         let epsilon = segment_epsilons(std::slice::from_ref(&base), &regularization)?.remove(0);
         let self_block = assemble_block(&base.nodes, &base, &epsilon);
-        let lu = LuFactor::new(self_block.clone(), Par::Seq)?;
+        let lu = LuFactor::new(self_block, Par::Seq)?;
         Ok(PairSolver {
             design: design.clone(),
             spacing,
             viscosity,
             base,
             epsilon,
-            self_block,
             lu,
             regularization,
         })
@@ -139,26 +140,41 @@ impl PairSolver {
     }
 
     /// Force densities on the fluid of both flagella at `phase` spinning at `omega`, by the
-    /// block Gauss-Seidel iteration (to relative residual `tolerance`); with the number of
-    /// sweeps.
+    /// block-preconditioned GMRES (to relative residual `tolerance`); with the number of
+    /// iterations.
     pub fn solve(
         &self,
         phase: [f64; 2],
         omega: [f64; 2],
         tolerance: f64,
     ) -> Result<([Vec<Vec3>; 2], [Filament; 2], usize)> {
+        let mut buffers = [Vec::new(), Vec::new()];
+        self.solve_with(phase, omega, tolerance, &mut buffers)
+    }
+
+    /// [`solve`](Self::solve) reusing `buffers` for the two cross blocks (no fresh
+    /// allocation of `O(N^2)` memory per phase).
+    pub fn solve_with(
+        &self,
+        phase: [f64; 2],
+        omega: [f64; 2],
+        tolerance: f64,
+        buffers: &mut [Vec<f64>; 2],
+    ) -> Result<([Vec<Vec3>; 2], [Filament; 2], usize)> {
         let (f0, a0) = self.flagellum(0, phase[0]);
         let (f1, a1) = self.flagellum(1, phase[1]);
         let n = self.base.node_count();
+        let [b01, b10] = buffers;
+        assemble_block_into(b01, &f0.nodes, &f1, &self.epsilon);
+        assemble_block_into(b10, &f1.nodes, &f0, &self.epsilon);
         let operator = PairOperator {
             n3: 3 * n,
-            self_block: self.self_block.as_ref(),
             rotation: [
                 phase_rotation(&self.design, phase[0]),
                 phase_rotation(&self.design, phase[1]),
             ],
-            c01: assemble_block(&f0.nodes, &f1, &self.epsilon),
-            c10: assemble_block(&f1.nodes, &f0, &self.epsilon),
+            c01: MatRef::from_column_major_slice(b01, 3 * n, 3 * n),
+            c10: MatRef::from_column_major_slice(b10, 3 * n, 3 * n),
         };
         let scale = 8.0 * PI * self.viscosity;
         let spin = [
@@ -171,7 +187,7 @@ impl PairSolver {
             })
         };
         let rhs = [rhs_of(&f0, a0, spin[0]), rhs_of(&f1, a1, spin[1])];
-        let (x, iterations) = operator.block_gauss_seidel(&self.lu, &rhs, tolerance)?;
+        let (x, iterations) = operator.gmres(&self.lu, &rhs, tolerance)?;
         let split = |m: &Mat<f64>| {
             (0..n)
                 .map(|k| Vec3::new(m[(3 * k, 0)], m[(3 * k + 1, 0)], m[(3 * k + 2, 0)]))
@@ -181,29 +197,53 @@ impl PairSolver {
     }
 
     /// Period-averaged pair loads per unit `|omega|` for spin signs `signs` (e.g. `[1, -1]`
-    /// counter-rotation), from `samples` equally spaced times of one period.
-    pub fn pair_loads(&self, signs: [f64; 2], samples: usize) -> Result<PairLoads> {
-        let mut thrust = [0.0; 2];
-        let mut torques = Vec::with_capacity(samples);
+    /// counter-rotation), from `samples` equally spaced times of one period, each solved to
+    /// relative residual `tolerance`.
+    ///
+    /// For counter-rotation the half turn `R_pi` about the central axis `z` maps the
+    /// configuration at `s` onto the one at `-s - pi` with both spins reversed, so
+    /// `T_y(s) = T_y(-s - pi)` and the thrusts swap with a sign, `F_1(s) = -F_2(-s - pi)`:
+    /// only the samples of one half need a solve (5 of 8), the others follow exactly.
+    pub fn pair_loads(&self, signs: [f64; 2], samples: usize, tolerance: f64) -> Result<PairLoads> {
+        let counter = signs[0] == -signs[1] && samples % 2 == 0;
+        let mut torque = vec![f64::NAN; samples];
+        let mut thrust = vec![[f64::NAN; 2]; samples];
         let mut iterations = 0;
+        let mut buffers = [Vec::new(), Vec::new()];
         for m in 0..samples {
+            if !torque[m].is_nan() {
+                continue;
+            }
             let s = 2.0 * PI * m as f64 / samples as f64;
             let phase = [-signs[0] * s, -signs[1] * s];
-            let (density, filaments, iters) = self.solve(phase, signs, 1e-12)?;
+            let (density, filaments, iters) = self.solve_with(phase, signs, tolerance, &mut buffers)?;
             iterations = iterations.max(iters);
-            let mut torque = 0.0;
+            let mut t = 0.0;
+            let mut f = [0.0; 2];
             for j in 0..2 {
-                thrust[j] -= totals::total_force(&filaments[j], &density[j]).z;
-                torque -= totals::total_torque(&filaments[j], &density[j], &Vec3::zeros()).y;
+                f[j] = -totals::total_force(&filaments[j], &density[j]).z;
+                t -= totals::total_torque(&filaments[j], &density[j], &Vec3::zeros()).y;
             }
-            torques.push(torque);
+            torque[m] = t;
+            thrust[m] = f;
+            if counter {
+                // s_m -> -s_m - pi, i.e. index m -> -m - samples/2 (mod samples).
+                let partner = (2 * samples - m - samples / 2) % samples;
+                if torque[partner].is_nan() {
+                    torque[partner] = t;
+                    thrust[partner] = [-f[1], -f[0]];
+                }
+            }
         }
         let n = samples as f64;
-        let max = torques.iter().cloned().fold(f64::MIN, f64::max);
-        let min = torques.iter().cloned().fold(f64::MAX, f64::min);
+        let max = torque.iter().cloned().fold(f64::MIN, f64::max);
+        let min = torque.iter().cloned().fold(f64::MAX, f64::min);
         Ok(PairLoads {
-            thrust: [thrust[0] / n, thrust[1] / n],
-            torque_y: torques.iter().sum::<f64>() / n,
+            thrust: [
+                thrust.iter().map(|f| f[0]).sum::<f64>() / n,
+                thrust.iter().map(|f| f[1]).sum::<f64>() / n,
+            ],
+            torque_y: torque.iter().sum::<f64>() / n,
             torque_amplitude: 0.5 * (max - min),
             iterations,
         })
@@ -219,92 +259,139 @@ impl PairSolver {
 #[derive(Debug)]
 struct PairOperator<'a> {
     n3: usize,
-    self_block: MatRef<'a, f64>,
     rotation: [Mat3; 2],
-    c01: Mat<f64>,
-    c10: Mat<f64>,
+    c01: MatRef<'a, f64>,
+    c10: MatRef<'a, f64>,
 }
 
 impl PairOperator<'_> {
-    /// `out_j = Q_j S Q_j^T x_j` for one flagellum's block of rows.
-    fn rotated_self(&self, mut out: MatMut<'_, f64>, x: MatRef<'_, f64>, j: usize) {
-        let mut local = x.to_owned();
-        rotate_nodes(local.as_mut(), &self.rotation[j].transpose());
+    /// `y = x + P^-1 C x`: the pair operator left-preconditioned by its exact block diagonal
+    /// `P = diag(A11, A22)`, so only the coupling `C` (the cross blocks) remains.
+    fn preconditioned(&self, lu: &LuFactor, x: &[Mat<f64>; 2]) -> [Mat<f64>; 2] {
+        let mut out = [Mat::<f64>::zeros(self.n3, 1), Mat::<f64>::zeros(self.n3, 1)];
         matmul(
-            out.rb_mut(),
+            out[0].as_mut(),
             Accum::Replace,
-            self.self_block,
-            local.as_ref(),
+            self.c01,
+            x[1].as_ref(),
             1.0,
             Par::Seq,
         );
-        rotate_nodes(out, &self.rotation[j]);
+        matmul(
+            out[1].as_mut(),
+            Accum::Replace,
+            self.c10,
+            x[0].as_ref(),
+            1.0,
+            Par::Seq,
+        );
+        for j in 0..2 {
+            rotate_nodes(out[j].as_mut(), &self.rotation[j].transpose());
+            lu.solve_in_place(out[j].as_mut());
+            rotate_nodes(out[j].as_mut(), &self.rotation[j]);
+            out[j] += &x[j];
+        }
+        out
     }
-}
 
-impl PairOperator<'_> {
-    /// Solves the pair system by block Gauss-Seidel sweeps
-    /// `f1 <- A11^-1 (b1 - C12 f2)`, `f2 <- A22^-1 (b2 - C21 f1)` with the exact (rotated,
-    /// factorised) diagonal blocks, until the relative residual of the whole system is below
-    /// `tolerance`. The sweep contracts by the spectral radius of the coupling
-    /// `A11^-1 C12 A22^-1 C21` (the method of reflections between two bodies), about 0.1 for
-    /// the paper's pair; a stagnating or growing residual is reported as an error.
-    fn block_gauss_seidel(
-        &self,
-        lu: &LuFactor,
-        rhs: &[Mat<f64>; 2],
-        tolerance: f64,
-    ) -> Result<([Mat<f64>; 2], usize)> {
+    /// GMRES (restarted every 60 iterations, modified Gram-Schmidt Arnoldi, Givens
+    /// rotations; Saad & Schultz 1986) on the block-preconditioned system
+    /// `(I + P^-1 C) f = P^-1 b`, converged to relative residual `tolerance`. One iteration
+    /// costs two cross-block products and two triangular solves, like a Gauss-Seidel sweep,
+    /// but the Krylov space converges in far fewer iterations when the flagella interact
+    /// strongly (long flagella close together).
+    fn gmres(&self, lu: &LuFactor, rhs: &[Mat<f64>; 2], tolerance: f64) -> Result<([Mat<f64>; 2], usize)> {
+        let n = self.n3;
         let solve_diagonal = |j: usize, mut v: Mat<f64>| {
             rotate_nodes(v.as_mut(), &self.rotation[j].transpose());
             lu.solve_in_place(v.as_mut());
             rotate_nodes(v.as_mut(), &self.rotation[j]);
             v
         };
-        let norm = |m: &Mat<f64>| m.norm_l2();
-        let b_norm = (norm(&rhs[0]).powi(2) + norm(&rhs[1]).powi(2)).sqrt();
-        let mut x0 = solve_diagonal(0, rhs[0].clone());
-        let mut previous = f64::INFINITY;
-        for sweep in 1..=200 {
-            let mut r1 = rhs[1].clone();
-            matmul(
-                r1.as_mut(),
-                Accum::Add,
-                self.c10.as_ref(),
-                x0.as_ref(),
-                -1.0,
-                Par::Seq,
-            );
-            let x1 = solve_diagonal(1, r1);
-            let mut r0 = rhs[0].clone();
-            matmul(
-                r0.as_mut(),
-                Accum::Add,
-                self.c01.as_ref(),
-                x1.as_ref(),
-                -1.0,
-                Par::Seq,
-            );
-            let x0_new = solve_diagonal(0, r0);
-            // After the sweep only the first block's equation has a residual: A11 dx0.
-            let mut dx = x0_new.clone();
-            dx -= &x0;
-            let mut residual = Mat::<f64>::zeros(self.n3, 1);
-            self.rotated_self(residual.as_mut(), dx.as_ref(), 0);
-            x0 = x0_new;
-            let relative = norm(&residual) / b_norm;
-            if !relative.is_finite() || (sweep > 5 && relative > previous) {
-                return Err(FlagellaError::NonFinite {
-                    quantity: format!("block Gauss-Seidel pair solve diverged at sweep {sweep} (residual {relative:.2e}): the flagella interact too strongly for the block iteration"),
-                });
+        let flatten = |v: &[Mat<f64>; 2]| -> Vec<f64> { (0..2 * n).map(|i| v[i / n][(i % n, 0)]).collect() };
+        let unflatten = |v: &[f64]| -> [Mat<f64>; 2] {
+            [
+                Mat::from_fn(n, 1, |i, _| v[i]),
+                Mat::from_fn(n, 1, |i, _| v[n + i]),
+            ]
+        };
+        let dot = |a: &[f64], b: &[f64]| a.iter().zip(b).map(|(x, y)| x * y).sum::<f64>();
+        let b = flatten(&[
+            solve_diagonal(0, rhs[0].clone()),
+            solve_diagonal(1, rhs[1].clone()),
+        ]);
+        let b_norm = dot(&b, &b).sqrt();
+        // The block-diagonal solution is the initial guess (no interaction).
+        let mut x = b.clone();
+        let restart = 60;
+        let mut total = 0;
+        for _cycle in 0..10 {
+            let ax = flatten(&self.preconditioned(lu, &unflatten(&x)));
+            let r: Vec<f64> = b.iter().zip(&ax).map(|(bi, ai)| bi - ai).collect();
+            let beta = dot(&r, &r).sqrt();
+            if beta <= tolerance * b_norm {
+                return Ok((unflatten(&x), total));
             }
-            if relative < tolerance {
-                return Ok(([x0, x1], sweep));
+            let mut basis: Vec<Vec<f64>> = vec![r.iter().map(|v| v / beta).collect()];
+            let mut h = vec![vec![0.0; restart]; restart + 1];
+            let mut cs = vec![0.0; restart];
+            let mut sn = vec![0.0; restart];
+            let mut g = vec![0.0; restart + 1];
+            g[0] = beta;
+            let mut k_used = 0;
+            for k in 0..restart {
+                total += 1;
+                let mut w = flatten(&self.preconditioned(lu, &unflatten(&basis[k])));
+                for (i, v) in basis.iter().enumerate() {
+                    h[i][k] = dot(&w, v);
+                    w.iter_mut().zip(v).for_each(|(wi, vi)| *wi -= h[i][k] * vi);
+                }
+                h[k + 1][k] = dot(&w, &w).sqrt();
+                for i in 0..k {
+                    let t = cs[i] * h[i][k] + sn[i] * h[i + 1][k];
+                    h[i + 1][k] = -sn[i] * h[i][k] + cs[i] * h[i + 1][k];
+                    h[i][k] = t;
+                }
+                let denom = h[k][k].hypot(h[k + 1][k]);
+                cs[k] = h[k][k] / denom;
+                sn[k] = h[k + 1][k] / denom;
+                h[k][k] = denom;
+                h[k + 1][k] = 0.0;
+                g[k + 1] = -sn[k] * g[k];
+                g[k] *= cs[k];
+                k_used = k + 1;
+                let subdiagonal = dot(&w, &w).sqrt();
+                if g[k + 1].abs() <= tolerance * b_norm || subdiagonal == 0.0 {
+                    break;
+                }
+                basis.push(w.iter().map(|v| v / subdiagonal).collect());
             }
-            previous = relative;
+            // Back substitution for the Krylov coefficients, then update x.
+            let mut y = vec![0.0; k_used];
+            for i in (0..k_used).rev() {
+                let sum: f64 = (i + 1..k_used).map(|j| h[i][j] * y[j]).sum();
+                y[i] = (g[i] - sum) / h[i][i];
+            }
+            for (yi, v) in y.iter().zip(&basis) {
+                x.iter_mut().zip(v).for_each(|(xi, vi)| *xi += yi * vi);
+            }
+            if !x.iter().all(|v| v.is_finite()) {
+                break;
+            }
+        }
+        let ax = flatten(&self.preconditioned(lu, &unflatten(&x)));
+        let residual = b
+            .iter()
+            .zip(&ax)
+            .map(|(bi, ai)| (bi - ai).powi(2))
+            .sum::<f64>()
+            .sqrt()
+            / b_norm;
+        if residual <= tolerance {
+            return Ok((unflatten(&x), total));
         }
         Err(FlagellaError::NonFinite {
-            quantity: "block Gauss-Seidel pair solve: no convergence in 200 sweeps".into(),
+            quantity: format!("GMRES pair solve: relative residual {residual:.2e} after {total} iterations"),
         })
     }
 }
@@ -382,7 +469,7 @@ pub fn design_point(
             let solver = PairSolver::new(design, spacing, options.regularization, viscosity, segment_length)?;
             Ok(DesignPoint {
                 isolated_thrust: solver.isolated_thrust(),
-                pair: solver.pair_loads(signs, phase_samples)?,
+                pair: solver.pair_loads(signs, phase_samples, MAP_TOLERANCE)?,
                 nodes: solver.nodes(),
             })
         }
@@ -437,21 +524,33 @@ mod tests {
         let eps = segment_epsilons(&[f0.clone(), f1.clone()], &Regularization::paper()).unwrap();
         let full = assemble(&[f0.clone(), f1.clone()], &eps);
         let n = solver.nodes();
+        let c01 = assemble_block(&f0.nodes, &f1, &solver.epsilon);
+        let c10 = assemble_block(&f1.nodes, &f0, &solver.epsilon);
         let operator = PairOperator {
             n3: 3 * n,
-            self_block: solver.self_block.as_ref(),
             rotation: [
                 phase_rotation(&design, phase[0]),
                 phase_rotation(&design, phase[1]),
             ],
-            c01: assemble_block(&f0.nodes, &f1, &solver.epsilon),
-            c10: assemble_block(&f1.nodes, &f0, &solver.epsilon),
+            c01: c01.as_ref(),
+            c10: c10.as_ref(),
         };
         // The rotated self block equals the directly assembled diagonal block.
         let x = Mat::from_fn(3 * n, 1, |i, _| ((i * 37 % 11) as f64 - 5.0) / 7.0);
         for (j, f) in [&f0, &f1].into_iter().enumerate() {
+            let mut local = x.clone();
+            rotate_nodes(local.as_mut(), &operator.rotation[j].transpose());
             let mut y = Mat::<f64>::zeros(3 * n, 1);
-            operator.rotated_self(y.as_mut(), x.as_ref(), j);
+            let self_block = assemble_block(&solver.base.nodes, &solver.base, &solver.epsilon);
+            matmul(
+                y.as_mut(),
+                Accum::Replace,
+                self_block.as_ref(),
+                local.as_ref(),
+                1.0,
+                Par::Seq,
+            );
+            rotate_nodes(y.as_mut(), &operator.rotation[j]);
             let direct = assemble_block(&f.nodes, f, &eps[j]);
             let mut want = Mat::<f64>::zeros(3 * n, 1);
             matmul(
@@ -475,8 +574,8 @@ mod tests {
         // The cross blocks are the off-diagonal blocks of the full matrix.
         for i in 0..3 * n {
             for k in 0..3 * n {
-                assert_eq!(operator.c01[(i, k)], full[(i, 3 * n + k)]);
-                assert_eq!(operator.c10[(i, k)], full[(3 * n + i, k)]);
+                assert_eq!(c01[(i, k)], full[(i, 3 * n + k)]);
+                assert_eq!(c10[(i, k)], full[(3 * n + i, k)]);
             }
         }
     }

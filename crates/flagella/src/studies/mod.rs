@@ -8,7 +8,7 @@
 //!   stopped, and a sweep can be split into shards (SLURM job arrays) and merged into one
 //!   deterministic CSV.
 
-pub mod sweep;
 pub mod design;
 pub mod figures;
 pub mod phase_table;
+pub mod sweep;
