@@ -28,10 +28,9 @@
 
 use super::inverse::MotorLimits;
 use crate::dynamics::free::{FreeModel, FreeState};
-use crate::dynamics::integrator::Integrator;
 use crate::dynamics::loads::LoadProvider;
 use crate::{FlagellaError, Result, Vec3};
-use nalgebra::{UnitQuaternion, Vector6};
+use nalgebra::UnitQuaternion;
 
 /// Period-averaged overdamped response of the free swimmer to the two input modes.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
@@ -197,8 +196,6 @@ pub fn simulate_free(
     let dw_max = options.limits.max_spin_acceleration;
     let dt = model.time.dt;
     let steps = model.time.steps();
-    let overdamped = model.time.integrator == Integrator::Overdamped;
-    let mass = model.mass_matrix();
     let mut state = FreeState {
         position: model.setup.position,
         orientation: model.setup.orientation,
@@ -292,55 +289,7 @@ pub fn simulate_free(
         }
         omega = new_omega;
         let response = loads.response(model.robot.phase_after(turned))?;
-        let nu = if overdamped {
-            model.overdamped_velocity(&response, omega, &state.orientation)?
-        } else {
-            let (f, tq) = response.loads(omega).total();
-            let tq = tq + model.righting_torque(&state.orientation);
-            let v = state.velocity;
-            let w = state.angular_velocity;
-            let j = Vec3::from(model.robot.head.inertia);
-            let momentum = mass * Vector6::new(v.x, v.y, v.z, w.x, w.y, w.z);
-            let gf = model.robot.head.mass * w.cross(&v);
-            let gt = w.cross(&j.component_mul(&w));
-            let rhs = momentum / h
-                + Vector6::new(
-                    f.x - gf.x,
-                    f.y - gf.y,
-                    f.z - gf.z,
-                    tq.x - gt.x,
-                    tq.y - gt.y,
-                    tq.z - gt.z,
-                );
-            (mass / h + model.drag_matrix(&response))
-                .lu()
-                .solve(&rhs)
-                .ok_or_else(|| FlagellaError::NonFinite {
-                    quantity: "free-swimming velocity (singular drag)".into(),
-                })?
-        };
-        let w = Vec3::new(nu[3], nu[4], nu[5]);
-        let v = Vec3::new(nu[0], nu[1], nu[2]);
-        let orientation = UnitQuaternion::new_normalize(
-            (state.orientation * UnitQuaternion::from_scaled_axis(w * h)).into_inner(),
-        );
-        state = FreeState {
-            position: state.position + h * (orientation * v),
-            orientation,
-            velocity: v,
-            angular_velocity: w,
-        };
-        if !state
-            .position
-            .iter()
-            .chain(v.iter())
-            .chain(w.iter())
-            .all(|c| c.is_finite())
-        {
-            return Err(FlagellaError::NonFinite {
-                quantity: format!("free-swimming state at t = {t:.4} s"),
-            });
-        }
+        state = model.advance(&state, &response, omega, h, t)?;
         if step_index % model.time.output_every == 0 || step_index == steps {
             let l = response.loads(omega);
             let t_b = state.orientation.inverse() * target;

@@ -155,7 +155,6 @@ impl FreeModel {
         let steps = self.time.steps();
         let dt = self.time.dt;
         let overdamped = self.time.integrator == Integrator::Overdamped;
-        let mass = self.mass_matrix();
         let mut state = FreeState {
             position: self.setup.position,
             orientation: self.setup.orientation,
@@ -199,52 +198,7 @@ impl FreeModel {
             let t = (n as f64 * dt).min(self.time.duration);
             let h = t - (n - 1) as f64 * dt;
             let (response, omega) = evaluate(loads, t)?;
-            let nu = if overdamped {
-                self.overdamped_velocity(&response, omega, &state.orientation)?
-            } else {
-                let (f, tq) = response.loads(omega).total();
-                let tq = tq + self.righting_torque(&state.orientation);
-                let v = state.velocity;
-                let w = state.angular_velocity;
-                let j = Vec3::from(self.robot.head.inertia);
-                let momentum = mass * Vector6::new(v.x, v.y, v.z, w.x, w.y, w.z);
-                let gyro_force = self.robot.head.mass * w.cross(&v);
-                let gyro_torque = w.cross(&j.component_mul(&w));
-                let rhs = momentum / h
-                    + Vector6::new(
-                        f.x - gyro_force.x,
-                        f.y - gyro_force.y,
-                        f.z - gyro_force.z,
-                        tq.x - gyro_torque.x,
-                        tq.y - gyro_torque.y,
-                        tq.z - gyro_torque.z,
-                    );
-                let system = mass / h + self.drag_matrix(&response);
-                system.lu().solve(&rhs).ok_or_else(|| FlagellaError::NonFinite {
-                    quantity: "free-swimming velocity (singular drag)".into(),
-                })?
-            };
-            let w = Vec3::new(nu[3], nu[4], nu[5]);
-            let v = Vec3::new(nu[0], nu[1], nu[2]);
-            let rotation = UnitQuaternion::from_scaled_axis(w * h);
-            let orientation = UnitQuaternion::new_normalize((state.orientation * rotation).into_inner());
-            state = FreeState {
-                position: state.position + h * (orientation * v),
-                orientation,
-                velocity: v,
-                angular_velocity: w,
-            };
-            if !state
-                .position
-                .iter()
-                .chain(v.iter())
-                .chain(w.iter())
-                .all(|c| c.is_finite())
-            {
-                return Err(FlagellaError::NonFinite {
-                    quantity: format!("free-swimming state at t = {t:.4} s"),
-                });
-            }
+            state = self.advance(&state, &response, omega, h, t)?;
             if n % self.time.output_every == 0 || n == steps {
                 samples.push(sample(t, &state, &response, omega));
             }
@@ -254,6 +208,67 @@ impl FreeModel {
             progress(n, steps);
         }
         Ok(FreeRun { samples, frames })
+    }
+
+    /// One step of length `h` ending at time `t` with the loads `response` at the new phases
+    /// and the rates `omega`: the semi-implicit Euler step of the module doc (or the
+    /// overdamped velocity), the quaternion exponential, the position update.
+    pub fn advance(
+        &self,
+        state: &FreeState,
+        response: &PhaseResponse,
+        omega: [f64; 2],
+        h: f64,
+        t: f64,
+    ) -> Result<FreeState> {
+        let nu = if self.time.integrator == Integrator::Overdamped {
+            self.overdamped_velocity(response, omega, &state.orientation)?
+        } else {
+            let mass = self.mass_matrix();
+            let (f, tq) = response.loads(omega).total();
+            let tq = tq + self.righting_torque(&state.orientation);
+            let v = state.velocity;
+            let w = state.angular_velocity;
+            let j = Vec3::from(self.robot.head.inertia);
+            let momentum = mass * Vector6::new(v.x, v.y, v.z, w.x, w.y, w.z);
+            let gyro_force = self.robot.head.mass * w.cross(&v);
+            let gyro_torque = w.cross(&j.component_mul(&w));
+            let rhs = momentum / h
+                + Vector6::new(
+                    f.x - gyro_force.x,
+                    f.y - gyro_force.y,
+                    f.z - gyro_force.z,
+                    tq.x - gyro_torque.x,
+                    tq.y - gyro_torque.y,
+                    tq.z - gyro_torque.z,
+                );
+            let system = mass / h + self.drag_matrix(response);
+            system.lu().solve(&rhs).ok_or_else(|| FlagellaError::NonFinite {
+                quantity: "free-swimming velocity (singular drag)".into(),
+            })?
+        };
+        let w = Vec3::new(nu[3], nu[4], nu[5]);
+        let v = Vec3::new(nu[0], nu[1], nu[2]);
+        let rotation = UnitQuaternion::from_scaled_axis(w * h);
+        let orientation = UnitQuaternion::new_normalize((state.orientation * rotation).into_inner());
+        let next = FreeState {
+            position: state.position + h * (orientation * v),
+            orientation,
+            velocity: v,
+            angular_velocity: w,
+        };
+        if !next
+            .position
+            .iter()
+            .chain(v.iter())
+            .chain(w.iter())
+            .all(|c| c.is_finite())
+        {
+            return Err(FlagellaError::NonFinite {
+                quantity: format!("free-swimming state at t = {t:.4} s"),
+            });
+        }
+        Ok(next)
     }
 
     /// Overdamped body velocity `D^-1 (W_spin + W_g)`.
