@@ -31,3 +31,25 @@ pub fn report(error: FlagellaError, path: &Path, source: &str) -> Report {
         _ => miette!("{error}"),
     }
 }
+
+/// Reads and validates a configuration of type `C` from `path` (errors pointing into the
+/// file), or takes `C::default()` when no path is given.
+pub fn load_config<C: Default, P>(
+    path: Option<&Path>,
+    parse: impl Fn(&str) -> Result<C, FlagellaError>,
+    build: impl Fn(&C) -> Result<P, FlagellaError>,
+) -> miette::Result<(C, P)> {
+    match path {
+        Some(p) => {
+            let source = read_config(p)?;
+            let config = parse(&source).map_err(|e| report(e, p, &source))?;
+            let problem = build(&config).map_err(|e| report(e, p, &source))?;
+            Ok((config, problem))
+        }
+        None => {
+            let config = C::default();
+            let problem = build(&config).map_err(|e| miette!("{e}"))?;
+            Ok((config, problem))
+        }
+    }
+}

@@ -5,7 +5,7 @@
 //! `summary.json` and plots (PNG + SVG). Free set-up: turns the axis to
 //! `control.target_direction` and swims along it.
 
-use crate::diagnostics::{read_config, report};
+use crate::diagnostics::load_config;
 use crate::output::{vector_columns, write_csv, write_json};
 use crate::plot::{line_plot, LinePlot, Series, Style};
 use crate::progress::bar;
@@ -24,19 +24,7 @@ use std::path::Path;
 
 /// Loads a control configuration, or the defaults when `path` is `None`.
 pub fn load(path: Option<&Path>) -> miette::Result<(ControlConfig, ControlProblem)> {
-    match path {
-        Some(p) => {
-            let source = read_config(p)?;
-            let config = ControlConfig::from_toml(&source).map_err(|e| report(e, p, &source))?;
-            let problem = config.build().map_err(|e| report(e, p, &source))?;
-            Ok((config, problem))
-        }
-        None => {
-            let config = ControlConfig::default();
-            let problem = config.build().map_err(|e| miette::miette!("{e}"))?;
-            Ok((config, problem))
-        }
-    }
+    load_config(path, ControlConfig::from_toml, ControlConfig::build)
 }
 
 /// Runs the verb.

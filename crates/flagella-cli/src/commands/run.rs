@@ -1,7 +1,7 @@
 //! `flagella run [CONFIG.toml] [--out DIR]`: simulate the robot (pivot or free) and write
 //! `timeseries.csv`, `summary.json`, plots (PNG + SVG) and a ParaView time series.
 
-use crate::diagnostics::{read_config, report};
+use crate::diagnostics::load_config;
 use crate::output::{vector_columns, write_csv, write_json};
 use crate::plot::{line_plot, LinePlot, Series, Style};
 use crate::progress::bar;
@@ -22,19 +22,7 @@ use std::path::Path;
 
 /// Loads a run configuration, or the built-in paper robot when `path` is `None`.
 pub fn load(path: Option<&Path>) -> miette::Result<(RunConfig, RunProblem)> {
-    match path {
-        Some(p) => {
-            let source = read_config(p)?;
-            let config = RunConfig::from_toml(&source).map_err(|e| report(e, p, &source))?;
-            let problem = config.build().map_err(|e| report(e, p, &source))?;
-            Ok((config, problem))
-        }
-        None => {
-            let config = RunConfig::default();
-            let problem = config.build().map_err(|e| miette::miette!("{e}"))?;
-            Ok((config, problem))
-        }
-    }
+    load_config(path, RunConfig::from_toml, RunConfig::build)
 }
 
 /// Runs the verb.
