@@ -549,7 +549,10 @@ pub struct PitchRun {
 fn pitch_run(ctx: &FigureContext, robot: &Robot, omega: f64, duration: f64, dt: f64) -> Result<PitchRun> {
     let model = pivot_model(ctx, robot, omega, duration, dt);
     let mut loads = direct(ctx, &model);
-    let run = model.simulate(&mut loads, 0, &mut |_, _| {})?;
+    // The run follows the counter-rotating phase line: tabulated loads (equal to the
+    // direct solve to rounding, tests/fast_paths.rs) make the time stepping cheap.
+    let mut table = super::phase_table::provider_for(loads.clone(), &model.spin, 64)?;
+    let run = model.simulate(table.as_mut(), 0, &mut |_, _| {})?;
     let period = 2.0 * PI / omega.abs();
     let end = run.samples.last().map_or(0.0, |s| s.time);
     let last: Vec<f64> = run
