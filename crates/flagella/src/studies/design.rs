@@ -413,14 +413,39 @@ pub fn isolated_thrust_coefficient(
         )?
         .isolated_thrust()),
         HydroModel::Rft(_) => {
-            let f = Shape::Helix(design.helix(Vec3::zeros(), 0.0)).discretize(segment_length, "flagellum")?;
-            let system = HydroSystem::new(model, std::slice::from_ref(&f), viscosity, Par::Seq)?;
-            let spin = crate::body::Robot::spin_vector(1.0);
-            let v = vec![f.nodes.iter().map(|x| spin.cross(x)).collect::<Vec<_>>()];
-            let d = system.force_densities(&v);
-            Ok(-totals::total_force(&f, &d[0]).z)
+            Ok(
+                isolated_spin_loads(design, model, viscosity, segment_length, Vec3::zeros(), 1.0)?
+                    .0
+                    .z,
+            )
         }
     }
+}
+
+/// Force and torque about the origin on the body (N, N m) of one flagellum standing alone with
+/// its axis through `axis`, spinning at `omega` (any model; no interaction), and its nodes.
+fn isolated_spin_loads(
+    design: &FlagellumDesign,
+    model: &HydroModel,
+    viscosity: f64,
+    segment_length: f64,
+    axis: Vec3,
+    omega: f64,
+) -> Result<(Vec3, Vec3, usize)> {
+    let f = Shape::Helix(design.helix(axis, 0.0)).discretize(segment_length, "flagellum")?;
+    let system = HydroSystem::new(model, std::slice::from_ref(&f), viscosity, Par::Seq)?;
+    let spin = crate::body::Robot::spin_vector(omega);
+    let v = vec![f
+        .nodes
+        .iter()
+        .map(|p| spin.cross(&(p - axis)))
+        .collect::<Vec<_>>()];
+    let d = system.force_densities(&v);
+    Ok((
+        -totals::total_force(&f, &d[0]),
+        -totals::total_torque(&f, &d[0], &Vec3::zeros()),
+        f.node_count(),
+    ))
 }
 
 /// Period-averaged loads of the pair at axis spacing `spacing` per unit omega, with spin
@@ -481,19 +506,17 @@ pub fn design_point(
             let mut nodes = 0;
             for j in 0..2 {
                 let x = if j == 0 { 0.5 * spacing } else { -0.5 * spacing };
-                let axis = Vec3::new(x, 0.0, 0.0);
-                let f = Shape::Helix(design.helix(axis, 0.0)).discretize(segment_length, "flagellum")?;
-                nodes = f.node_count();
-                let system = HydroSystem::new(model, std::slice::from_ref(&f), viscosity, Par::Seq)?;
-                let spin = crate::body::Robot::spin_vector(signs[j]);
-                let v = vec![f
-                    .nodes
-                    .iter()
-                    .map(|p| spin.cross(&(p - axis)))
-                    .collect::<Vec<_>>()];
-                let d = system.force_densities(&v);
-                thrust[j] = -totals::total_force(&f, &d[0]).z;
-                torque -= totals::total_torque(&f, &d[0], &Vec3::zeros()).y;
+                let (force, moment, count) = isolated_spin_loads(
+                    design,
+                    model,
+                    viscosity,
+                    segment_length,
+                    Vec3::new(x, 0.0, 0.0),
+                    signs[j],
+                )?;
+                nodes = count;
+                thrust[j] = force.z;
+                torque += moment.y;
             }
             Ok(DesignPoint {
                 isolated_thrust: isolated,
@@ -578,5 +601,16 @@ mod tests {
                 assert_eq!(c10[(i, k)], full[(3 * n + i, k)]);
             }
         }
+    }
+
+    #[test]
+    fn rft_pair_has_no_interaction() {
+        let design = FlagellumDesign::paper();
+        let model = HydroModel::Rft(crate::hydro::RftCoefficients::Lighthill);
+        let point = design_point(&design, 0.022, &model, 1.0, 0.005, [1.0, -1.0], 8).unwrap();
+        // Each flagellum alone: thrusts equal and opposite to the isolated one's sign pattern.
+        assert!((point.pair.thrust[0] - point.isolated_thrust).abs() < 1e-12 * point.isolated_thrust.abs());
+        assert!((point.pair.thrust[1] + point.isolated_thrust).abs() < 1e-12 * point.isolated_thrust.abs());
+        assert!(point.pair.torque_y > 0.0);
     }
 }
