@@ -74,6 +74,7 @@ fn options(controller: ControllerKind, reference: Reference, max: f64) -> Closed
         noise_seed: 1,
         disturbance: None,
         settle_tolerance: 0.5 * DEG,
+        frame_every: 0,
     }
 }
 

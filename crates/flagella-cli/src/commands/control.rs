@@ -182,10 +182,15 @@ fn run_pivot(problem: &ControlProblem, model: &PivotModel, out: &Path) -> anyhow
         "reynolds": reynolds(problem, run.metrics.peak_spin_rate),
         "fluid_inertia": "neglected (Stokes flow); see reynolds",
     });
-    write_pivot_outputs(out, &run, &summary)
+    write_pivot_outputs(out, &model.robot, &run, &summary)
 }
 
-fn write_pivot_outputs(out: &Path, run: &ClosedLoopRun, summary: &serde_json::Value) -> anyhow::Result<()> {
+fn write_pivot_outputs(
+    out: &Path,
+    robot: &flagella::body::Robot,
+    run: &ClosedLoopRun,
+    summary: &serde_json::Value,
+) -> anyhow::Result<()> {
     let mut header: Vec<String> = [
         "time_s",
         "pitch_rad",
@@ -237,6 +242,9 @@ fn write_pivot_outputs(out: &Path, run: &ClosedLoopRun, summary: &serde_json::Va
         .collect();
     write_csv(&out.join("timeseries.csv"), &header, &rows)?;
     write_json(&out.join("summary.json"), summary)?;
+    if !run.frames.is_empty() {
+        flagella::io::frames::write_frames(&out.join("paraview"), "robot", robot, &run.frames)?;
+    }
     let series = |label: &str, f: &dyn Fn(&flagella::control::ControlSample) -> f64, style: Style| {
         Series::new(label, run.samples.iter().map(|s| (s.time, f(s))).collect(), style)
     };

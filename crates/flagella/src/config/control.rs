@@ -299,6 +299,7 @@ impl ControlConfig {
                     noise_seed: c.noise_seed,
                     disturbance,
                     settle_tolerance: c.settle_tolerance,
+                    frame_every: self.run.time.vtk_every,
                 };
                 options.validate()?;
                 (Some(options), None)

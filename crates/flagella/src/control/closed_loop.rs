@@ -93,6 +93,9 @@ pub struct ClosedLoopOptions {
     pub disturbance: Option<Disturbance>,
     /// Band `|beta - beta_ref|` for the settling time (rad).
     pub settle_tolerance: f64,
+    /// Record a ParaView [`Frame`](crate::dynamics::pivot::Frame) every this many steps
+    /// (0: none).
+    pub frame_every: usize,
 }
 
 impl ClosedLoopOptions {
@@ -213,6 +216,8 @@ pub struct ClosedLoopRun {
     pub state_space: StateSpace,
     /// The LQR, when used.
     pub lqr: Option<lqr::Lqr>,
+    /// Snapshots for visualisation (every `frame_every` steps).
+    pub frames: Vec<crate::dynamics::pivot::Frame>,
 }
 
 /// Runs the closed loop. The reference must be reachable within the limits (else
@@ -255,6 +260,7 @@ pub fn simulate_pivot(
     };
     let mut turned = [0.0; 2];
     let mut omega = [0.0; 2];
+    let mut frames = Vec::new();
     let response = loads.response(model.robot.phase_after(turned))?;
     let (torque, damping) = model.torque_and_damping(&response, omega);
     let mut coefficients = PitchCoefficients {
@@ -430,6 +436,9 @@ pub fn simulate_pivot(
                 &coefficients,
             ));
         }
+        if options.frame_every > 0 && (n % options.frame_every == 0 || n == steps) {
+            frames.push(pivot_frame(t, state.beta, &model.setup.pivot, &response, omega));
+        }
         progress(n, steps);
     }
     let peak = all.iter().fold(0.0f64, |m, s| m.max(s.3));
@@ -454,7 +463,26 @@ pub fn simulate_pivot(
         metrics,
         state_space: ss,
         lqr: design,
+        frames,
     })
+}
+
+/// The body-frame snapshot at pitch `beta` about `pivot` (inertial origin at the pivot).
+fn pivot_frame(
+    time: f64,
+    beta: f64,
+    pivot: &crate::Vec3,
+    response: &crate::dynamics::loads::PhaseResponse,
+    omega: [f64; 2],
+) -> crate::dynamics::pivot::Frame {
+    let rotation = nalgebra::UnitQuaternion::from_axis_angle(&crate::Vec3::y_axis(), beta);
+    crate::dynamics::pivot::Frame {
+        time,
+        rotation,
+        translation: -(rotation * pivot),
+        filaments: response.filaments.clone(),
+        densities: response.densities(omega),
+    }
 }
 
 fn state_error(beta: f64, reference: f64) -> f64 {
