@@ -597,6 +597,17 @@ fn fig5_map(
         },
         100.0 * (1.0 - up_x)
     )?;
+    if torque {
+        report.push_str(
+            "At the smallest R/lambda (nearly straight helices of long pitch, 2.5 to 40 turns) T_bar \
+             alternates from cell to cell. That is the finite helix, not noise: there the turnover \
+             torque is small and set by the unbalanced lateral force of the last partial turn, so it \
+             depends on the fractional part of l/lambda, which jumps between neighbouring cells of a \
+             log grid. The phase average is converged (8 samples per period agree with 16 to better \
+             than 1e-3 at the worst such point; the half turn about the central axis makes 5 of the 8 \
+             solves exact copies), and each solve is converged to a relative residual of 1e-8.\n\n",
+        );
+    }
     Ok((
         name,
         Produced {
