@@ -1,7 +1,8 @@
 //! Benchmarks of the hydrodynamic core (criterion).
 //!
 //! * `kernel`: RSS segment-block evaluations per second (near field: closed form; far
-//!   field: Gauss-Legendre), beside the baseline of one point regularized Stokeslet.
+//!   field: 6-point Gauss-Legendre at ~12 segment lengths, 3-point beyond 40), beside the
+//!   baseline of one point regularized Stokeslet.
 //! * `assemble` and `lu`: assembly and LU factorisation of the dense RSS system for 64, 256,
 //!   1024 and 4096 nodes (sequential). The `lu` throughput is reported in elements/s where
 //!   one element is one floating-point operation (`2/3 n^3` for `n = 3N`), i.e. FLOP/s.
@@ -68,6 +69,18 @@ fn kernel(c: &mut Criterion) {
         b.iter(|| {
             let mut acc = 0.0;
             for t in &far {
+                acc += segment_kernel(black_box(t), &start, &end, 1.6e-3).a1[(0, 0)];
+            }
+            acc
+        })
+    });
+    // Targets beyond 40 segment lengths: the 3-point tier that serves most pairs of long
+    // filaments.
+    let very_far: Vec<Vec3> = near.iter().map(|x| x + Vec3::new(0.25, 0.12, 0.0)).collect();
+    group.bench_function("segment_very_far_gauss3", |b| {
+        b.iter(|| {
+            let mut acc = 0.0;
+            for t in &very_far {
                 acc += segment_kernel(black_box(t), &start, &end, 1.6e-3).a1[(0, 0)];
             }
             acc
