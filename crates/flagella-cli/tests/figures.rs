@@ -23,7 +23,10 @@ fn generate(name: &str) -> PathBuf {
             p.display()
         );
     }
-    assert!(out.join("report.md").exists() && out.join("figures.json").exists());
+    // A partial run writes its own report and summary, next to (not over) the full set's.
+    assert!(
+        out.join(format!("report_{name}.md")).exists() && out.join(format!("figures_{name}.json")).exists()
+    );
     out
 }
 

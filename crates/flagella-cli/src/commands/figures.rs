@@ -124,7 +124,9 @@ fn run_all(only: Option<&str>, out: &Path) -> Result<()> {
             "coupling": ctx.coupling.name(),
         },
     });
-    write_json(&out.join("figures.json"), &summary)?;
+    // A partial run (`--only`) writes its own report and summary, leaving the full set's intact.
+    let suffix = only.map_or(String::new(), |n| format!("_{n}"));
+    write_json(&out.join(format!("figures{suffix}.json")), &summary)?;
     let mut head = String::new();
     writeln!(head, "# The paper's figures reproduced\n")?;
     writeln!(
@@ -134,15 +136,17 @@ fn run_all(only: Option<&str>, out: &Path) -> Result<()> {
          coupling on the pivot. Signs: our convention makes the thrust of omega > 0 negative \
          (towards -z_B); the CSVs keep signs, the log-scale plots use magnitudes. Normalisation \
          (MODEL.md 5): F_bar = F/(mu omega R L), T_bar = T/(mu omega R^2 L), \
-         L = sqrt((2 pi R)^2 + lambda^2). Timings per figure are in `figures.json`.\n",
+         L = sqrt((2 pi R)^2 + lambda^2). Timings per figure are in `figures{}.json`.\n",
         only.map_or(String::new(), |n| format!(" --only {n}")),
         rayon::current_num_threads(),
         ctx.viscosity,
         ctx.segment_length * 1e3,
         ctx.phase_samples,
-        ctx.coupling.name()
+        ctx.coupling.name(),
+        suffix
     )?;
-    std::fs::write(out.join("report.md"), head + &report).context("cannot write report.md")?;
+    std::fs::write(out.join(format!("report{suffix}.md")), head + &report)
+        .context("cannot write the report")?;
     Ok(())
 }
 
