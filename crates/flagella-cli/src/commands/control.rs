@@ -35,25 +35,11 @@ pub fn run(path: Option<&Path>, out: &Path) -> miette::Result<()> {
     let p = &problem.run;
     let result = match &p.setup {
         Setup::Pivot(setup) => {
-            let model = PivotModel {
-                robot: p.robot.clone(),
-                coupling: p.coupling,
-                viscosity: p.viscosity,
-                setup: setup.clone(),
-                spin: SpinSchedule::Constant([0.0; 2]),
-                time: p.time,
-            };
+            let model = p.pivot_model(setup, SpinSchedule::Constant([0.0; 2]));
             run_pivot(&problem, &model, out)
         }
         Setup::Free(setup) => {
-            let model = FreeModel {
-                robot: p.robot.clone(),
-                coupling: p.coupling,
-                viscosity: p.viscosity,
-                setup: setup.clone(),
-                spin: SpinSchedule::Constant([0.0; 2]),
-                time: p.time,
-            };
+            let model = p.free_model(setup, SpinSchedule::Constant([0.0; 2]));
             run_free(&problem, &model, out)
         }
     };

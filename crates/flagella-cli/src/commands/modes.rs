@@ -1,8 +1,7 @@
 //! `flagella modes [CONFIG] [--json]`: the four locomotion modes (paper Fig. 4).
 
 use super::run::load;
-use flagella::dynamics::free::{FreeModel, FreeSetup};
-use flagella::dynamics::loads::DirectLoads;
+use flagella::dynamics::free::FreeSetup;
 use flagella::dynamics::modes::four_modes;
 use std::path::Path;
 
@@ -10,21 +9,8 @@ use std::path::Path;
 pub fn run(path: Option<&Path>, json: bool) -> miette::Result<()> {
     let (_, problem) = load(path)?;
     let omega = problem.spin.max_abs();
-    let model = FreeModel {
-        robot: problem.robot.clone(),
-        coupling: problem.coupling,
-        viscosity: problem.viscosity,
-        setup: FreeSetup::default(),
-        spin: problem.spin.clone(),
-        time: problem.time,
-    };
-    let mut loads = DirectLoads::new(
-        model.robot.clone(),
-        problem.model,
-        problem.viscosity,
-        problem.segment_length,
-        model.load_request(),
-    );
+    let model = problem.free_model(&FreeSetup::default(), problem.spin.clone());
+    let mut loads = problem.direct_loads(model.load_request());
     let modes = four_modes(&model, &mut loads, omega, 32).map_err(|e| miette::miette!("{e}"))?;
     if json {
         let value = serde_json::json!({

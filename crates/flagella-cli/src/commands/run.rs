@@ -32,25 +32,11 @@ pub fn run(path: Option<&Path>, out: &Path) -> miette::Result<()> {
         .map_err(|e| miette::miette!("cannot create output directory {}: {e}", out.display()))?;
     let result = match &problem.setup {
         Setup::Pivot(setup) => {
-            let model = PivotModel {
-                robot: problem.robot.clone(),
-                coupling: problem.coupling,
-                viscosity: problem.viscosity,
-                setup: setup.clone(),
-                spin: problem.spin.clone(),
-                time: problem.time,
-            };
+            let model = problem.pivot_model(setup, problem.spin.clone());
             run_pivot(&problem, &model, out)
         }
         Setup::Free(setup) => {
-            let model = FreeModel {
-                robot: problem.robot.clone(),
-                coupling: problem.coupling,
-                viscosity: problem.viscosity,
-                setup: setup.clone(),
-                spin: problem.spin.clone(),
-                time: problem.time,
-            };
+            let model = problem.free_model(setup, problem.spin.clone());
             run_free(&problem, &model, out)
         }
     };
@@ -81,13 +67,7 @@ fn final_constant_rates(spin: &SpinSchedule, duration: f64) -> Option<[f64; 2]> 
 
 /// Runs the pivot model and writes its outputs; returns the summary JSON.
 pub fn run_pivot(problem: &RunProblem, model: &PivotModel, out: &Path) -> anyhow::Result<serde_json::Value> {
-    let mut direct = DirectLoads::new(
-        model.robot.clone(),
-        problem.model,
-        problem.viscosity,
-        problem.segment_length,
-        model.load_request(),
-    );
+    let mut direct = problem.direct_loads(model.load_request());
     let mut loads = provider_for(direct.clone(), &model.spin, PHASE_SAMPLES).map_err(anyhow::Error::msg)?;
     let progress = bar(model.time.steps() as u64, "pivot");
     let run = model
@@ -307,13 +287,7 @@ fn write_pivot_outputs(
 
 /// Runs the free swimmer and writes its outputs.
 pub fn run_free(problem: &RunProblem, model: &FreeModel, out: &Path) -> anyhow::Result<serde_json::Value> {
-    let direct = DirectLoads::new(
-        model.robot.clone(),
-        problem.model,
-        problem.viscosity,
-        problem.segment_length,
-        model.load_request(),
-    );
+    let direct = problem.direct_loads(model.load_request());
     let mut loads = provider_for(direct, &model.spin, PHASE_SAMPLES).map_err(anyhow::Error::msg)?;
     let progress = bar(model.time.steps() as u64, "free swimming");
     let run: FreeRun = model

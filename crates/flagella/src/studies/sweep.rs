@@ -21,7 +21,6 @@
 
 use crate::config::{RunConfig, Setup, SetupName};
 use crate::dynamics::loads::{DirectLoads, LoadProvider, PhaseResponse};
-use crate::dynamics::pivot::PivotModel;
 use crate::{FlagellaError, Result};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
@@ -799,22 +798,9 @@ pub fn evaluate_config(
             ))
         }
     };
-    let model = PivotModel {
-        robot: problem.robot.clone(),
-        coupling: problem.coupling,
-        viscosity: problem.viscosity,
-        setup,
-        spin: problem.spin.clone(),
-        time: problem.time,
-    };
+    let model = problem.pivot_model(&setup, problem.spin.clone());
     let mut loads = Recording {
-        inner: DirectLoads::new(
-            problem.robot.clone(),
-            problem.model,
-            problem.viscosity,
-            problem.segment_length,
-            model.load_request(),
-        ),
+        inner: problem.direct_loads(model.load_request()),
         condition: None,
     };
     let omega = problem.spin.omega(problem.time.duration);
