@@ -226,3 +226,50 @@ fn interaction_raises_counter_rotating_thrust_and_lowers_co_rotating() {
         );
     }
 }
+
+#[test]
+fn overdamped_limit_reaches_the_same_plateau() {
+    // The head's inertia time (6.75 ms) is far below the relaxation time (2.4 s): dropping
+    // inertia changes the plateau only through the tiny inertial filtering of the
+    // oscillating torque.
+    let omega = 2.0 * PI / 0.3;
+    let model = pivot(omega, Coupling::Paper, Integrator::Overdamped, 0.01, 20.0);
+    let mut provider = loads(&model);
+    let steady = model
+        .steady_state(&model.period_average(&mut provider, [omega, -omega], 64).unwrap())
+        .unwrap();
+    let run = model.simulate(&mut provider, 0, &mut |_, _| {}).unwrap();
+    let last: Vec<f64> = run
+        .samples
+        .iter()
+        .filter(|s| s.time > 20.0 - 0.9 + 1e-9)
+        .map(|s| s.beta)
+        .collect();
+    let mean = last.iter().sum::<f64>() / last.len() as f64;
+    assert!(
+        (mean - steady.pitch).abs() < 1e-3 * steady.pitch,
+        "{mean} vs {}",
+        steady.pitch
+    );
+}
+
+#[test]
+fn coupled_resistance_equals_the_resistance_matrix_of_the_flagella() {
+    // Two code paths: the loads' resistance (used by the coupled model) and the grand
+    // resistance matrix of the same two flagella about the same point.
+    use flagella::dynamics::loads::{phase_response, LoadRequest};
+    use flagella::hydro::{resistance_matrix, HydroSystem};
+    let robot = Robot::paper();
+    let model = HydroModel::Rss(RssOptions::default());
+    let reference = flagella::Vec3::new(0.0, 0.0, -0.01);
+    let request = LoadRequest {
+        reference,
+        resistance: true,
+        check_condition: true,
+    };
+    let response = phase_response(&robot, &model, 1.0, 0.005, [0.4, -0.4], &request).unwrap();
+    let system = HydroSystem::new(&model, &response.filaments, 1.0, faer::Par::Seq).unwrap();
+    let k = resistance_matrix(&system, &reference).matrix;
+    let err = (response.resistance.unwrap() - k).norm() / k.norm();
+    assert!(err < 1e-12, "resistance paths differ by {err:e}");
+}
