@@ -1,5 +1,6 @@
-//! Spin-rate schedules of the two flagella: constant, piecewise-constant steps, or a table
-//! interpolated linearly; with the exact turned angle `int_0^t omega dt` for the geometry.
+//! Motors: the spin rate of each flagellum relative to the head, constant or a time table
+//! (held or interpolated linearly between rows), with the exact turned angle
+//! `int_0^t omega dt` that sets the flagellum's phase.
 
 use crate::{FlagellaError, Result};
 
@@ -14,42 +15,63 @@ pub enum SpinInterpolation {
     Linear,
 }
 
-/// The spin rates `omega_1(t), omega_2(t)` (rad/s).
+/// One motor: the spin rate `omega(t)` (rad/s) of one flagellum relative to the head.
 #[derive(Debug, Clone, PartialEq)]
-pub enum SpinSchedule {
-    /// Constant rates.
-    Constant([f64; 2]),
-    /// Rows `(time, [omega_1, omega_2])` with strictly increasing times, starting at 0.
+pub enum Motor {
+    /// A constant rate.
+    Constant(f64),
+    /// Rows `(time, omega)` with strictly increasing times starting at 0.
     Table {
         /// Row times (s).
         times: Vec<f64>,
         /// Row rates (rad/s).
-        omegas: Vec<[f64; 2]>,
+        omegas: Vec<f64>,
         /// Interpolation between rows.
         interpolation: SpinInterpolation,
     },
 }
 
-impl SpinSchedule {
-    /// Checks finiteness and ordering.
-    pub fn validate(&self) -> Result<()> {
+/// The key names a motor's errors refer to (they differ between the `[spin]` shorthand of
+/// a pair and the `[[flagellum]]` tables).
+#[derive(Debug, Clone, PartialEq)]
+pub struct MotorFields {
+    /// The constant rate, e.g. `spin.omega[0]` or `flagellum[2].omega`.
+    pub omega: String,
+    /// The table times, e.g. `spin.table_time`.
+    pub table_time: String,
+    /// The table rates; the row index is appended as `[r]`.
+    pub table_omega: String,
+}
+
+impl MotorFields {
+    /// The keys of flagellum `index` (0-based) in `[[flagellum]]` tables.
+    pub fn flagellum(index: usize) -> Self {
+        MotorFields {
+            omega: format!("flagellum[{index}].omega"),
+            table_time: format!("flagellum[{index}].table_time"),
+            table_omega: format!("flagellum[{index}].table_omega"),
+        }
+    }
+}
+
+impl Motor {
+    /// Checks finiteness and ordering, naming `fields` in errors.
+    pub fn validate(&self, fields: &MotorFields) -> Result<()> {
         match self {
-            SpinSchedule::Constant(w) => {
-                for (i, v) in w.iter().enumerate() {
-                    crate::error::require_finite(&format!("spin.omega[{i}]"), *v)?;
-                }
+            Motor::Constant(w) => {
+                crate::error::require_finite(&fields.omega, *w)?;
             }
-            SpinSchedule::Table { times, omegas, .. } => {
+            Motor::Table { times, omegas, .. } => {
                 if times.is_empty() || times.len() != omegas.len() {
                     return Err(FlagellaError::invalid(
-                        "spin.table_time",
-                        format!("{} times, {} rows", times.len(), omegas.len()),
-                        "needs one or more rows, as many times as omega rows",
+                        fields.table_time.clone(),
+                        format!("{} times, {} rates", times.len(), omegas.len()),
+                        "needs one or more rows, as many times as rates",
                     ));
                 }
                 if times[0] != 0.0 {
                     return Err(FlagellaError::invalid(
-                        "spin.table_time",
+                        fields.table_time.clone(),
                         times[0],
                         "the first time must be 0",
                     ));
@@ -57,27 +79,25 @@ impl SpinSchedule {
                 for w in times.windows(2) {
                     if w[1].is_nan() || w[1] <= w[0] || !w[1].is_finite() {
                         return Err(FlagellaError::invalid(
-                            "spin.table_time",
+                            fields.table_time.clone(),
                             format!("{} after {}", w[1], w[0]),
                             "times must be finite and strictly increasing (sorted)",
                         ));
                     }
                 }
-                for (r, row) in omegas.iter().enumerate() {
-                    for (i, v) in row.iter().enumerate() {
-                        crate::error::require_finite(&format!("spin.table_omega[{r}][{i}]"), *v)?;
-                    }
+                for (r, v) in omegas.iter().enumerate() {
+                    crate::error::require_finite(&format!("{}[{r}]", fields.table_omega), *v)?;
                 }
             }
         }
         Ok(())
     }
 
-    /// The rates at time `t`.
-    pub fn omega(&self, t: f64) -> [f64; 2] {
+    /// The rate at time `t` (rad/s).
+    pub fn omega(&self, t: f64) -> f64 {
         match self {
-            SpinSchedule::Constant(w) => *w,
-            SpinSchedule::Table {
+            Motor::Constant(w) => *w,
+            Motor::Table {
                 times,
                 omegas,
                 interpolation,
@@ -90,7 +110,7 @@ impl SpinSchedule {
                             omegas[i]
                         } else {
                             let s = ((t - times[i]) / (times[i + 1] - times[i])).clamp(0.0, 1.0);
-                            [0, 1].map(|j| omegas[i][j] + s * (omegas[i + 1][j] - omegas[i][j]))
+                            omegas[i] + s * (omegas[i + 1] - omegas[i])
                         }
                     }
                 }
@@ -98,44 +118,147 @@ impl SpinSchedule {
         }
     }
 
-    /// The angle each flagellum has turned by time `t`, `int_0^t omega dt` (rad), exactly.
-    pub fn turned(&self, t: f64) -> [f64; 2] {
+    /// The angle turned by time `t`, `int_0^t omega dt` (rad), exactly.
+    pub fn turned(&self, t: f64) -> f64 {
         match self {
-            SpinSchedule::Constant(w) => [w[0] * t, w[1] * t],
-            SpinSchedule::Table {
+            Motor::Constant(w) => w * t,
+            Motor::Table {
                 times,
                 omegas,
                 interpolation,
             } => {
-                let mut total = [0.0; 2];
+                let mut total = 0.0;
                 for i in 0..times.len() {
                     let start = times[i];
                     if start >= t {
                         break;
                     }
                     let end = times.get(i + 1).copied().unwrap_or(f64::INFINITY).min(t);
-                    for j in 0..2 {
-                        total[j] += match interpolation {
-                            SpinInterpolation::Step => omegas[i][j] * (end - start),
-                            SpinInterpolation::Linear => {
-                                let w0 = omegas[i][j];
-                                let w1 = self.omega(end)[j];
-                                0.5 * (w0 + w1) * (end - start)
-                            }
-                        };
-                    }
+                    total += match interpolation {
+                        SpinInterpolation::Step => omegas[i] * (end - start),
+                        SpinInterpolation::Linear => 0.5 * (omegas[i] + self.omega(end)) * (end - start),
+                    };
                 }
                 total
             }
         }
     }
 
-    /// Largest |omega| over the schedule (rad/s).
+    /// Largest |omega| (rad/s).
     pub fn max_abs(&self) -> f64 {
         match self {
-            SpinSchedule::Constant(w) => w[0].abs().max(w[1].abs()),
-            SpinSchedule::Table { omegas, .. } => omegas.iter().flatten().fold(0.0f64, |m, v| m.max(v.abs())),
+            Motor::Constant(w) => w.abs(),
+            Motor::Table { omegas, .. } => omegas.iter().fold(0.0f64, |m, v| m.max(v.abs())),
         }
+    }
+
+    /// Whether the motor never turns.
+    pub fn is_at_rest(&self) -> bool {
+        self.max_abs() == 0.0
+    }
+
+    /// `Some(sign)` when this motor's schedule is exactly `sign` (`+1` or `-1`) times
+    /// `other`'s (same kind, times and interpolation).
+    pub fn proportion_to(&self, other: &Motor) -> Option<f64> {
+        let matches = |sign: f64| match (self, other) {
+            (Motor::Constant(a), Motor::Constant(b)) => *a == sign * b,
+            (
+                Motor::Table {
+                    times: ta,
+                    omegas: wa,
+                    interpolation: ia,
+                },
+                Motor::Table {
+                    times: tb,
+                    omegas: wb,
+                    interpolation: ib,
+                },
+            ) => ta == tb && ia == ib && wa.iter().zip(wb).all(|(a, b)| *a == sign * b),
+            _ => false,
+        };
+        [1.0, -1.0].into_iter().find(|&s| matches(s))
+    }
+}
+
+/// The motors of every flagellum of a robot, in flagellum order.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SpinSchedule {
+    /// One motor per flagellum.
+    pub motors: Vec<Motor>,
+}
+
+impl SpinSchedule {
+    /// Constant rates (rad/s), one per flagellum.
+    pub fn constant(rates: &[f64]) -> Self {
+        SpinSchedule {
+            motors: rates.iter().map(|&w| Motor::Constant(w)).collect(),
+        }
+    }
+
+    /// A table shared by all motors: row `r` holds the rates of every flagellum at
+    /// `times[r]`.
+    pub fn table(times: Vec<f64>, rows: &[Vec<f64>], interpolation: SpinInterpolation) -> Self {
+        let n = rows.first().map_or(0, Vec::len);
+        SpinSchedule {
+            motors: (0..n)
+                .map(|j| Motor::Table {
+                    times: times.clone(),
+                    omegas: rows.iter().map(|row| row.get(j).copied().unwrap_or(f64::NAN)).collect(),
+                    interpolation,
+                })
+                .collect(),
+        }
+    }
+
+    /// Number of motors.
+    pub fn len(&self) -> usize {
+        self.motors.len()
+    }
+
+    /// Whether there are no motors.
+    pub fn is_empty(&self) -> bool {
+        self.motors.is_empty()
+    }
+
+    /// Checks every motor (keys of the `[[flagellum]]` tables).
+    pub fn validate(&self) -> Result<()> {
+        for (j, m) in self.motors.iter().enumerate() {
+            m.validate(&MotorFields::flagellum(j))?;
+        }
+        Ok(())
+    }
+
+    /// The rates at time `t` (rad/s).
+    pub fn omega(&self, t: f64) -> Vec<f64> {
+        self.motors.iter().map(|m| m.omega(t)).collect()
+    }
+
+    /// The angles turned by time `t` (rad).
+    pub fn turned(&self, t: f64) -> Vec<f64> {
+        self.motors.iter().map(|m| m.turned(t)).collect()
+    }
+
+    /// Largest |omega| over all motors and times (rad/s).
+    pub fn max_abs(&self) -> f64 {
+        self.motors.iter().fold(0.0, |m, motor| m.max(motor.max_abs()))
+    }
+
+    /// The sign pattern `sigma` with every motor equal to `sigma_j` times one reference motor
+    /// (`sigma_j` in `{-1, 0, +1}`, `0` for a motor at rest), if the schedule has that form:
+    /// then every flagellum's phase moves on one line of the phase torus. `None` otherwise
+    /// (or when every motor is at rest).
+    pub fn sign_pattern(&self) -> Option<Vec<f64>> {
+        let reference = self.motors.iter().find(|m| !m.is_at_rest())?;
+        self.motors
+            .iter()
+            .map(|m| {
+                if m.is_at_rest() {
+                    Some(0.0)
+                } else {
+                    m.proportion_to(reference)
+                }
+            })
+            .collect()
     }
 }
 
@@ -145,31 +268,47 @@ mod tests {
 
     #[test]
     fn turned_angle_integrates_the_rate() {
-        let s = SpinSchedule::Table {
-            times: vec![0.0, 1.0, 3.0],
-            omegas: vec![[2.0, -1.0], [4.0, 0.0], [0.0, 1.0]],
-            interpolation: SpinInterpolation::Linear,
-        };
+        let s = SpinSchedule::table(
+            vec![0.0, 1.0, 3.0],
+            &[vec![2.0, -1.0], vec![4.0, 0.0], vec![0.0, 1.0]],
+            SpinInterpolation::Linear,
+        );
         // Trapezoid pieces: [0,1]: (2+4)/2 = 3; [1,3]: (4+0)/2*2 = 4; beyond: 0 * 1.
         assert!((s.turned(4.0)[0] - 7.0).abs() < 1e-12);
         assert!((s.turned(0.5)[0] - 0.5 * (2.0 + 3.0) / 2.0).abs() < 1e-12);
-        let step = SpinSchedule::Table {
-            times: vec![0.0, 1.0],
-            omegas: vec![[2.0, -1.0], [4.0, 0.0]],
-            interpolation: SpinInterpolation::Step,
-        };
-        assert_eq!(step.omega(0.999), [2.0, -1.0]);
-        assert_eq!(step.omega(1.0), [4.0, 0.0]);
+        let step = SpinSchedule::table(
+            vec![0.0, 1.0],
+            &[vec![2.0, -1.0], vec![4.0, 0.0]],
+            SpinInterpolation::Step,
+        );
+        assert_eq!(step.omega(0.999), vec![2.0, -1.0]);
+        assert_eq!(step.omega(1.0), vec![4.0, 0.0]);
         assert!((step.turned(2.0)[0] - 6.0).abs() < 1e-12);
     }
 
     #[test]
     fn unsorted_table_is_rejected() {
-        let s = SpinSchedule::Table {
-            times: vec![0.0, 2.0, 1.0],
-            omegas: vec![[1.0, 1.0]; 3],
-            interpolation: SpinInterpolation::Step,
-        };
-        assert_eq!(s.validate().unwrap_err().field(), Some("spin.table_time"));
+        let s = SpinSchedule::table(
+            vec![0.0, 2.0, 1.0],
+            &[vec![1.0, 1.0], vec![1.0, 1.0], vec![1.0, 1.0]],
+            SpinInterpolation::Step,
+        );
+        assert_eq!(s.validate().unwrap_err().field(), Some("flagellum[0].table_time"));
+    }
+
+    #[test]
+    fn sign_patterns() {
+        assert_eq!(
+            SpinSchedule::constant(&[3.0, -3.0, 0.0, 3.0]).sign_pattern(),
+            Some(vec![1.0, -1.0, 0.0, 1.0])
+        );
+        assert_eq!(SpinSchedule::constant(&[3.0, 2.0]).sign_pattern(), None);
+        assert_eq!(SpinSchedule::constant(&[0.0, 0.0]).sign_pattern(), None);
+        let t = SpinSchedule::table(
+            vec![0.0, 1.0],
+            &[vec![1.0, -1.0], vec![2.0, -2.0]],
+            SpinInterpolation::Linear,
+        );
+        assert_eq!(t.sign_pattern(), Some(vec![1.0, -1.0]));
     }
 }

@@ -4,10 +4,10 @@
 //! unknown keys. When `[time] duration` is absent the run lasts until the reference's last
 //! time (pivot; at least 1 s) or 20 s (free).
 
-use super::robot::{RunConfig, RunProblem, Setup};
+use super::run::{RunConfig, RunProblem, Setup};
 use crate::control::{
-    ClosedLoopOptions, ControllerKind, Disturbance, FreeControlOptions, LqrWeights, MotorLimits, PidGains,
-    Reference, ReferenceInterpolation,
+    Actuation, ClosedLoopOptions, ControllerKind, Disturbance, FreeControlOptions, LqrWeights, MotorLimits,
+    PidGains, Reference, ReferenceInterpolation,
 };
 use crate::{FlagellaError, Result};
 use serde::{Deserialize, Serialize};
@@ -33,6 +33,12 @@ pub enum ControllerName {
 pub struct ControlSection {
     /// `"open-loop"`, `"pid"` (default) or `"lqr"`.
     pub controller: ControllerName,
+    /// Actuation pattern: motor `j` runs at `u * pattern[j]` for the differential command
+    /// `u` (entries in [-1, 1], the largest magnitude 1; 0: the motor is not driven and stays
+    /// at rest). Default `[1, -1]` for two flagella (the paper's `f_1 + f_2 = 0`); required
+    /// for other counts.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub pattern: Option<Vec<f64>>,
     /// Reference points `[time s, pitch rad]`, times non-decreasing (a repeated time is a
     /// step). Default: 5 deg at 0 s, a step to 2 deg at 8 s, a ramp to 6 deg over 14-20 s,
     /// held to 28 s (reachable at 30 rad/s: at most 8.68 deg for the paper's robot).
@@ -93,6 +99,7 @@ impl Default for ControlSection {
     fn default() -> Self {
         ControlSection {
             controller: ControllerName::Pid,
+            pattern: None,
             reference: vec![
                 [0.0, 5.0 * DEG],
                 [8.0, 5.0 * DEG],
@@ -200,6 +207,7 @@ impl ControlConfig {
             run.time.duration = match run.setup {
                 super::SetupName::Pivot => c.reference.last().map_or(15.0, |p| p[0]).max(1.0),
                 super::SetupName::Free => 20.0,
+                super::SetupName::Clamped => 15.0,
             };
         }
         let problem = run.build()?;
@@ -239,6 +247,20 @@ impl ControlConfig {
                 "must be at least 4",
             ));
         }
+        let actuation = match &c.pattern {
+            Some(p) => Actuation { pattern: p.clone() },
+            None => Actuation::default_for(problem.robot.count()).ok_or_else(|| {
+                FlagellaError::invalid(
+                    "control.pattern",
+                    "missing",
+                    format!(
+                        "is required for a robot of {} flagella: one weight per flagellum in [-1, 1]                          (the paper's pair uses [1, -1])",
+                        problem.robot.count()
+                    ),
+                )
+            })?,
+        };
+        actuation.validate(problem.robot.count())?;
         let limits = MotorLimits {
             max_spin_rate: c.max_spin_rate,
             max_spin_acceleration: c.max_spin_acceleration,
@@ -300,9 +322,17 @@ impl ControlConfig {
                     disturbance,
                     settle_tolerance: c.settle_tolerance,
                     frame_every: self.run.time.vtk_every,
+                    actuation,
                 };
                 options.validate()?;
                 (Some(options), None)
+            }
+            Setup::Clamped => {
+                return Err(FlagellaError::invalid(
+                    "setup",
+                    "clamped",
+                    "control needs a robot that can move: setup = \"pivot\" or \"free\"",
+                ))
             }
             Setup::Free(_) => {
                 let t = c.target_direction;
@@ -320,6 +350,7 @@ impl ControlConfig {
                 (
                     None,
                     Some(FreeControlOptions {
+                        actuation,
                         target: t,
                         limits,
                         turn_gain: c.turn_gain,

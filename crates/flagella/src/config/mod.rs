@@ -9,15 +9,16 @@ mod control;
 mod hydro;
 mod locate;
 mod robot;
+mod run;
 
 pub use control::{ControlConfig, ControlProblem, ControlSection, ControllerName};
 pub use hydro::{
     DiscretizationConfig, FilamentConfig, FluidConfig, ModelName, ResistanceConfig, ResistanceProblem,
 };
 pub use locate::{field_location, FieldLocation};
-pub use robot::{
-    FlagellaConfig, FreeConfig, HeadConfig, PivotConfig, RunConfig, RunProblem, Setup, SetupName, SpinConfig,
-    TimeConfig,
+pub use robot::{FlagellaConfig, FlagellumConfig, HeadConfig, HeadShapeName, SpinConfig, DEFAULT_OMEGA};
+pub use run::{
+    FreeConfig, ModesConfig, ModesSpec, PivotConfig, RunConfig, RunProblem, Setup, SetupName, TimeConfig,
 };
 
 use crate::{FlagellaError, Result};

@@ -1,53 +1,56 @@
-//! Configuration of a robot run (`flagella run`, `flagella modes`, `flagella control`).
-//! Every section and key is optional: the defaults are the paper's robot (Table I) in the
-//! pivot set-up, counter-rotating at 20.94 rad/s.
+//! Configuration of the robot: `[head]`, and the flagella either as the paper's pair
+//! (`[flagella]` + `[spin]`, the shorthand) or as one `[[flagellum]]` table per flagellum.
+//! Without either, the robot is the paper's (Table I), counter-rotating at 20.94 rad/s.
 
-use super::hydro::{DiscretizationConfig, FluidConfig, ModelName};
-use crate::body::{FlagellumDesign, Head, Robot, SpinInterpolation, SpinSchedule};
-use crate::dynamics::free::FreeSetup;
-use crate::dynamics::integrator::Integrator;
-use crate::dynamics::pivot::{PivotSetup, TimeStepping};
-use crate::dynamics::Coupling;
+use crate::body::{Flagellum, FlagellumDesign, Head, HeadShape, Motor, MotorFields, Robot, SpinInterpolation};
+use crate::error::require_positive;
 use crate::geometry::Handedness;
-use crate::hydro::HydroModel;
 use crate::{FlagellaError, Result, Vec3};
-use nalgebra::UnitQuaternion;
 use serde::{Deserialize, Serialize};
 
-/// Which experiment.
+/// The head's shape, by its config word.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
 #[serde(rename_all = "lowercase")]
-pub enum SetupName {
-    /// 1-DOF pitch about a pivot (the paper's steering joint).
+pub enum HeadShapeName {
+    /// A cylinder (`radius`, `height`); the paper's head.
     #[default]
-    Pivot,
-    /// 6-DOF free swimming.
-    Free,
+    Cylinder,
+    /// A sphere (`radius`).
+    Sphere,
+    /// A prolate spheroid along `z_B` (`semi_major`, `semi_minor`).
+    Spheroid,
 }
 
 /// `[head]`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct HeadConfig {
-    /// Radius r_h (m). Default 0.025.
-    pub radius: f64,
-    /// Height h (m). Default 0.043.
-    pub height: f64,
+    /// `"cylinder"` (default), `"sphere"` or `"spheroid"`.
+    pub shape: HeadShapeName,
+    /// Radius (m): cylinder (default 0.025) and sphere (required).
+    pub radius: Option<f64>,
+    /// Height (m): cylinder only (default 0.043).
+    pub height: Option<f64>,
+    /// Semi-axis along `z_B` (m): spheroid only (required).
+    pub semi_major: Option<f64>,
+    /// Semi-axis across `z_B` (m): spheroid only (required).
+    pub semi_minor: Option<f64>,
     /// Mass m (kg). Default 0.1.
     pub mass: f64,
     /// COM offset r_m below the COG (m). Default 0.002.
     pub com_offset: f64,
-    /// Paper coupling's translational drag coefficient C_t. Default 4.
-    pub c_t: f64,
-    /// Paper coupling's rotational drag coefficient C_r. Default 2.3.
-    pub c_r: f64,
-    /// Coupled model's head-only C_t; default: the sphere of equal volume.
+    /// Paper coupling's translational drag factor C_t. Default 4 (cylinder), 1 (sphere,
+    /// spheroid: the exact drag).
+    pub c_t: Option<f64>,
+    /// Paper coupling's rotational drag factor C_r. Default 2.3 (cylinder), 1 otherwise.
+    pub c_r: Option<f64>,
+    /// Coupled model's head-only C_t; default: the sphere of equal volume (cylinder), 1.
     pub c_t_coupled: Option<f64>,
-    /// Coupled model's head-only C_r; default: the sphere of equal volume.
+    /// Coupled model's head-only C_r; default: the sphere of equal volume (cylinder), 1.
     pub c_r_coupled: Option<f64>,
     /// Gravity g (m/s^2). Default 9.8.
     pub gravity: f64,
-    /// Moments of inertia about the body axes (kg m^2); default: a solid cylinder.
+    /// Moments of inertia about the body axes (kg m^2); default: the solid shape.
     pub inertia: Option<[f64; 3]>,
 }
 
@@ -55,12 +58,15 @@ impl Default for HeadConfig {
     fn default() -> Self {
         let h = Head::paper();
         HeadConfig {
-            radius: h.radius,
-            height: h.height,
+            shape: HeadShapeName::Cylinder,
+            radius: None,
+            height: None,
+            semi_major: None,
+            semi_minor: None,
             mass: h.mass,
             com_offset: h.com_offset,
-            c_t: h.c_t,
-            c_r: h.c_r,
+            c_t: None,
+            c_r: None,
             c_t_coupled: None,
             c_r_coupled: None,
             gravity: h.gravity,
@@ -69,7 +75,109 @@ impl Default for HeadConfig {
     }
 }
 
-/// `[flagella]`: both flagella share the geometry.
+/// Rejects `key` if `present`, naming the shape.
+fn reject(field: &str, key: &str, present: bool, what: &str) -> Result<()> {
+    if present {
+        Err(FlagellaError::invalid(
+            format!("{field}.{key}"),
+            "given",
+            format!("is not a key of {what}"),
+        ))
+    } else {
+        Ok(())
+    }
+}
+
+/// Requires `value`, naming the shape.
+fn require(field: &str, key: &str, value: Option<f64>, what: &str) -> Result<f64> {
+    value.ok_or_else(|| {
+        FlagellaError::invalid(
+            format!("{field}.{key}"),
+            "missing",
+            format!("is required for {what}"),
+        )
+    })
+}
+
+impl HeadConfig {
+    /// The head.
+    pub fn head(&self) -> Result<Head> {
+        let what = format!("shape = \"{}\"", self.shape_name());
+        let shape = match self.shape {
+            HeadShapeName::Cylinder => {
+                reject("head", "semi_major", self.semi_major.is_some(), &what)?;
+                reject("head", "semi_minor", self.semi_minor.is_some(), &what)?;
+                let paper = Head::paper();
+                let (radius, height) = match paper.shape {
+                    HeadShape::Cylinder { radius, height } => (radius, height),
+                    _ => unreachable!("the paper's head is a cylinder"),
+                };
+                HeadShape::Cylinder {
+                    radius: self.radius.unwrap_or(radius),
+                    height: self.height.unwrap_or(height),
+                }
+            }
+            HeadShapeName::Sphere => {
+                reject("head", "height", self.height.is_some(), &what)?;
+                reject("head", "semi_major", self.semi_major.is_some(), &what)?;
+                reject("head", "semi_minor", self.semi_minor.is_some(), &what)?;
+                HeadShape::Sphere {
+                    radius: require("head", "radius", self.radius, &what)?,
+                }
+            }
+            HeadShapeName::Spheroid => {
+                reject("head", "radius", self.radius.is_some(), &what)?;
+                reject("head", "height", self.height.is_some(), &what)?;
+                HeadShape::Spheroid {
+                    semi_major: require("head", "semi_major", self.semi_major, &what)?,
+                    semi_minor: require("head", "semi_minor", self.semi_minor, &what)?,
+                }
+            }
+        };
+        shape.validate("head")?;
+        let mut head = match shape {
+            HeadShape::Cylinder { radius, height } => {
+                let (c_t, c_r) = shape.default_factors();
+                Head::new(
+                    radius,
+                    height,
+                    self.mass,
+                    self.com_offset,
+                    self.c_t.unwrap_or(c_t),
+                    self.c_r.unwrap_or(c_r),
+                    self.gravity,
+                )
+            }
+            _ => {
+                let mut head = Head::of_shape(shape, self.mass, self.com_offset, self.gravity);
+                head.c_t = self.c_t.unwrap_or(head.c_t);
+                head.c_r = self.c_r.unwrap_or(head.c_r);
+                head
+            }
+        };
+        if let Some(c) = self.c_t_coupled {
+            head.c_t_coupled = c;
+        }
+        if let Some(c) = self.c_r_coupled {
+            head.c_r_coupled = c;
+        }
+        if let Some(i) = self.inertia {
+            head.inertia = i;
+        }
+        head.validate()?;
+        Ok(head)
+    }
+
+    fn shape_name(&self) -> &'static str {
+        match self.shape {
+            HeadShapeName::Cylinder => "cylinder",
+            HeadShapeName::Sphere => "sphere",
+            HeadShapeName::Spheroid => "spheroid",
+        }
+    }
+}
+
+/// `[flagella]`: the paper's pair, both flagella sharing the geometry (the shorthand).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct FlagellaConfig {
@@ -93,22 +201,58 @@ pub struct FlagellaConfig {
 
 impl Default for FlagellaConfig {
     fn default() -> Self {
-        let r = Robot::paper();
+        let d = FlagellumDesign::paper();
         FlagellaConfig {
-            helix_radius: r.flagellum.helix_radius,
-            pitch: r.flagellum.pitch,
-            axial_length: r.flagellum.axial_length,
-            filament_radius: r.flagellum.filament_radius,
-            handedness: r.flagellum.handedness,
-            spacing: r.spacing,
-            shaft_length: r.flagellum.shaft_length,
-            phase: r.initial_phase,
+            helix_radius: d.helix_radius,
+            pitch: d.pitch,
+            axial_length: d.axial_length,
+            filament_radius: d.filament_radius,
+            handedness: d.handedness,
+            spacing: 22e-3,
+            shaft_length: d.shaft_length,
+            phase: [0.0, 0.0],
         }
     }
 }
 
-/// `[spin]`: constant `omega`, or a table.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+impl FlagellaConfig {
+    /// The shared geometry.
+    pub fn design(&self) -> FlagellumDesign {
+        FlagellumDesign {
+            helix_radius: self.helix_radius,
+            pitch: self.pitch,
+            axial_length: self.axial_length,
+            filament_radius: self.filament_radius,
+            handedness: self.handedness,
+            shaft_length: self.shaft_length,
+        }
+    }
+
+    /// The pair on `head` with `motors`, checked with the shorthand's key names.
+    pub fn robot(&self, head: Head, motors: [Motor; 2]) -> Result<Robot> {
+        let design = self.design();
+        design.validate("flagella")?;
+        require_positive("flagella.spacing", self.spacing)?;
+        for (i, p) in self.phase.iter().enumerate() {
+            crate::error::require_finite(&format!("flagella.phase[{i}]"), *p)?;
+        }
+        let min_spacing = 2.0 * self.helix_radius + self.filament_radius;
+        if self.spacing <= min_spacing {
+            return Err(FlagellaError::invalid(
+                "flagella.spacing",
+                self.spacing,
+                format!(
+                    "must exceed 2 helix_radius + filament_radius = {min_spacing:.4e} m, or the two \
+                     flagella overlap"
+                ),
+            ));
+        }
+        Ok(Robot::pair(head, &design, self.spacing, self.phase, motors))
+    }
+}
+
+/// `[spin]`: the pair's motors, constant `omega` or a table (the shorthand).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
 #[serde(deny_unknown_fields, default)]
 pub struct SpinConfig {
     /// Constant rates of flagellum 1 and 2 (rad/s), positive = counter-clockwise seen from
@@ -122,21 +266,13 @@ pub struct SpinConfig {
     pub interpolation: SpinInterpolation,
 }
 
-impl Default for SpinConfig {
-    fn default() -> Self {
-        SpinConfig {
-            omega: None,
-            table_time: None,
-            table_omega: None,
-            interpolation: SpinInterpolation::Step,
-        }
-    }
-}
+/// The paper's counter-rotation (rad/s): 200 rpm.
+pub const DEFAULT_OMEGA: [f64; 2] = [20.94, -20.94];
 
 impl SpinConfig {
-    /// The schedule.
-    pub fn schedule(&self) -> Result<SpinSchedule> {
-        let schedule = match (&self.omega, &self.table_time, &self.table_omega) {
+    /// The two motors, checked with the `spin.*` key names.
+    pub fn motors(&self) -> Result<[Motor; 2]> {
+        let motors = match (&self.omega, &self.table_time, &self.table_omega) {
             (Some(_), Some(_), _) | (Some(_), _, Some(_)) => {
                 return Err(FlagellaError::invalid(
                     "spin.omega",
@@ -144,12 +280,21 @@ impl SpinConfig {
                     "give either a constant `omega` or `table_time` with `table_omega`, not both",
                 ))
             }
-            (Some(w), None, None) => SpinSchedule::Constant(*w),
-            (None, Some(t), Some(w)) => SpinSchedule::Table {
-                times: t.clone(),
-                omegas: w.clone(),
-                interpolation: self.interpolation,
-            },
+            (Some(w), None, None) => [Motor::Constant(w[0]), Motor::Constant(w[1])],
+            (None, Some(t), Some(w)) => {
+                if t.len() != w.len() || t.is_empty() {
+                    return Err(FlagellaError::invalid(
+                        "spin.table_time",
+                        format!("{} times, {} rows", t.len(), w.len()),
+                        "needs one or more rows, as many times as omega rows",
+                    ));
+                }
+                std::array::from_fn(|j| Motor::Table {
+                    times: t.clone(),
+                    omegas: w.iter().map(|row| row[j]).collect(),
+                    interpolation: self.interpolation,
+                })
+            }
             (None, Some(_), None) | (None, None, Some(_)) => {
                 return Err(FlagellaError::invalid(
                     "spin.table_time",
@@ -157,286 +302,220 @@ impl SpinConfig {
                     "a spin table needs both `table_time` and `table_omega`",
                 ))
             }
-            (None, None, None) => SpinSchedule::Constant([20.94, -20.94]),
+            (None, None, None) => DEFAULT_OMEGA.map(Motor::Constant),
         };
-        schedule.validate()?;
-        Ok(schedule)
-    }
-}
-
-/// `[time]`.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields, default)]
-pub struct TimeConfig {
-    /// Step (s). Default 0.01 (paper).
-    pub dt: f64,
-    /// Duration (s). Default 15.
-    pub duration: f64,
-    /// `"bdf2"` (default), `"implicit-euler"`, `"explicit-euler"`, `"overdamped"`.
-    pub integrator: Integrator,
-    /// Record every n-th step. Default 1.
-    pub output_every: usize,
-    /// Write a ParaView frame every n-th step (0: none). Default 10.
-    pub vtk_every: usize,
-}
-
-impl Default for TimeConfig {
-    fn default() -> Self {
-        TimeConfig {
-            dt: 0.01,
-            duration: 15.0,
-            integrator: Integrator::Bdf2,
-            output_every: 1,
-            vtk_every: 10,
-        }
-    }
-}
-
-/// `[pivot]`.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields, default)]
-pub struct PivotConfig {
-    /// Pivot point, body frame (m), in the x_B z_B plane. Default the COG.
-    pub point: [f64; 3],
-    /// Initial pitch (rad). Default 0.
-    pub initial_pitch: f64,
-    /// Initial pitch rate (rad/s). Default 0.
-    pub initial_rate: f64,
-}
-
-impl Default for PivotConfig {
-    fn default() -> Self {
-        PivotConfig {
-            point: [0.0; 3],
-            initial_pitch: 0.0,
-            initial_rate: 0.0,
-        }
-    }
-}
-
-/// `[free]`.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
-#[serde(deny_unknown_fields, default)]
-pub struct FreeConfig {
-    /// Initial COG position, inertial (m).
-    pub position: [f64; 3],
-    /// Initial pitch about y (rad), used when `orientation` is absent.
-    pub initial_pitch: f64,
-    /// Initial orientation as a quaternion `[w, x, y, z]` (normalised on use).
-    pub orientation: Option<[f64; 4]>,
-}
-
-/// The whole run configuration.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
-#[serde(deny_unknown_fields, default)]
-pub struct RunConfig {
-    /// Hydrodynamic model.
-    pub model: ModelName,
-    /// `"paper"` (default) or `"coupled"`.
-    pub coupling: Coupling,
-    /// `"pivot"` (default) or `"free"`.
-    pub setup: SetupName,
-    /// Fluid.
-    pub fluid: FluidConfig,
-    /// Discretisation.
-    pub discretization: DiscretizationConfig,
-    /// Head.
-    pub head: HeadConfig,
-    /// Flagella.
-    pub flagella: FlagellaConfig,
-    /// Spin rates.
-    pub spin: SpinConfig,
-    /// Time stepping.
-    pub time: TimeConfig,
-    /// Pivot set-up.
-    pub pivot: PivotConfig,
-    /// Free swimming set-up.
-    pub free: FreeConfig,
-}
-
-/// The experiment set-up, validated.
-#[derive(Debug, Clone, PartialEq)]
-pub enum Setup {
-    /// Pivot.
-    Pivot(PivotSetup),
-    /// Free swimming.
-    Free(FreeSetup),
-}
-
-/// A validated run.
-#[derive(Debug, Clone)]
-pub struct RunProblem {
-    /// Hydrodynamic model.
-    pub model: HydroModel,
-    /// Coupling.
-    pub coupling: Coupling,
-    /// Viscosity (Pa s).
-    pub viscosity: f64,
-    /// Density (kg/m^3).
-    pub density: f64,
-    /// Segment length (m).
-    pub segment_length: f64,
-    /// Robot.
-    pub robot: Robot,
-    /// Spin schedule.
-    pub spin: SpinSchedule,
-    /// Time stepping.
-    pub time: TimeStepping,
-    /// ParaView cadence (steps; 0 none).
-    pub vtk_every: usize,
-    /// Set-up.
-    pub setup: Setup,
-}
-
-impl RunConfig {
-    /// Parses TOML.
-    pub fn from_toml(source: &str) -> Result<Self> {
-        super::from_toml_str(source)
-    }
-
-    /// The robot described by `[head]` and `[flagella]`.
-    pub fn robot(&self) -> Result<Robot> {
-        let h = &self.head;
-        let mut head = Head::new(h.radius, h.height, h.mass, h.com_offset, h.c_t, h.c_r, h.gravity);
-        if let Some(c) = h.c_t_coupled {
-            head.c_t_coupled = c;
-        }
-        if let Some(c) = h.c_r_coupled {
-            head.c_r_coupled = c;
-        }
-        if let Some(i) = h.inertia {
-            head.inertia = i;
-        }
-        let f = &self.flagella;
-        let robot = Robot {
-            head,
-            flagellum: FlagellumDesign {
-                helix_radius: f.helix_radius,
-                pitch: f.pitch,
-                axial_length: f.axial_length,
-                filament_radius: f.filament_radius,
-                handedness: f.handedness,
-                shaft_length: f.shaft_length,
-            },
-            spacing: f.spacing,
-            initial_phase: f.phase,
-        };
-        robot.validate()?;
-        Ok(robot)
-    }
-
-    /// Validates everything.
-    pub fn build(&self) -> Result<RunProblem> {
-        self.fluid.validate()?;
-        self.discretization.validate()?;
-        let robot = self.robot()?;
-        // Discretise once to check the segment length against the flagellum.
-        robot.flagella_at(robot.initial_phase, self.discretization.segment_length)?;
-        let time = TimeStepping {
-            dt: self.time.dt,
-            duration: self.time.duration,
-            integrator: self.time.integrator,
-            output_every: self.time.output_every,
-        };
-        time.validate()?;
-        let setup = match self.setup {
-            SetupName::Pivot => {
-                let p = self.pivot.point;
-                let point = Vec3::new(p[0], p[1], p[2]);
-                crate::geometry::finite_point("pivot.point", &point)?;
-                if p[1] != 0.0 {
-                    return Err(FlagellaError::invalid(
-                        "pivot.point",
-                        format!("{p:?}"),
-                        "y must be 0 (the pivot axis is y_B)",
-                    ));
+        for (j, m) in motors.iter().enumerate() {
+            m.validate(&MotorFields {
+                omega: format!("spin.omega[{j}]"),
+                table_time: "spin.table_time".into(),
+                table_omega: "spin.table_omega".into(),
+            })
+            .map_err(|e| match e {
+                // Table rates are rows of two: name the entry `[row][flagellum]`.
+                FlagellaError::InvalidParameter { field, value, allowed } if field.starts_with("spin.table_omega[") => {
+                    FlagellaError::InvalidParameter {
+                        field: format!("{field}[{j}]"),
+                        value,
+                        allowed,
+                    }
                 }
-                crate::error::require_finite("pivot.initial_pitch", self.pivot.initial_pitch)?;
-                crate::error::require_finite("pivot.initial_rate", self.pivot.initial_rate)?;
-                Setup::Pivot(PivotSetup {
-                    pivot: point,
-                    initial_pitch: self.pivot.initial_pitch,
-                    initial_rate: self.pivot.initial_rate,
-                })
+                other => other,
+            })?;
+        }
+        Ok(motors)
+    }
+}
+
+/// One `[[flagellum]]` table: a flagellum's mounting, geometry, phase and motor. Geometry
+/// keys default to the paper's Table I flagellum; `position` is required.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct FlagellumConfig {
+    /// Where the shaft meets the head, body frame (m). Required.
+    pub position: Option<[f64; 3]>,
+    /// The helix axis, head to tip, body frame (unit vector). Default `[0, 0, 1]`.
+    #[serde(default = "default_direction")]
+    pub direction: [f64; 3],
+    /// `"right"` (default) or `"left"`.
+    #[serde(default)]
+    pub handedness: Handedness,
+    /// Helix radius R (m). Default 0.00636.
+    #[serde(default = "default_helix_radius")]
+    pub helix_radius: f64,
+    /// Pitch lambda (m). Default 0.0318.
+    #[serde(default = "default_pitch")]
+    pub pitch: f64,
+    /// Axial length l (m). Default 0.0954.
+    #[serde(default = "default_axial_length")]
+    pub axial_length: f64,
+    /// Filament radius r0 (m). Default 0.00158.
+    #[serde(default = "default_filament_radius")]
+    pub filament_radius: f64,
+    /// Straight shaft before the helix (m). Default 0.005.
+    #[serde(default = "default_shaft_length")]
+    pub shaft_length: f64,
+    /// Initial phase (rad). Default 0.
+    #[serde(default)]
+    pub phase: f64,
+    /// Constant spin rate about `direction` (rad/s), positive counter-clockwise seen from
+    /// the head. Give this or `table_time` with `table_omega`; default 0 (at rest).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub omega: Option<f64>,
+    /// Table times (s), strictly increasing from 0.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub table_time: Option<Vec<f64>>,
+    /// Table rates (rad/s), one per time.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub table_omega: Option<Vec<f64>>,
+    /// `"step"` (default) or `"linear"`.
+    #[serde(default)]
+    pub interpolation: SpinInterpolation,
+}
+
+fn default_direction() -> [f64; 3] {
+    [0.0, 0.0, 1.0]
+}
+fn default_helix_radius() -> f64 {
+    FlagellumDesign::paper().helix_radius
+}
+fn default_pitch() -> f64 {
+    FlagellumDesign::paper().pitch
+}
+fn default_axial_length() -> f64 {
+    FlagellumDesign::paper().axial_length
+}
+fn default_filament_radius() -> f64 {
+    FlagellumDesign::paper().filament_radius
+}
+fn default_shaft_length() -> f64 {
+    FlagellumDesign::paper().shaft_length
+}
+
+impl FlagellumConfig {
+    /// A table with the paper's geometry at `position`, pointing along `+z_B`, spinning at
+    /// `omega`.
+    pub fn at(position: [f64; 3], omega: f64) -> Self {
+        FlagellumConfig {
+            position: Some(position),
+            direction: default_direction(),
+            handedness: Handedness::Right,
+            helix_radius: default_helix_radius(),
+            pitch: default_pitch(),
+            axial_length: default_axial_length(),
+            filament_radius: default_filament_radius(),
+            shaft_length: default_shaft_length(),
+            phase: 0.0,
+            omega: Some(omega),
+            table_time: None,
+            table_omega: None,
+            interpolation: SpinInterpolation::Step,
+        }
+    }
+
+    /// The geometry.
+    pub fn design(&self) -> FlagellumDesign {
+        FlagellumDesign {
+            helix_radius: self.helix_radius,
+            pitch: self.pitch,
+            axial_length: self.axial_length,
+            filament_radius: self.filament_radius,
+            handedness: self.handedness,
+            shaft_length: self.shaft_length,
+        }
+    }
+
+    /// The motor, checked (`flagellum[index].*`).
+    pub fn motor(&self, index: usize) -> Result<Motor> {
+        let field = |k: &str| format!("flagellum[{index}].{k}");
+        let motor = match (self.omega, &self.table_time, &self.table_omega) {
+            (Some(_), Some(_), _) | (Some(_), _, Some(_)) => {
+                return Err(FlagellaError::invalid(
+                    field("omega"),
+                    "with a table",
+                    "give either a constant `omega` or `table_time` with `table_omega`, not both",
+                ))
             }
-            SetupName::Free => {
-                let p = self.free.position;
-                let position = Vec3::new(p[0], p[1], p[2]);
-                crate::geometry::finite_point("free.position", &position)?;
-                let orientation = match self.free.orientation {
-                    Some(q) => {
-                        let quaternion = nalgebra::Quaternion::new(q[0], q[1], q[2], q[3]);
-                        if !q.iter().all(|c| c.is_finite()) || quaternion.norm() == 0.0 {
-                            return Err(FlagellaError::invalid(
-                                "free.orientation",
-                                format!("{q:?}"),
-                                "must be a finite, non-zero quaternion [w, x, y, z]",
-                            ));
-                        }
-                        UnitQuaternion::new_normalize(quaternion)
-                    }
-                    None => {
-                        crate::error::require_finite("free.initial_pitch", self.free.initial_pitch)?;
-                        UnitQuaternion::from_axis_angle(&Vec3::y_axis(), self.free.initial_pitch)
-                    }
-                };
-                Setup::Free(FreeSetup {
-                    position,
-                    orientation,
-                })
+            (Some(w), None, None) => Motor::Constant(w),
+            (None, Some(t), Some(w)) => Motor::Table {
+                times: t.clone(),
+                omegas: w.clone(),
+                interpolation: self.interpolation,
+            },
+            (None, Some(_), None) | (None, None, Some(_)) => {
+                return Err(FlagellaError::invalid(
+                    field("table_time"),
+                    "incomplete",
+                    "a spin table needs both `table_time` and `table_omega`",
+                ))
             }
+            (None, None, None) => Motor::Constant(0.0),
         };
-        Ok(RunProblem {
-            model: self.discretization.model(self.model)?,
-            coupling: self.coupling,
-            viscosity: self.fluid.viscosity,
-            density: self.fluid.density,
-            segment_length: self.discretization.segment_length,
-            robot,
-            spin: self.spin.schedule()?,
-            time,
-            vtk_every: self.time.vtk_every,
-            setup,
+        motor.validate(&MotorFields::flagellum(index))?;
+        Ok(motor)
+    }
+
+    /// The flagellum (`flagellum[index].*` in errors).
+    pub fn flagellum(&self, index: usize) -> Result<Flagellum> {
+        let field = format!("flagellum[{index}]");
+        let position = self.position.ok_or_else(|| {
+            FlagellaError::invalid(
+                format!("{field}.position"),
+                "missing",
+                "is required: where the shaft meets the head, body frame (m)",
+            )
+        })?;
+        let design = self.design();
+        design.validate(&field)?;
+        let position = Vec3::from(position);
+        crate::geometry::finite_point(&format!("{field}.position"), &position)?;
+        let direction = crate::geometry::unit_axis(&format!("{field}.direction"), &Vec3::from(self.direction))?;
+        crate::error::require_finite(&format!("{field}.phase"), self.phase)?;
+        Ok(Flagellum {
+            design,
+            position,
+            direction,
+            phase: self.phase,
+            motor: self.motor(index)?,
         })
     }
 }
 
-impl RunProblem {
-    /// The pivot model of this run with the given set-up and spin schedule.
-    pub fn pivot_model(&self, setup: &PivotSetup, spin: SpinSchedule) -> crate::dynamics::pivot::PivotModel {
-        crate::dynamics::pivot::PivotModel {
-            robot: self.robot.clone(),
-            coupling: self.coupling,
-            viscosity: self.viscosity,
-            setup: setup.clone(),
-            spin,
-            time: self.time,
+/// The robot of a run configuration: the `[[flagellum]]` tables, or the `[flagella]` +
+/// `[spin]` pair (defaults: the paper's robot), on `[head]`.
+pub fn robot(
+    head: &HeadConfig,
+    pair: Option<&FlagellaConfig>,
+    spin: Option<&SpinConfig>,
+    tables: &[FlagellumConfig],
+) -> Result<Robot> {
+    let head = head.head()?;
+    let robot = if tables.is_empty() {
+        let motors = spin.cloned().unwrap_or_default().motors()?;
+        pair.cloned().unwrap_or_default().robot(head, motors)?
+    } else {
+        if pair.is_some() || spin.is_some() {
+            let which = if pair.is_some() { "flagella" } else { "spin" };
+            return Err(FlagellaError::invalid(
+                which,
+                "given with [[flagellum]]",
+                "[[flagellum]] tables describe every flagellum and its motor: leave out the [flagella] \
+                 and [spin] shorthand",
+            ));
         }
-    }
-
-    /// The free-swimming model of this run with the given set-up and spin schedule.
-    pub fn free_model(&self, setup: &FreeSetup, spin: SpinSchedule) -> crate::dynamics::free::FreeModel {
-        crate::dynamics::free::FreeModel {
-            robot: self.robot.clone(),
-            coupling: self.coupling,
-            viscosity: self.viscosity,
-            setup: setup.clone(),
-            spin,
-            time: self.time,
+        if tables.len() > crate::body::robot::MAX_FLAGELLA {
+            return Err(FlagellaError::invalid(
+                "flagellum",
+                format!("{} tables", tables.len()),
+                format!("at most {} flagella", crate::body::robot::MAX_FLAGELLA),
+            ));
         }
-    }
-
-    /// The direct (solve at every call) load provider of this run's robot and model.
-    pub fn direct_loads(
-        &self,
-        request: crate::dynamics::loads::LoadRequest,
-    ) -> crate::dynamics::loads::DirectLoads {
-        crate::dynamics::loads::DirectLoads::new(
-            self.robot.clone(),
-            self.model,
-            self.viscosity,
-            self.segment_length,
-            request,
-        )
-    }
+        let flagella = tables
+            .iter()
+            .enumerate()
+            .map(|(i, t)| t.flagellum(i))
+            .collect::<Result<Vec<_>>>()?;
+        Robot { head, flagella }
+    };
+    robot.validate()?;
+    Ok(robot)
 }

@@ -2,10 +2,13 @@
 //!
 //! Plant: `I beta'' = -c(t) beta' - k sin(beta) + tau(phases, omega) + tau_d(t)`, the RSS
 //! torque of the flagella at their current phases (linear in the applied rates, so a new
-//! rate every step costs one factorisation), integrated by [`crate::dynamics::integrator::step`]
-//! (BDF2 by default) with the loads at the new time level, as [`PivotModel::simulate`].
+//! rate every step costs one factorisation), stepped by the pivot model's own
+//! [`PivotModel::advance`] (BDF2 by default) with the loads at the new time level, exactly as
+//! [`PivotModel::simulate`].
 //!
-//! Actuation: the paper's maximum-torque constraint `f_1 + f_2 = 0`, `omega = (u, -u)`. The
+//! Actuation ([`Actuation`]): one differential rate `u` drives the motors as
+//! `omega_j = u p_j`; the paper's maximum-torque constraint `f_1 + f_2 = 0` is
+//! `p = (1, -1)`, `omega = (u, -u)`. The
 //! controller runs every `sample_period` on the measured pitch and rate (optional Gaussian
 //! noise) and holds its command (zero-order hold); the command is saturated at
 //! `|u| <= u_max` (motor and thrust limits) and the motors follow it with
@@ -20,8 +23,9 @@ use super::inverse::{self, MotorLimits};
 use super::lqr::{self, LqrWeights};
 use super::pid::{Pid, PidGains};
 use super::state_space::{Identification, StateSpace};
-use super::{Noise, Reference};
-use crate::dynamics::integrator::{step, Integrator, PitchCoefficients, PitchState};
+use super::{Actuation, Noise, Reference};
+use crate::dynamics::frame::Frame;
+use crate::dynamics::integrator::PitchState;
 use crate::dynamics::loads::LoadProvider;
 use crate::dynamics::pivot::PivotModel;
 use crate::{FlagellaError, Result, Vec3};
@@ -93,9 +97,10 @@ pub struct ClosedLoopOptions {
     pub disturbance: Option<Disturbance>,
     /// Band `|beta - beta_ref|` for the settling time (rad).
     pub settle_tolerance: f64,
-    /// Record a ParaView [`Frame`](crate::dynamics::pivot::Frame) every this many steps
-    /// (0: none).
+    /// Record a ParaView [`Frame`] every this many steps (0: none).
     pub frame_every: usize,
+    /// How the command drives the motors.
+    pub actuation: Actuation,
 }
 
 impl ClosedLoopOptions {
@@ -145,13 +150,13 @@ pub struct ControlSample {
     /// Last measured pitch (rad).
     pub measured: f64,
     /// Commanded rates after saturation, before the rate limit (rad/s).
-    pub omega_cmd: [f64; 2],
+    pub omega_cmd: Vec<f64>,
     /// Applied rates (rad/s).
-    pub omega: [f64; 2],
+    pub omega: Vec<f64>,
     /// Spin-induced force on the body from each flagellum, body frame (N).
-    pub force: [Vec3; 2],
+    pub force: Vec<Vec3>,
     /// Spin-induced torque of each flagellum about the pivot (N m).
-    pub torque: [Vec3; 2],
+    pub torque: Vec<Vec3>,
     /// Flagellar torque about `y_B` (N m).
     pub torque_y: f64,
     /// The paper's `((f1 - f2) x d/2)_y` (N m).
@@ -217,7 +222,7 @@ pub struct ClosedLoopRun {
     /// The LQR, when used.
     pub lqr: Option<lqr::Lqr>,
     /// Snapshots for visualisation (every `frame_every` steps).
-    pub frames: Vec<crate::dynamics::pivot::Frame>,
+    pub frames: Vec<Frame>,
 }
 
 /// Runs the closed loop. The reference must be reachable within the limits (else
@@ -232,9 +237,10 @@ pub fn simulate_pivot(
     model.time.validate()?;
     model.robot.validate()?;
     options.validate()?;
+    options.actuation.validate(model.robot.count())?;
     let k = model.robot.head.righting_stiffness();
     for &(_, b) in &options.reference.points {
-        inverse::solve(id, k, model.robot.spacing, b, &options.limits)?;
+        inverse::solve(id, k, model.robot.pair_spacing(), b, &options.limits)?;
     }
     let ss = StateSpace::new(model, id);
     let design = match options.controller {
@@ -246,7 +252,7 @@ pub fn simulate_pivot(
     let du_max = options.limits.max_spin_acceleration;
     let steps = model.time.steps();
     let dt = model.time.dt;
-    let inertia = model.inertia();
+    let actuation = &options.actuation;
     let mut noise = Noise::new(options.noise_seed);
     let mut pid = match options.controller {
         ControllerKind::Pid(g) => Some(Pid::new(g)),
@@ -258,28 +264,24 @@ pub fn simulate_pivot(
         beta: model.setup.initial_pitch,
         rate: model.setup.initial_rate,
     };
-    let mut turned = [0.0; 2];
-    let mut omega = [0.0; 2];
+    let mut turned = vec![0.0; model.robot.count()];
+    // The applied differential rate u; the motors run at u p_j.
+    let mut applied = 0.0;
+    let mut omega = actuation.rates(applied);
     let mut frames = Vec::new();
-    let response = loads.response(model.robot.phase_after(turned))?;
-    let (torque, damping) = model.torque_and_damping(&response, omega);
-    let mut coefficients = PitchCoefficients {
-        inertia,
-        damping,
-        stiffness: k,
-        torque: torque + options.disturbance.map_or(0.0, |d| d.at(0.0)),
-    };
-    if model.time.integrator == Integrator::Overdamped {
-        state.rate = (coefficients.torque - k * state.beta.sin()) / damping;
+    let response = loads.response(&model.robot.phase_after(&turned))?;
+    let mut coefficients = model.coefficients(&response, &omega, options.disturbance.map_or(0.0, |d| d.at(0.0)));
+    if model.time.integrator == crate::dynamics::integrator::Integrator::Overdamped {
+        state = model.initial_state(&coefficients);
     }
     let record = |t: f64,
                   state: &PitchState,
                   response: &crate::dynamics::loads::PhaseResponse,
-                  omega: [f64; 2],
+                  omega: &[f64],
                   cmd: f64,
                   measured: f64,
                   tau_d: f64,
-                  coefficients: &PitchCoefficients| {
+                  coefficients: &crate::dynamics::integrator::PitchCoefficients| {
         let l = response.loads(omega);
         let resistance = response.resistance.map_or(0.0, |m| -m[(4, 4)] * state.rate);
         ControlSample {
@@ -288,12 +290,12 @@ pub fn simulate_pivot(
             rate: state.rate,
             reference: options.reference.value(t),
             measured,
-            omega_cmd: [cmd, -cmd],
-            omega,
-            force: l.force,
-            torque: l.torque,
+            omega_cmd: actuation.rates(cmd),
+            omega: omega.to_vec(),
             torque_y: coefficients.torque - tau_d + resistance,
             torque_approx_y: model.approximate_torque_y(&l.force),
+            force: l.force,
+            torque: l.torque,
             disturbance: tau_d,
         }
     };
@@ -302,7 +304,7 @@ pub fn simulate_pivot(
         0.0,
         &state,
         &response,
-        omega,
+        &omega,
         0.0,
         state.beta,
         tau_d0,
@@ -355,8 +357,8 @@ pub fn simulate_pivot(
                 1.0
             } else if raw < -u_max {
                 -1.0
-            } else if (command - omega[0]).abs() > du_max * ts.max(h) {
-                (command - omega[0]).signum()
+            } else if (command - applied).abs() > du_max * ts.max(h) {
+                (command - applied).signum()
             } else {
                 0.0
             };
@@ -386,50 +388,28 @@ pub fn simulate_pivot(
                 next_sample += options.sample_period;
             }
         }
-        let delta = (command - omega[0]).clamp(-du_max * h, du_max * h);
-        let new_omega = [omega[0] + delta, -(omega[0] + delta)];
+        let delta = (command - applied).clamp(-du_max * h, du_max * h);
+        applied += delta;
+        let new_omega = actuation.rates(applied);
         peak_acc = peak_acc.max(delta.abs() / h);
-        for j in 0..2 {
+        for j in 0..turned.len() {
             turned[j] += 0.5 * (omega[j] + new_omega[j]) * h;
         }
         omega = new_omega;
-        let response = loads.response(model.robot.phase_after(turned))?;
-        let (torque, damping) = model.torque_and_damping(&response, omega);
+        let response = loads.response(&model.robot.phase_after(&turned))?;
         let tau_d = options.disturbance.map_or(0.0, |d| d.at(t));
-        let new_coefficients = PitchCoefficients {
-            inertia,
-            damping,
-            stiffness: k,
-            torque: torque + tau_d,
-        };
-        let prev = if (h - dt).abs() < 1e-12 * dt {
-            previous
-        } else {
-            None
-        };
-        let next = step(
-            model.time.integrator,
-            h,
-            prev,
-            state,
-            &coefficients,
-            &new_coefficients,
-        );
-        if !next.beta.is_finite() || !next.rate.is_finite() {
-            return Err(FlagellaError::NonFinite {
-                quantity: format!("closed-loop pitch at t = {t:.4} s"),
-            });
-        }
+        let new_coefficients = model.coefficients(&response, &omega, tau_d);
+        let next = model.advance(previous, state, &coefficients, &new_coefficients, h, t)?;
         previous = Some(state);
         state = next;
         coefficients = new_coefficients;
-        all.push((t, state.beta, options.reference.value(t), omega[0].abs()));
+        all.push((t, state.beta, options.reference.value(t), applied.abs()));
         if n % model.time.output_every == 0 || n == steps {
             samples.push(record(
                 t,
                 &state,
                 &response,
-                omega,
+                &omega,
                 command,
                 measured,
                 tau_d,
@@ -437,7 +417,7 @@ pub fn simulate_pivot(
             ));
         }
         if options.frame_every > 0 && (n % options.frame_every == 0 || n == steps) {
-            frames.push(pivot_frame(t, state.beta, &model.setup.pivot, &response, omega));
+            frames.push(model.frame(t, state.beta, &response, &omega));
         }
         progress(n, steps);
     }
@@ -465,24 +445,6 @@ pub fn simulate_pivot(
         lqr: design,
         frames,
     })
-}
-
-/// The body-frame snapshot at pitch `beta` about `pivot` (inertial origin at the pivot).
-fn pivot_frame(
-    time: f64,
-    beta: f64,
-    pivot: &crate::Vec3,
-    response: &crate::dynamics::loads::PhaseResponse,
-    omega: [f64; 2],
-) -> crate::dynamics::pivot::Frame {
-    let rotation = nalgebra::UnitQuaternion::from_axis_angle(&crate::Vec3::y_axis(), beta);
-    crate::dynamics::pivot::Frame {
-        time,
-        rotation,
-        translation: -(rotation * pivot),
-        filaments: response.filaments.clone(),
-        densities: response.densities(omega),
-    }
 }
 
 fn state_error(beta: f64, reference: f64) -> f64 {

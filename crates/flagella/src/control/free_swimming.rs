@@ -1,7 +1,8 @@
 //! Free swimming: turn the axis `z_B` to a target direction with the two spin rates, then
 //! swim along it (the paper's future work; beyond the paper).
 //!
-//! Write `omega = u_c (1, 1) + u_d (1, -1)`. A short identification ([`FreeTurnMap`])
+//! Write `omega = u_c c + u_d p` with the [`Actuation`] pattern `p` (the paper's pair:
+//! `(1, -1)`) and its common pattern `c` (`(1, 1)`). A short identification ([`FreeTurnMap`])
 //! period-averages the overdamped body velocity `D^-1 W` per unit `u_d` and per unit `u_c`
 //! at the reference orientation: counter-rotation rotates the body about a fixed body axis
 //! `n` (mostly in the `x_B y_B` plane: for the paper's robot its `x_B` part is twice its
@@ -27,6 +28,7 @@
 //! balanced robot (`com_offset = 0`) can point anywhere.
 
 use super::inverse::MotorLimits;
+use super::Actuation;
 use crate::dynamics::free::{FreeModel, FreeState};
 use crate::dynamics::loads::LoadProvider;
 use crate::{FlagellaError, Result, Vec3};
@@ -56,28 +58,31 @@ impl FreeTurnMap {
     pub fn identify(
         model: &FreeModel,
         loads: &mut dyn LoadProvider,
+        actuation: &Actuation,
         omega: f64,
         samples: usize,
     ) -> Result<Self> {
         crate::error::require_positive("control.identification_omegas", omega.abs())?;
+        actuation.validate(model.robot.count())?;
         let period = 2.0 * std::f64::consts::PI / omega.abs();
-        let mut run = |w: [f64; 2]| -> Result<(Vec3, Vec3, Vec3)> {
+        let mut run = |w: Vec<f64>| -> Result<(Vec3, Vec3, Vec3)> {
             let mut torque = Vec3::zeros();
             let mut rotation = Vec3::zeros();
             let mut velocity = Vec3::zeros();
             for m in 0..samples {
                 let t = period * m as f64 / samples as f64;
-                let response = loads.response(model.robot.phase_after([w[0] * t, w[1] * t]))?;
-                torque += response.loads(w).total().1;
-                let nu = model.overdamped_velocity(&response, w, &UnitQuaternion::identity())?;
+                let turned: Vec<f64> = w.iter().map(|r| r * t).collect();
+                let response = loads.response(&model.robot.phase_after(&turned))?;
+                torque += response.loads(&w).total().1;
+                let nu = model.overdamped_velocity(&response, &w, &UnitQuaternion::identity())?;
                 velocity += Vec3::new(nu[0], nu[1], nu[2]);
                 rotation += Vec3::new(nu[3], nu[4], nu[5]);
             }
             let s = samples as f64 * omega;
             Ok((torque / s, rotation / s, velocity / s))
         };
-        let (td, rd, vd) = run([omega, -omega])?;
-        let (tc, rc, vc) = run([omega, omega])?;
+        let (td, rd, vd) = run(actuation.rates(omega))?;
+        let (tc, rc, vc) = run(actuation.common().rates(omega))?;
         Ok(FreeTurnMap {
             omega,
             differential_torque: td.into(),
@@ -91,8 +96,11 @@ impl FreeTurnMap {
 }
 
 /// Options of the free-swimming controller.
-#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct FreeControlOptions {
+    /// How the commands drive the motors (differential pattern; the common mode drives the
+    /// same motors with `+1`).
+    pub actuation: Actuation,
     /// Target direction (inertial, normalised on use).
     pub target: [f64; 3],
     /// Motor limits.
@@ -117,9 +125,9 @@ pub struct FreeControlSample {
     /// State.
     pub state: FreeState,
     /// Commanded rates after saturation (rad/s).
-    pub omega_cmd: [f64; 2],
+    pub omega_cmd: Vec<f64>,
     /// Applied rates (rad/s).
-    pub omega: [f64; 2],
+    pub omega: Vec<f64>,
     /// Angle between `z_B` and the target (rad).
     pub angle_to_target: f64,
     /// Roll misalignment `psi` (rad).
@@ -127,7 +135,7 @@ pub struct FreeControlSample {
     /// 0 turning, 1 swimming.
     pub phase: u8,
     /// Spin-induced force of each flagellum, body frame (N).
-    pub force: [Vec3; 2],
+    pub force: Vec<Vec3>,
     /// Total spin-induced torque about the COG, body frame (N m).
     pub torque: Vec3,
 }
@@ -161,6 +169,7 @@ pub fn simulate_free(
 ) -> Result<FreeControlRun> {
     model.time.validate()?;
     model.robot.validate()?;
+    options.actuation.validate(model.robot.count())?;
     let target = Vec3::from(options.target);
     if !target.iter().all(|c| c.is_finite()) || target.norm() == 0.0 {
         return Err(FlagellaError::invalid(
@@ -202,7 +211,9 @@ pub fn simulate_free(
         velocity: Vec3::zeros(),
         angular_velocity: Vec3::zeros(),
     };
-    let law = |state: &FreeState, swimming: bool| -> (f64, f64, f64, [f64; 2]) {
+    let differential = &options.actuation.pattern;
+    let common = options.actuation.common().pattern;
+    let law = |state: &FreeState, swimming: bool| -> (f64, f64, f64, Vec<f64>) {
         let t_b = state.orientation.inverse() * target;
         let theta = z.dot(&t_b).clamp(-1.0, 1.0).acos();
         let e = z.cross(&t_b);
@@ -227,34 +238,39 @@ pub fn simulate_free(
                 s * options.turn_gain * theta * psi.cos().powi(2) / n_norm,
             )
         };
-        let mut w = [uc + ud, uc - ud];
-        let big = w[0].abs().max(w[1].abs());
+        let mut w: Vec<f64> = common
+            .iter()
+            .zip(differential)
+            .map(|(c, p)| uc * c + ud * p)
+            .collect();
+        let big = w.iter().fold(0.0f64, |m, v| m.max(v.abs()));
         if big > w_max {
-            w = w.map(|v| v * w_max / big);
+            w.iter_mut().for_each(|v| *v = *v * w_max / big);
         }
         (theta, psi, 0.0, w)
     };
-    let mut turned = [0.0; 2];
-    let mut omega = [0.0; 2];
-    let response = loads.response(model.robot.phase_after(turned))?;
+    let n_motors = model.robot.count();
+    let mut turned = vec![0.0; n_motors];
+    let mut omega = vec![0.0; n_motors];
+    let response = loads.response(&model.robot.phase_after(&turned))?;
     let mut swimming = false;
     let (theta0, psi0, _, _) = law(&state, false);
-    let l = response.loads(omega);
+    let l = response.loads(&omega);
     let mut samples = vec![FreeControlSample {
         time: 0.0,
         state,
-        omega_cmd: [0.0; 2],
-        omega,
+        omega_cmd: vec![0.0; n_motors],
+        omega: omega.clone(),
         angle_to_target: theta0,
         roll_error: psi0,
         phase: 0,
-        force: l.force,
         torque: l.total().1,
+        force: l.force,
     }];
     let mut aligned_at = None;
     let mut swim_start: Option<(f64, Vec3)> = None;
     let mut next_sample = 0.0;
-    let mut command = [0.0; 2];
+    let mut command = vec![0.0; n_motors];
     let mut theta = theta0;
     let mut psi = psi0;
     let mut peak: f64 = 0.0;
@@ -279,8 +295,8 @@ pub fn simulate_free(
                 next_sample += options.sample_period;
             }
         }
-        let mut new_omega = [0.0; 2];
-        for j in 0..2 {
+        let mut new_omega = vec![0.0; n_motors];
+        for j in 0..n_motors {
             let d = (command[j] - omega[j]).clamp(-dw_max * h, dw_max * h);
             new_omega[j] = omega[j] + d;
             peak_acc = peak_acc.max(d.abs() / h);
@@ -288,21 +304,21 @@ pub fn simulate_free(
             peak = peak.max(new_omega[j].abs());
         }
         omega = new_omega;
-        let response = loads.response(model.robot.phase_after(turned))?;
-        state = model.advance(&state, &response, omega, h, t)?;
+        let response = loads.response(&model.robot.phase_after(&turned))?;
+        state = model.advance(&state, &response, &omega, h, t)?;
         if step_index % model.time.output_every == 0 || step_index == steps {
-            let l = response.loads(omega);
+            let l = response.loads(&omega);
             let t_b = state.orientation.inverse() * target;
             samples.push(FreeControlSample {
                 time: t,
                 state,
-                omega_cmd: command,
-                omega,
+                omega_cmd: command.clone(),
+                omega: omega.clone(),
                 angle_to_target: z.dot(&t_b).clamp(-1.0, 1.0).acos(),
                 roll_error: psi,
                 phase: u8::from(swimming),
-                force: l.force,
                 torque: l.total().1,
+                force: l.force,
             });
         }
         progress(step_index, steps);

@@ -47,24 +47,25 @@ impl MotorLimits {
 pub struct InverseSolution {
     /// Reference pitch (rad).
     pub beta_ref: f64,
-    /// Spin rates `(u, -u)` (rad/s).
-    pub omega: [f64; 2],
+    /// Spin rates `u p_j` (rad/s).
+    pub omega: Vec<f64>,
     /// `|u|` in rpm.
     pub rpm: f64,
-    /// Thrusts `K omega_j` (N).
-    pub thrust: [f64; 2],
+    /// Thrusts `K omega_j` of the driven motors (N).
+    pub thrust: Vec<f64>,
     /// Steady torque `G u = k sin(beta_ref)` (N m).
     pub torque: f64,
     /// `u` of the linearised model `G u = k beta_ref` (rad/s).
     pub omega_linearised: f64,
-    /// `u` of the paper's formula `K u d = k beta_ref` with our simulated `K` (rad/s).
-    pub omega_paper_formula: f64,
+    /// `u` of the paper's formula `K u d = k beta_ref` with our simulated `K` (rad/s); the
+    /// paper's pair only.
+    pub omega_paper_formula: Option<f64>,
     /// The same in rpm.
-    pub rpm_paper_formula: f64,
+    pub rpm_paper_formula: Option<f64>,
     /// `u` of the paper's formula with the paper's `K = 6e-4 N s/rad` (rad/s).
-    pub omega_paper_formula_paper_k: f64,
+    pub omega_paper_formula_paper_k: Option<f64>,
     /// The same in rpm.
-    pub rpm_paper_formula_paper_k: f64,
+    pub rpm_paper_formula_paper_k: Option<f64>,
     /// The paper's stated 201.6 rpm (not derived).
     pub rpm_paper_stated: f64,
     /// Steady pitch the paper's 201.6 rpm gives in our model (rad).
@@ -84,11 +85,12 @@ pub fn steady_rate(id: &Identification, stiffness: f64, beta: f64) -> f64 {
     stiffness * beta.sin() / id.differential_gain
 }
 
-/// Solves the inverse problem for `beta_ref` (rad, `|beta_ref| < pi/2`).
+/// Solves the inverse problem for `beta_ref` (rad, `|beta_ref| < pi/2`); `spacing` is the
+/// pair's axis distance `d` for the paper's formula (`None`: not a pair).
 pub fn solve(
     id: &Identification,
     stiffness: f64,
-    spacing: f64,
+    spacing: Option<f64>,
     beta_ref: f64,
     limits: &MotorLimits,
 ) -> Result<InverseSolution> {
@@ -125,20 +127,20 @@ pub fn solve(
         });
     }
     let k = id.thrust_slope;
-    let paper = stiffness * beta_ref / (spacing * k.abs());
-    let paper_k = stiffness * beta_ref / (spacing * PAPER_THRUST_SLOPE);
+    let paper = spacing.map(|d| stiffness * beta_ref / (d * k.abs()));
+    let paper_k = spacing.map(|d| stiffness * beta_ref / (d * PAPER_THRUST_SLOPE));
     let at_paper = PAPER_STATED_RPM * 2.0 * std::f64::consts::PI / 60.0;
     Ok(InverseSolution {
         beta_ref,
-        omega: [u, -u],
+        omega: id.pattern.iter().map(|p| u * p).collect(),
         rpm: rpm(u.abs()),
-        thrust: [k * u, -k * u],
+        thrust: id.pattern.iter().map(|p| k * (u * p)).collect(),
         torque: id.differential_gain * u,
         omega_linearised: stiffness * beta_ref / id.differential_gain,
         omega_paper_formula: paper,
-        rpm_paper_formula: rpm(paper.abs()),
+        rpm_paper_formula: paper.map(|u| rpm(u.abs())),
         omega_paper_formula_paper_k: paper_k,
-        rpm_paper_formula_paper_k: rpm(paper_k.abs()),
+        rpm_paper_formula_paper_k: paper_k.map(|u| rpm(u.abs())),
         rpm_paper_stated: PAPER_STATED_RPM,
         beta_at_paper_rpm: (id.differential_gain.abs() * at_paper / stiffness)
             .min(1.0)

@@ -14,7 +14,11 @@
 //!   spin rates, then swimming along it (the paper's future work).
 //!
 //! The commands change in time, so the flagellar phases are integrated here from the applied
-//! rates, `phase_j(t) = phase_j(0) - int omega_j dt` ([`crate::body::Robot::phase_after`]).
+//! rates, `phase_j(t) = phase_j(0) - chi_j int omega_j dt` ([`crate::body::Robot::phase_after`]).
+//!
+//! A controller acts on any subset of the motors through an [`Actuation`] pattern: one
+//! scalar command `u` sets `omega_j = u p_j` (`p_j = 0`: motor `j` at rest); the paper's pair
+//! uses `p = (1, -1)`.
 
 pub mod closed_loop;
 pub mod free_swimming;
@@ -35,6 +39,60 @@ pub use state_space::{Identification, StateSpace};
 
 use crate::{FlagellaError, Result};
 use serde::{Deserialize, Serialize};
+
+/// How one scalar command drives the motors: `omega_j = u p_j`.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Actuation {
+    /// `p_j` in `[-1, 1]`, the largest magnitude 1; `0` leaves motor `j` at rest.
+    pub pattern: Vec<f64>,
+}
+
+impl Actuation {
+    /// The paper's maximum-torque pattern of its pair, `f_1 + f_2 = 0`: `p = (1, -1)`.
+    pub fn paper() -> Self {
+        Actuation {
+            pattern: vec![1.0, -1.0],
+        }
+    }
+
+    /// The default for `count` flagella: the paper's `(1, -1)` for two, none otherwise.
+    pub fn default_for(count: usize) -> Option<Self> {
+        (count == 2).then(Actuation::paper)
+    }
+
+    /// Checks the pattern against a robot of `count` flagella (field `control.pattern`).
+    pub fn validate(&self, count: usize) -> Result<()> {
+        let bad = |why: String| {
+            FlagellaError::invalid("control.pattern", format!("{:?}", self.pattern), why)
+        };
+        if self.pattern.len() != count {
+            return Err(bad(format!("needs one entry per flagellum ({count})")));
+        }
+        if self.pattern.iter().any(|p| !p.is_finite() || p.abs() > 1.0) {
+            return Err(bad("entries must lie in [-1, 1]".into()));
+        }
+        if self.pattern.iter().fold(0.0f64, |m, p| m.max(p.abs())) != 1.0 {
+            return Err(bad("the largest |entry| must be 1 (the motor limit applies to it)".into()));
+        }
+        Ok(())
+    }
+
+    /// The motor rates for the command `u` (rad/s).
+    pub fn rates(&self, u: f64) -> Vec<f64> {
+        self.pattern.iter().map(|p| u * p).collect()
+    }
+
+    /// The common (co-rotating) pattern of the same motors: `1` where `p_j != 0`.
+    pub fn common(&self) -> Actuation {
+        Actuation {
+            pattern: self
+                .pattern
+                .iter()
+                .map(|p| if *p == 0.0 { 0.0 } else { 1.0 })
+                .collect(),
+        }
+    }
+}
 
 /// How a reference schedule is read between its points.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]

@@ -7,16 +7,19 @@
 //!
 //! * The paper's input is the pair of thrusts, `B_f = d/(2 I) [[0, 0], [1, -1]]`, with
 //!   `f_j = K omega_j` and the tail torque `(f1 - f2) d/2`.
-//! * Ours is the pair of spin rates, `B = [[0, 0], [(C + G)/(2I), (C - G)/(2I)]]`, where
-//!   `G` is the period-averaged exact torque about the pivot per unit differential rate
-//!   (`omega = (u, -u)`) and `C` the same for the common rate (`omega = (u, u)`), both the
-//!   slopes of simulated period averages at two or more rates fitted through the origin
-//!   ([`Identification::identify`]); `K` is the simulated thrust slope. MODEL.md section 6:
-//!   `f_j = K omega_j` with the sign of the rotation sense.
+//! * Ours is the differential rate `u` of an [`Actuation`] pattern (`omega_j = u p_j`; the
+//!   paper's pair `p = (1, -1)`), `b = [0, G/I]`, where `G` is the period-averaged exact
+//!   torque about the pivot per unit `u` and `C` the same for the common rate
+//!   (`omega_j = u |sgn p_j|`), both the slopes of simulated period averages at two or more
+//!   rates fitted through the origin ([`Identification::identify`]); `K` is the simulated
+//!   thrust slope. For the pair the per-motor input matrix is
+//!   `B = [[0, 0], [(C + G)/(2I), (C - G)/(2I)]]`. docs/model.md section 6: `f_j = K omega_j`
+//!   with the sign of the rotation sense.
 //!
 //! Steady state (`u` constant, `beta' = 0`): `k sin(beta_ss) = G u` (the paper's linear
 //! `beta_ss = (f1 - f2) d / (2 m g r_m)` is its small-angle form with `G ~ -d K`).
 
+use super::Actuation;
 use crate::dynamics::loads::LoadProvider;
 use crate::dynamics::pivot::PivotModel;
 use crate::{FlagellaError, Result};
@@ -27,18 +30,21 @@ use nalgebra::{Matrix2, Vector2};
 pub struct Identification {
     /// Rates used for the fit (rad/s).
     pub omegas: Vec<f64>,
+    /// The actuation pattern the gains refer to.
+    pub pattern: Vec<f64>,
     /// `G`: effective period-averaged torque about the pivot (`<tau/c>/<1/c>`, equal to
-    /// `<tau>` in the paper coupling) per unit differential rate `u`, `omega = (u, -u)`
+    /// `<tau>` in the paper coupling) per unit differential rate `u`, `omega_j = u p_j`
     /// (N m s/rad).
     pub differential_gain: f64,
-    /// `C`: the same per unit common rate, `omega = (u, u)` (N m s/rad).
+    /// `C`: the same per unit common rate, `omega_j = u |sgn p_j|` (N m s/rad).
     pub common_gain: f64,
-    /// `K`: period-averaged thrust (`z_B` force on the body) of one flagellum per unit of its
-    /// own rate in counter-rotation (N s/rad); negative: `omega > 0` pushes towards `-z_B`.
+    /// `K`: period-averaged thrust (`z_B` force on the body) of one driven flagellum per unit
+    /// of its own rate in the differential pattern, averaged over the driven flagella
+    /// (N s/rad); negative: `omega > 0` pushes towards `-z_B`.
     pub thrust_slope: f64,
     /// The paper's approximate torque `((f1 - f2) x d/2)_y` per unit `u` (N m s/rad),
-    /// `= -d K` in our frame.
-    pub paper_torque_gain: f64,
+    /// `= -d K` in our frame (the paper's pair only).
+    pub paper_torque_gain: Option<f64>,
     /// Half peak-to-peak torque oscillation per unit `u` (N m s/rad).
     pub torque_oscillation_per_rate: f64,
     /// Largest relative deviation of the per-rate values from the fitted slope (linearity).
@@ -53,9 +59,11 @@ impl Identification {
     pub fn identify(
         model: &PivotModel,
         loads: &mut dyn LoadProvider,
+        actuation: &Actuation,
         omegas: &[f64],
         samples: usize,
     ) -> Result<Self> {
+        actuation.validate(model.robot.count())?;
         if omegas.len() < 2 || omegas.iter().any(|w| !w.is_finite() || *w == 0.0) {
             return Err(FlagellaError::invalid(
                 "control.identification_omegas",
@@ -75,12 +83,19 @@ impl Identification {
         let mut thrust = Vec::new();
         let mut amplitude = Vec::new();
         let mut damping = 0.0;
+        let common_pattern = actuation.common();
+        let driven: f64 = actuation.pattern.iter().map(|p| p.abs()).sum();
         for &w in omegas {
-            let d = model.period_average(loads, [w, -w], samples)?;
-            let c = model.period_average(loads, [w, w], samples)?;
+            let d = model.period_average(loads, &actuation.rates(w), samples)?;
+            let c = model.period_average(loads, &common_pattern.rates(w), samples)?;
             diff.push(d.torque_over_damping / d.inverse_damping);
             common.push(c.torque_over_damping / c.inverse_damping);
-            thrust.push(0.5 * (d.thrust[0] - d.thrust[1]));
+            let own: f64 = actuation
+                .pattern
+                .iter()
+                .zip(&d.thrust)
+                .fold(0.0, |s, (p, t)| s + t * p);
+            thrust.push(own / driven);
             amplitude.push(d.torque_amplitude * w.signum());
             damping += d.damping / omegas.len() as f64;
         }
@@ -96,12 +111,14 @@ impl Identification {
             .map(|(w, y)| ((y / w - g) / g).abs())
             .fold(0.0, f64::max);
         let k = fit(&thrust);
+        let pair = model.robot.pair_spacing().filter(|_| *actuation == Actuation::paper());
         Ok(Identification {
+            pattern: actuation.pattern.clone(),
             omegas: omegas.to_vec(),
             differential_gain: g,
             common_gain: fit(&common),
             thrust_slope: k,
-            paper_torque_gain: -model.robot.spacing * k,
+            paper_torque_gain: pair.map(|d| -d * k),
             torque_oscillation_per_rate: fit(&amplitude).abs(),
             linearity_deviation: deviation,
             damping,
@@ -114,12 +131,14 @@ impl Identification {
 pub struct StateSpace {
     /// `A = [[0, 1], [-k/I, -c/I]]`.
     pub a: Matrix2<f64>,
-    /// `B` for the spin rates (columns `omega_1`, `omega_2`), 1/s^2 per rad/s.
-    pub b: Matrix2<f64>,
-    /// `B` for the differential rate `u` alone (`omega = (u, -u)`): `[0, G/I]`.
+    /// `B` for the two spin rates of the paper's pair (columns `omega_1`, `omega_2`),
+    /// 1/s^2 per rad/s; `None` for other actuations.
+    pub b: Option<Matrix2<f64>>,
+    /// `b` for the differential rate `u` (`omega_j = u p_j`): `[0, G/I]`.
     pub b_differential: Vector2<f64>,
-    /// The paper's `B_f = d/(2I) [[0, 0], [1, -1]]` for thrust magnitudes (1/(kg m)).
-    pub b_paper_thrust: Matrix2<f64>,
+    /// The paper's `B_f = d/(2I) [[0, 0], [1, -1]]` for thrust magnitudes (1/(kg m)); the
+    /// paper's pair only.
+    pub b_paper_thrust: Option<Matrix2<f64>>,
     /// Inertia about the pivot `I` (kg m^2).
     pub inertia: f64,
     /// Damping `c` (N m s).
@@ -139,13 +158,17 @@ impl StateSpace {
         let stiffness = model.robot.head.righting_stiffness();
         let a = Matrix2::new(0.0, 1.0, -stiffness / inertia, -damping / inertia);
         let (g, c) = (id.differential_gain, id.common_gain);
-        let b = Matrix2::new(0.0, 0.0, 0.5 * (c + g) / inertia, 0.5 * (c - g) / inertia);
-        let half = model.robot.spacing / (2.0 * inertia);
+        let pair = id.pattern == Actuation::paper().pattern;
+        let b = pair.then(|| Matrix2::new(0.0, 0.0, 0.5 * (c + g) / inertia, 0.5 * (c - g) / inertia));
+        let b_paper_thrust = model.robot.pair_spacing().filter(|_| pair).map(|d| {
+            let half = d / (2.0 * inertia);
+            Matrix2::new(0.0, 0.0, half, -half)
+        });
         StateSpace {
             a,
             b,
             b_differential: Vector2::new(0.0, g / inertia),
-            b_paper_thrust: Matrix2::new(0.0, 0.0, half, -half),
+            b_paper_thrust,
             inertia,
             damping,
             stiffness,

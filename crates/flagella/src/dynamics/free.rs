@@ -1,21 +1,22 @@
 //! The free swimmer: 6 degrees of freedom with a unit quaternion (paper's `Q = [x, x', q,
-//! omega_B]`, MODEL.md section 3).
+//! omega_B]`, docs/model.md section 3).
 //!
 //! With body-frame velocities `nu = [V_B; W_B]` of the COG,
 //! `m (V_B' + W_B x V_B) = F_B`, `J W_B' + W_B x J W_B = T_B`, where the wrench on the body is
 //! the spin-induced flagellar wrench, the drag `-D nu` and the gravity-buoyancy couple
 //! `m g r_m (z_B x z_I)` of the offset centre of mass (neutral buoyancy: no net force).
-//! `D` is the head drag `diag(c_t, c_t, c_t, c_r, c_r, c_r)` (paper) or, coupled, the
-//! head-only drag plus the flagella's resistance matrix about the COG.
+//! `D` is the head's diagonal drag (paper: the isotropic `diag(c_t, c_t, c_t, c_r, c_r, c_r)`
+//! of the fitted cylinder) or, coupled, the head-only drag plus the flagella's resistance
+//! matrix about the COG. The wrench sums over all flagella.
 //!
 //! Step (semi-implicit Euler, first order, stable for any `dt c / m`):
 //! `(M/dt + D) nu_{n+1} = M nu_n / dt + W_spin(t_{n+1}) + W_g(q_n) - gyro(nu_n)`, then
 //! `q_{n+1} = q_n exp(W_{n+1} dt / 2)` (unit by construction, renormalised) and
 //! `x_{n+1} = x_n + dt R(q_{n+1}) V_{n+1}`. Overdamped limit: `D nu = W_spin + W_g`.
 
-use super::integrator::Integrator;
+use super::frame::Frame;
+use super::integrator::{Integrator, TimeStepping};
 use super::loads::{LoadProvider, LoadRequest, PhaseResponse};
-use super::pivot::{Frame, TimeStepping};
 use super::Coupling;
 use crate::body::{Robot, SpinSchedule};
 use crate::{FlagellaError, Mat6, Result, Vec3};
@@ -72,11 +73,11 @@ pub struct FreeSample {
     /// State.
     pub state: FreeState,
     /// Spin rates (rad/s).
-    pub omega: [f64; 2],
+    pub omega: Vec<f64>,
     /// Spin-induced force on the body from each flagellum, body frame (N).
-    pub force: [Vec3; 2],
+    pub force: Vec<Vec3>,
     /// Spin-induced torque on the body from each flagellum about the COG, body frame (N m).
-    pub torque: [Vec3; 2],
+    pub torque: Vec<Vec3>,
 }
 
 /// Output of a free run.
@@ -118,9 +119,8 @@ impl FreeModel {
     /// The drag matrix `D` of the body at a phase response (body frame, about the COG).
     pub fn drag_matrix(&self, response: &PhaseResponse) -> Mat6 {
         let coupled = self.coupling == Coupling::Coupled;
-        let c_t = self.robot.head.translational_drag(self.viscosity, coupled);
-        let c_r = self.robot.head.rotational_drag(self.viscosity, coupled);
-        let mut d = Mat6::from_diagonal(&Vector6::new(c_t, c_t, c_t, c_r, c_r, c_r));
+        let (t, r) = self.robot.head.drag(self.viscosity, coupled);
+        let mut d = Mat6::from_diagonal(&Vector6::new(t.x, t.y, t.z, r.x, r.y, r.z));
         if let Some(k) = response.resistance {
             d += k;
         }
@@ -140,6 +140,32 @@ impl FreeModel {
         self.robot.head.righting_stiffness() * Vec3::z().cross(&up_in_body)
     }
 
+    /// Checks the model's parts (fields as in the run configuration).
+    pub fn validate(&self) -> Result<()> {
+        self.time.validate()?;
+        self.spin.validate()?;
+        self.robot.validate()?;
+        if self.spin.len() != self.robot.count() {
+            return Err(FlagellaError::invalid(
+                "flagellum",
+                format!("{} motors for {} flagella", self.spin.len(), self.robot.count()),
+                "one motor per flagellum",
+            ));
+        }
+        crate::geometry::finite_point("free.position", &self.setup.position)
+    }
+
+    /// The snapshot of `state` for visualisation.
+    pub fn frame(&self, time: f64, state: &FreeState, response: &PhaseResponse, omega: &[f64]) -> Frame {
+        Frame {
+            time,
+            rotation: state.orientation,
+            translation: state.position,
+            filaments: response.filaments.clone(),
+            densities: response.densities(omega),
+        }
+    }
+
     /// Integrates the motion, recording a [`Frame`] every `frame_every` steps (0: none);
     /// `progress(step, total)` after every step.
     pub fn simulate(
@@ -148,10 +174,7 @@ impl FreeModel {
         frame_every: usize,
         progress: &mut dyn FnMut(usize, usize),
     ) -> Result<FreeRun> {
-        self.time.validate()?;
-        self.spin.validate()?;
-        self.robot.validate()?;
-        crate::geometry::finite_point("free.position", &self.setup.position)?;
+        self.validate()?;
         let steps = self.time.steps();
         let dt = self.time.dt;
         let overdamped = self.time.integrator == Integrator::Overdamped;
@@ -161,49 +184,42 @@ impl FreeModel {
             velocity: Vec3::zeros(),
             angular_velocity: Vec3::zeros(),
         };
-        let evaluate = |loads: &mut dyn LoadProvider, t: f64| -> Result<(PhaseResponse, [f64; 2])> {
+        let evaluate = |loads: &mut dyn LoadProvider, t: f64| -> Result<(PhaseResponse, Vec<f64>)> {
             let omega = self.spin.omega(t);
-            let phase = self.robot.phase_after(self.spin.turned(t));
-            Ok((loads.response(phase)?, omega))
+            let phase = self.robot.phase_after(&self.spin.turned(t));
+            Ok((loads.response(&phase)?, omega))
         };
-        let sample = |t: f64, state: &FreeState, response: &PhaseResponse, omega: [f64; 2]| {
+        let sample = |t: f64, state: &FreeState, response: &PhaseResponse, omega: &[f64]| {
             let l = response.loads(omega);
             FreeSample {
                 time: t,
                 state: *state,
-                omega,
+                omega: omega.to_vec(),
                 force: l.force,
                 torque: l.torque,
             }
         };
-        let frame = |t: f64, state: &FreeState, response: &PhaseResponse, omega: [f64; 2]| Frame {
-            time: t,
-            rotation: state.orientation,
-            translation: state.position,
-            filaments: response.filaments.clone(),
-            densities: response.densities(omega),
-        };
         let mut frames = Vec::new();
         let (response, omega) = evaluate(loads, 0.0)?;
         if frame_every > 0 {
-            frames.push(frame(0.0, &state, &response, omega));
+            frames.push(self.frame(0.0, &state, &response, &omega));
         }
         if overdamped {
-            let nu = self.overdamped_velocity(&response, omega, &state.orientation)?;
+            let nu = self.overdamped_velocity(&response, &omega, &state.orientation)?;
             state.velocity = Vec3::new(nu[0], nu[1], nu[2]);
             state.angular_velocity = Vec3::new(nu[3], nu[4], nu[5]);
         }
-        let mut samples = vec![sample(0.0, &state, &response, omega)];
+        let mut samples = vec![sample(0.0, &state, &response, &omega)];
         for n in 1..=steps {
             let t = (n as f64 * dt).min(self.time.duration);
             let h = t - (n - 1) as f64 * dt;
             let (response, omega) = evaluate(loads, t)?;
-            state = self.advance(&state, &response, omega, h, t)?;
+            state = self.advance(&state, &response, &omega, h, t)?;
             if n % self.time.output_every == 0 || n == steps {
-                samples.push(sample(t, &state, &response, omega));
+                samples.push(sample(t, &state, &response, &omega));
             }
             if frame_every > 0 && (n % frame_every == 0 || n == steps) {
-                frames.push(frame(t, &state, &response, omega));
+                frames.push(self.frame(t, &state, &response, &omega));
             }
             progress(n, steps);
         }
@@ -217,7 +233,7 @@ impl FreeModel {
         &self,
         state: &FreeState,
         response: &PhaseResponse,
-        omega: [f64; 2],
+        omega: &[f64],
         h: f64,
         t: f64,
     ) -> Result<FreeState> {
@@ -275,7 +291,7 @@ impl FreeModel {
     pub fn overdamped_velocity(
         &self,
         response: &PhaseResponse,
-        omega: [f64; 2],
+        omega: &[f64],
         orientation: &UnitQuaternion<f64>,
     ) -> Result<Vector6<f64>> {
         let (f, t) = response.loads(omega).total();

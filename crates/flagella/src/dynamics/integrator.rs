@@ -7,7 +7,60 @@
 //! loads evaluated at the new time. The overdamped limit `I -> 0`
 //! (`c beta' = tau - k sin(beta)`) is offered too, with the same BDF2 scheme.
 
+use crate::error::require_positive;
+use crate::{FlagellaError, Result};
 use serde::{Deserialize, Serialize};
+
+/// Largest number of time steps of one run.
+pub const MAX_STEPS: f64 = 5e7;
+
+/// Time-stepping parameters.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TimeStepping {
+    /// Step (s).
+    pub dt: f64,
+    /// Duration (s).
+    pub duration: f64,
+    /// Scheme.
+    pub integrator: Integrator,
+    /// Record every this many steps.
+    pub output_every: usize,
+}
+
+impl TimeStepping {
+    /// Range checks (fields `time.*`).
+    pub fn validate(&self) -> Result<()> {
+        require_positive("time.dt", self.dt)?;
+        require_positive("time.duration", self.duration)?;
+        if self.dt > self.duration {
+            return Err(FlagellaError::invalid(
+                "time.dt",
+                self.dt,
+                format!("must not exceed time.duration = {}", self.duration),
+            ));
+        }
+        if self.output_every == 0 {
+            return Err(FlagellaError::invalid(
+                "time.output_every",
+                0,
+                "must be at least 1",
+            ));
+        }
+        if self.duration / self.dt > MAX_STEPS {
+            return Err(FlagellaError::invalid(
+                "time.dt",
+                self.dt,
+                format!("more than {MAX_STEPS:e} steps: use a larger dt"),
+            ));
+        }
+        Ok(())
+    }
+
+    /// Number of steps.
+    pub fn steps(&self) -> usize {
+        (self.duration / self.dt - 1e-9).ceil() as usize
+    }
+}
 
 /// The time-stepping scheme.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]

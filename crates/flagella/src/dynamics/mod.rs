@@ -1,21 +1,29 @@
 //! Rigid-body dynamics of the robot driven by the hydrodynamic loads of its flagella
-//! (MODEL.md sections 3, 4).
+//! (docs/model.md sections 3, 4).
 //!
 //! * [`loads`]: the body-frame loads at given flagellar phases: the force and torque of each
 //!   flagellum per unit spin rate of each flagellum (linearity of Stokes flow), and, for the
-//!   rigorous `coupled` model, the flagella's resistance to the body's own motion.
+//!   rigorous `coupled` model, the flagella's resistance to the body's own motion; the load
+//!   providers (direct, phase-tabulated).
 //! * [`pivot`]: the 1-DOF pitch about `y_B` through a pivot (the paper's steering joint).
 //! * [`free`]: the 6-DOF free swimmer with a unit quaternion.
 //! * [`integrator`]: the time-stepping schemes (BDF2, explicit Euler, overdamped limit).
-//! * [`modes`]: the four locomotion modes of the sign combinations of the spins.
+//! * [`modes`]: the locomotion modes of the sign combinations of the spins.
+//! * [`clamped`]: the head held fixed (thrust measurements).
+//! * [`simulation`]: robot + fluid + discretisation + set-up -> a run ([`simulation::Simulation`]).
+//! * [`summary`]: steady state, rise time, oscillation, drift of a run.
 //!
 //! Fluid inertia is neglected (Stokes flow); the head's own inertia is kept.
 
+pub mod clamped;
+pub mod frame;
 pub mod free;
 pub mod integrator;
 pub mod loads;
 pub mod modes;
 pub mod pivot;
+pub mod simulation;
+pub mod summary;
 
 use serde::{Deserialize, Serialize};
 
@@ -44,7 +52,7 @@ impl Coupling {
 }
 
 /// Reynolds numbers of a run: `rho omega R r0 / mu` (the paper's) and `rho omega R^2 / mu`.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct ReynoldsNumbers {
     /// `rho omega R r0 / mu`.
     pub filament: f64,

@@ -1,17 +1,27 @@
-//! The four locomotion modes (paper Fig. 4): the sign combinations of `(omega_1, omega_2)` at
-//! equal magnitude, each with the period-averaged force and torque on the body and the
-//! overdamped rigid motion it produces when free (`D nu = W`, no gravity couple).
+//! Locomotion modes (paper Fig. 4): sign patterns of the spin rates at equal magnitude, each
+//! with the period-averaged force and torque on the body and the overdamped rigid motion it
+//! produces when free (`D nu = W`, no gravity couple).
 //!
-//! With the conventions of [`crate::body`] a left turn is a positive rotation about `+y_B`
-//! (the pitch `beta` grows), "up" is motion along `+z_B` (towards the flagella tips, which
-//! point up at `beta = 0`). The paper's modes: (1) `omega_1 > 0 > omega_2`: left turn;
-//! (2) `omega_1 < 0 < omega_2`: right turn; (3) both negative: up; (4) both positive: down.
+//! For two flagella the patterns are the paper's four, in its order: (1) `omega_1 > 0 >
+//! omega_2`: left turn; (2) `omega_1 < 0 < omega_2`: right turn; (3) both negative: up; (4) both
+//! positive: down. For `N` flagella [`all_patterns`] lists the `2^N` patterns (or a caller
+//! passes its own list).
+//!
+//! Classification ([`Motion`]), with the conventions of [`crate::body`]: the sweep speed of
+//! the turning at the robot's far end, `|Omega_perp| L` (`Omega_perp` the angular velocity
+//! across `z_B`, `L` the robot's length), is compared with the swimming speed `|V_z|`. A
+//! turn is named by its axis as the paper does for its planar robot: about `+y_B` a left
+//! turn (the pitch `beta` grows), about `-y_B` a right turn; a turn whose `y_B` part is
+//! negligible (below 1e-6 of `|Omega_perp|`, as for symmetric layouts turning about `x_B`)
+//! is named by `x_B`. Translation along `+z_B` (towards the tips, up at `beta = 0`) is "up".
 
 use super::free::FreeModel;
 use super::loads::LoadProvider;
-use crate::Result;
-use crate::Vec3;
+use crate::{FlagellaError, Result, Vec3};
 use serde::Serialize;
+
+/// Most flagella for which every sign pattern is evaluated (`2^N` patterns).
+pub const MAX_ALL_PATTERNS: usize = 10;
 
 /// The motion a mode produces.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
@@ -21,19 +31,25 @@ pub enum Motion {
     LeftTurn,
     /// Rotation about `-y_B` dominates.
     RightTurn,
+    /// Rotation about `+x_B` dominates (no `y_B` part).
+    TurnAboutX,
+    /// Rotation about `-x_B` dominates (no `y_B` part).
+    TurnAboutMinusX,
     /// Translation along `+z_B` dominates.
     Up,
     /// Translation along `-z_B` dominates.
     Down,
+    /// Neither turning nor swimming (no motor turns).
+    AtRest,
 }
 
 /// One mode's result.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct ModeResult {
-    /// Index 1-4 in the paper's order.
+    /// Index in the pattern list, from 1 (the paper's numbering for two flagella).
     pub mode: usize,
     /// Spin rates (rad/s).
-    pub omega: [f64; 2],
+    pub omega: Vec<f64>,
     /// Period-averaged force on the body, body frame (N).
     #[serde(rename = "force_N")]
     pub force: [f64; 3],
@@ -50,33 +66,89 @@ pub struct ModeResult {
     pub motion: Motion,
 }
 
-/// The paper's four sign combinations at magnitude `omega`.
+/// The paper's four sign combinations at magnitude `omega` (two flagella).
 pub fn mode_rates(omega: f64) -> [[f64; 2]; 4] {
     let w = omega.abs();
     [[w, -w], [-w, w], [-w, -w], [w, w]]
 }
 
-/// Evaluates the four modes, averaging over `samples` phases of one period.
-pub fn four_modes(
+/// The sign patterns evaluated by default for `n` flagella: the paper's four for two, else
+/// all `2^n` patterns in binary order (pattern `k`: flagellum `j` spins with `-1` when bit
+/// `j` of `k` is set). Errors beyond [`MAX_ALL_PATTERNS`] flagella.
+pub fn all_patterns(n: usize) -> Result<Vec<Vec<f64>>> {
+    if n == 2 {
+        return Ok(mode_rates(1.0).iter().map(|r| r.to_vec()).collect());
+    }
+    if n == 0 || n > MAX_ALL_PATTERNS {
+        return Err(FlagellaError::invalid(
+            "modes.patterns",
+            format!("{n} flagella"),
+            format!(
+                "every sign pattern is listed for 1 to {MAX_ALL_PATTERNS} flagella; list the patterns \
+                 to evaluate in [modes] patterns"
+            ),
+        ));
+    }
+    Ok((0..1usize << n)
+        .map(|k| (0..n).map(|j| if k >> j & 1 == 1 { -1.0 } else { 1.0 }).collect())
+        .collect())
+}
+
+/// Classifies an overdamped motion of a robot of length `length` (see the module doc).
+pub fn classify(velocity: &Vec3, angular: &Vec3, length: f64) -> Motion {
+    let turning = (angular.x * angular.x + angular.y * angular.y).sqrt();
+    if turning == 0.0 && velocity.z == 0.0 {
+        return Motion::AtRest;
+    }
+    let planar = angular.y.abs() > 1e-6 * turning;
+    let sweep = if planar { angular.y.abs() } else { turning };
+    if sweep * length > velocity.z.abs() {
+        match (planar, angular.y > 0.0, angular.x > 0.0) {
+            (true, true, _) => Motion::LeftTurn,
+            (true, false, _) => Motion::RightTurn,
+            (false, _, true) => Motion::TurnAboutX,
+            (false, _, false) => Motion::TurnAboutMinusX,
+        }
+    } else if velocity.z > 0.0 {
+        Motion::Up
+    } else {
+        Motion::Down
+    }
+}
+
+/// Evaluates the modes of the sign `patterns` (entries `+1`, `-1` or `0`) at magnitude
+/// `omega`, averaging over `samples` phases of one period.
+pub fn modes(
     model: &FreeModel,
     loads: &mut dyn LoadProvider,
     omega: f64,
+    patterns: &[Vec<f64>],
     samples: usize,
 ) -> Result<Vec<ModeResult>> {
     crate::error::require_positive("spin.omega", omega.abs())?;
     let period = 2.0 * std::f64::consts::PI / omega.abs();
-    let length = model.robot.head.height + model.robot.flagellum.axial_length;
-    mode_rates(omega)
+    let length = model.robot.length();
+    let w = omega.abs();
+    patterns
         .iter()
         .enumerate()
-        .map(|(index, &rates)| {
+        .map(|(index, pattern)| {
+            if pattern.len() != model.robot.count() {
+                return Err(FlagellaError::invalid(
+                    format!("modes.patterns[{index}]"),
+                    format!("{} entries", pattern.len()),
+                    format!("needs one sign per flagellum ({})", model.robot.count()),
+                ));
+            }
+            let rates: Vec<f64> = pattern.iter().map(|s| s * w).collect();
             let mut force = Vec3::zeros();
             let mut torque = Vec3::zeros();
             let mut drag = nalgebra::Matrix6::<f64>::zeros();
             for m in 0..samples {
                 let t = period * m as f64 / samples as f64;
-                let response = loads.response(model.robot.phase_after([rates[0] * t, rates[1] * t]))?;
-                let (f, tq) = response.loads(rates).total();
+                let turned: Vec<f64> = rates.iter().map(|r| r * t).collect();
+                let response = loads.response(&model.robot.phase_after(&turned))?;
+                let (f, tq) = response.loads(&rates).total();
                 force += f;
                 torque += tq;
                 drag += model.drag_matrix(&response);
@@ -93,18 +165,6 @@ pub fn four_modes(
                 .unwrap_or_else(nalgebra::Vector6::zeros);
             let velocity = Vec3::new(nu[0], nu[1], nu[2]);
             let angular = Vec3::new(nu[3], nu[4], nu[5]);
-            // Compare the rotation's sweep speed at the flagella tips with the translation.
-            let motion = if (angular.y * length).abs() > velocity.z.abs() {
-                if angular.y > 0.0 {
-                    Motion::LeftTurn
-                } else {
-                    Motion::RightTurn
-                }
-            } else if velocity.z > 0.0 {
-                Motion::Up
-            } else {
-                Motion::Down
-            };
             Ok(ModeResult {
                 mode: index + 1,
                 omega: rates,
@@ -112,8 +172,34 @@ pub fn four_modes(
                 torque: torque.into(),
                 velocity: velocity.into(),
                 angular_velocity: angular.into(),
-                motion,
+                motion: classify(&velocity, &angular, length),
             })
         })
         .collect()
+}
+
+/// The paper's four modes of a two-flagella robot (or every pattern of `N` flagella).
+pub fn four_modes(model: &FreeModel, loads: &mut dyn LoadProvider, omega: f64, samples: usize) -> Result<Vec<ModeResult>> {
+    let patterns = all_patterns(model.robot.count())?;
+    modes(model, loads, omega, &patterns, samples)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn patterns_and_classification() {
+        assert_eq!(all_patterns(2).unwrap()[0], vec![1.0, -1.0]);
+        let p = all_patterns(3).unwrap();
+        assert_eq!(p.len(), 8);
+        assert_eq!(p[5], vec![-1.0, 1.0, -1.0]);
+        assert!(all_patterns(MAX_ALL_PATTERNS + 1).is_err());
+        let v = Vec3::new(0.0, 0.0, 1e-3);
+        assert_eq!(classify(&v, &Vec3::zeros(), 0.1), Motion::Up);
+        assert_eq!(classify(&-v, &Vec3::new(0.0, 0.001, 0.0), 0.1), Motion::Down);
+        assert_eq!(classify(&v, &Vec3::new(0.0, -0.1, 0.0), 0.1), Motion::RightTurn);
+        assert_eq!(classify(&v, &Vec3::new(0.1, 1e-9, 0.0), 0.1), Motion::TurnAboutX);
+        assert_eq!(classify(&Vec3::zeros(), &Vec3::zeros(), 0.1), Motion::AtRest);
+    }
 }

@@ -5,69 +5,23 @@
 //!
 //! * `I_p = I_y + m |p|^2`, the head's inertia about the pivot `p` (parallel axes, `p` from
 //!   the COG in the `x_B z_B` plane);
-//! * `c = C_r 8 pi mu h^3 + C_t 6 pi mu r_h |p|^2` (paper coupling) or, coupled, the head-only
-//!   coefficients plus the flagella's own resistance `K_{yy}` to rotation about the pivot;
-//! * `tau(t)` the exact `y_B` torque about the pivot of the spin-induced flagellar forces.
-//!   The paper's approximation `((f1 - f2) x d/2)_y` is reported beside it.
+//! * `c = D_r,y + D_t,x p_z^2 + D_t,z p_x^2` from the head's drag (paper coupling: the fitted
+//!   `C_r 8 pi mu h^3 + C_t 6 pi mu r_h |p|^2` of the cylinder) or, coupled, the head-only
+//!   drag plus the flagella's own resistance `K_{yy}` to rotation about the pivot;
+//! * `tau(t)` the exact `y_B` torque about the pivot of the spin-induced flagellar forces of
+//!   all flagella. The paper's approximation, point forces at the flagella's axes
+//!   (`((f1 - f2) x d/2)_y` for its pair), is reported beside it.
 //!
 //! The flagellar loads depend only on the phases, so the steady state solves
 //! `m g r_m sin(beta_ss) = <tau>` with the period-averaged torque.
 
-use super::integrator::{step, Integrator, PitchCoefficients, PitchState};
+use super::frame::Frame;
+use super::integrator::{step, Integrator, PitchCoefficients, PitchState, TimeStepping};
 use super::loads::{LoadProvider, LoadRequest, PhaseResponse};
 use super::Coupling;
 use crate::body::{Robot, SpinSchedule};
-use crate::error::require_positive;
-use crate::geometry::Filament;
 use crate::{FlagellaError, Result, Vec3};
-
-/// Time-stepping parameters.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct TimeStepping {
-    /// Step (s).
-    pub dt: f64,
-    /// Duration (s).
-    pub duration: f64,
-    /// Scheme.
-    pub integrator: Integrator,
-    /// Record every this many steps.
-    pub output_every: usize,
-}
-
-impl TimeStepping {
-    /// Range checks.
-    pub fn validate(&self) -> Result<()> {
-        require_positive("time.dt", self.dt)?;
-        require_positive("time.duration", self.duration)?;
-        if self.dt > self.duration {
-            return Err(FlagellaError::invalid(
-                "time.dt",
-                self.dt,
-                format!("must not exceed time.duration = {}", self.duration),
-            ));
-        }
-        if self.output_every == 0 {
-            return Err(FlagellaError::invalid(
-                "time.output_every",
-                0,
-                "must be at least 1",
-            ));
-        }
-        if self.duration / self.dt > 5e7 {
-            return Err(FlagellaError::invalid(
-                "time.dt",
-                self.dt,
-                "more than 5e7 steps: use a larger dt",
-            ));
-        }
-        Ok(())
-    }
-
-    /// Number of steps.
-    pub fn steps(&self) -> usize {
-        (self.duration / self.dt - 1e-9).ceil() as usize
-    }
-}
+use std::f64::consts::PI;
 
 /// The pivot experiment.
 #[derive(Debug, Clone, PartialEq)]
@@ -100,34 +54,18 @@ pub struct PivotSample {
     /// Pitch rate (rad/s).
     pub rate: f64,
     /// Spin rates (rad/s).
-    pub omega: [f64; 2],
+    pub omega: Vec<f64>,
     /// Spin-induced force on the body from each flagellum, body frame (N).
-    pub force: [Vec3; 2],
+    pub force: Vec<Vec3>,
     /// Spin-induced torque on the body from each flagellum about the pivot, body frame (N m).
-    pub torque: [Vec3; 2],
+    pub torque: Vec<Vec3>,
     /// Total flagellar torque about the pivot, `y_B` component, including the coupled
     /// model's resistance to the pitch rate (N m).
     pub torque_y: f64,
-    /// The paper's approximation `((f1 - f2) x d/2)_y` (N m).
+    /// The paper's approximation: point forces at the axes, `((f1 - f2) x d/2)_y` (N m).
     pub torque_approx_y: f64,
     /// Total rotational damping `c` at this time (N m s).
     pub damping: f64,
-}
-
-/// A body-frame snapshot for visualisation, with the pose mapping body to inertial
-/// coordinates: `x_I = rotation x_B + translation`.
-#[derive(Debug, Clone)]
-pub struct Frame {
-    /// Time (s).
-    pub time: f64,
-    /// Orientation of the body (body to inertial).
-    pub rotation: nalgebra::UnitQuaternion<f64>,
-    /// Inertial position of the body-frame origin (m).
-    pub translation: Vec3,
-    /// Flagella, body frame.
-    pub filaments: Vec<Filament>,
-    /// Force densities exerted on the fluid (N/m) at their nodes.
-    pub densities: Vec<Vec<Vec3>>,
 }
 
 /// The pivot model assembled from its parts.
@@ -176,35 +114,113 @@ impl PivotModel {
     pub fn head_damping(&self) -> f64 {
         let coupled = self.coupling == Coupling::Coupled;
         let p = self.setup.pivot;
-        self.robot.head.rotational_drag(self.viscosity, coupled)
-            + self.robot.head.translational_drag(self.viscosity, coupled) * (p.x * p.x + p.z * p.z)
+        let (translation, rotation) = self.robot.head.drag(self.viscosity, coupled);
+        rotation.y + translation.x * p.z * p.z + translation.z * p.x * p.x
     }
 
     /// Driving torque and damping of the pitch equation from a phase response.
-    pub fn torque_and_damping(&self, response: &PhaseResponse, omega: [f64; 2]) -> (f64, f64) {
+    pub fn torque_and_damping(&self, response: &PhaseResponse, omega: &[f64]) -> (f64, f64) {
         let loads = response.loads(omega);
-        let tau = loads.torque[0].y + loads.torque[1].y;
+        let tau = loads.torque.iter().fold(0.0, |s, t| s + t.y);
         let flagella = response.resistance.map_or(0.0, |k| k[(4, 4)]);
         (tau, self.head_damping() + flagella)
     }
 
-    /// The paper's approximate tail torque `((f1 - f2) x d/2)_y` with `d/2` along `x_B`.
-    pub fn approximate_torque_y(&self, force: &[Vec3; 2]) -> f64 {
-        let half = Vec3::new(0.5 * self.robot.spacing, 0.0, 0.0);
-        half.cross(&(force[0] - force[1])).y
+    /// The paper's approximate tail torque about `y_B`: each flagellum's force applied at
+    /// its axis's lateral offset from `z_B`, `sum_j (a_j,perp x f_j)_y`; for the paper's pair
+    /// `((f1 - f2) x d/2)_y`.
+    pub fn approximate_torque_y(&self, force: &[Vec3]) -> f64 {
+        self.robot
+            .flagella
+            .iter()
+            .zip(force)
+            .fold(0.0, |s, (f, force)| {
+                let lever = Vec3::new(f.position.x, f.position.y, 0.0);
+                s + lever.cross(force).y
+            })
     }
 
-    /// Integrates the pitch equation. `frame_every` (steps) controls the snapshots (0: none);
-    /// `progress(step, total)` is called after every step.
-    pub fn simulate(
+    /// The pitch equation's coefficients at one time level: the response at the current
+    /// phases, the rates `omega` and an external torque about `y_B` (N m).
+    pub fn coefficients(&self, response: &PhaseResponse, omega: &[f64], external_torque: f64) -> PitchCoefficients {
+        let (torque, damping) = self.torque_and_damping(response, omega);
+        PitchCoefficients {
+            inertia: self.inertia(),
+            damping,
+            stiffness: self.robot.head.righting_stiffness(),
+            torque: torque + external_torque,
+        }
+    }
+
+    /// The initial state: the set-up's pitch and rate (the overdamped limit starts on its
+    /// slow manifold, `c beta' = tau - k sin(beta)`).
+    pub fn initial_state(&self, coefficients: &PitchCoefficients) -> PitchState {
+        let beta = self.setup.initial_pitch;
+        let rate = if self.time.integrator == Integrator::Overdamped {
+            (coefficients.torque - coefficients.stiffness * beta.sin()) / coefficients.damping
+        } else {
+            self.setup.initial_rate
+        };
+        PitchState { beta, rate }
+    }
+
+    /// One step of length `h` ending at `t`, from `state` (and `previous`, the level before,
+    /// for BDF2) with the coefficients `old` at the current and `new` at the new time level.
+    /// A step shorter than `dt` (the last one) restarts BDF2 with implicit Euler. Shared by
+    /// [`simulate`](Self::simulate) and the closed-loop controllers.
+    pub fn advance(
         &self,
-        loads: &mut dyn LoadProvider,
-        frame_every: usize,
-        progress: &mut dyn FnMut(usize, usize),
-    ) -> Result<PivotRun> {
+        previous: Option<PitchState>,
+        state: PitchState,
+        old: &PitchCoefficients,
+        new: &PitchCoefficients,
+        h: f64,
+        t: f64,
+    ) -> Result<PitchState> {
+        let dt = self.time.dt;
+        let previous = if (h - dt).abs() < 1e-12 * dt {
+            previous
+        } else {
+            None
+        };
+        let next = step(self.time.integrator, h, previous, state, old, new);
+        if !next.beta.is_finite() || !next.rate.is_finite() || next.rate.abs() > 1e6 {
+            return Err(FlagellaError::NonFinite {
+                quantity: format!(
+                    "pitch at t = {t:.4} s: the {} integration diverged (dt = {dt} s; explicit Euler \
+                     needs dt < 2 I/c = {:.4e} s)",
+                    self.time.integrator.name(),
+                    2.0 * new.inertia / new.damping
+                ),
+            });
+        }
+        Ok(next)
+    }
+
+    /// The snapshot at pitch `beta`: the inertial origin is the pivot, `x_I = R_y(beta) (x_B - p)`.
+    pub fn frame(&self, time: f64, beta: f64, response: &PhaseResponse, omega: &[f64]) -> Frame {
+        let rotation = nalgebra::UnitQuaternion::from_axis_angle(&Vec3::y_axis(), beta);
+        Frame {
+            time,
+            rotation,
+            translation: -(rotation * self.setup.pivot),
+            filaments: response.filaments.clone(),
+            densities: response.densities(omega),
+        }
+    }
+
+    /// Checks the model's parts (fields as in the run configuration).
+    pub fn validate(&self) -> Result<()> {
         self.time.validate()?;
         self.spin.validate()?;
         self.robot.validate()?;
+        if self.spin.len() != self.robot.count() {
+            return Err(FlagellaError::invalid(
+                "flagellum",
+                format!("{} motors for {} flagella", self.spin.len(), self.robot.count()),
+                "one motor per flagellum",
+            ));
+        }
         let p = self.setup.pivot;
         crate::geometry::finite_point("pivot.point", &p)?;
         crate::error::require_finite("pivot.initial_pitch", self.setup.initial_pitch)?;
@@ -216,164 +232,137 @@ impl PivotModel {
                 "the pivot must lie in the x_B z_B plane (y = 0)",
             ));
         }
+        Ok(())
+    }
+
+    /// Integrates the pitch equation. `frame_every` (steps) controls the snapshots (0: none);
+    /// `progress(step, total)` is called after every step.
+    pub fn simulate(
+        &self,
+        loads: &mut dyn LoadProvider,
+        frame_every: usize,
+        progress: &mut dyn FnMut(usize, usize),
+    ) -> Result<PivotRun> {
+        self.validate()?;
         let steps = self.time.steps();
         let dt = self.time.dt;
-        let inertia = self.inertia();
-        let stiffness = self.robot.head.righting_stiffness();
-        let evaluate =
-            |loads: &mut dyn LoadProvider, t: f64| -> Result<(PhaseResponse, [f64; 2], PitchCoefficients)> {
-                let omega = self.spin.omega(t);
-                let phase = self.robot.phase_after(self.spin.turned(t));
-                let response = loads.response(phase)?;
-                let (torque, damping) = self.torque_and_damping(&response, omega);
-                Ok((
-                    response,
-                    omega,
-                    PitchCoefficients {
-                        inertia,
-                        damping,
-                        stiffness,
-                        torque,
-                    },
-                ))
-            };
-        let record = |t: f64,
-                      state: &PitchState,
-                      response: &PhaseResponse,
-                      omega: [f64; 2],
-                      coefficients: &PitchCoefficients| {
+        let evaluate = |loads: &mut dyn LoadProvider, t: f64| -> Result<(PhaseResponse, Vec<f64>, PitchCoefficients)> {
+            let omega = self.spin.omega(t);
+            let response = loads.response(&self.robot.phase_after(&self.spin.turned(t)))?;
+            let coefficients = self.coefficients(&response, &omega, 0.0);
+            Ok((response, omega, coefficients))
+        };
+        let record = |t: f64, state: &PitchState, response: &PhaseResponse, omega: &[f64], c: &PitchCoefficients| {
             let l = response.loads(omega);
             let resistance_torque = response.resistance.map_or(0.0, |k| -k[(4, 4)] * state.rate);
             PivotSample {
                 time: t,
                 beta: state.beta,
                 rate: state.rate,
-                omega,
+                omega: omega.to_vec(),
+                torque_y: c.torque + resistance_torque,
+                torque_approx_y: self.approximate_torque_y(&l.force),
                 force: l.force,
                 torque: l.torque,
-                torque_y: coefficients.torque + resistance_torque,
-                torque_approx_y: self.approximate_torque_y(&l.force),
-                damping: coefficients.damping,
+                damping: c.damping,
             }
-        };
-        let frame = |t: f64, state: &PitchState, response: &PhaseResponse, omega: [f64; 2]| {
-            // The inertial origin is the pivot: x_I = R_y(beta) (x_B - p).
-            let rotation = nalgebra::UnitQuaternion::from_axis_angle(&Vec3::y_axis(), state.beta);
-            Frame {
-                time: t,
-                rotation,
-                translation: -(rotation * p),
-                filaments: response.filaments.clone(),
-                densities: response.densities(omega),
-            }
-        };
-        let mut state = PitchState {
-            beta: self.setup.initial_pitch,
-            rate: if self.time.integrator == Integrator::Overdamped {
-                0.0
-            } else {
-                self.setup.initial_rate
-            },
         };
         let (mut response, mut omega, mut coefficients) = evaluate(loads, 0.0)?;
-        if self.time.integrator == Integrator::Overdamped {
-            state.rate = (coefficients.torque - stiffness * state.beta.sin()) / coefficients.damping;
-        }
-        let mut samples = vec![record(0.0, &state, &response, omega, &coefficients)];
+        let mut state = self.initial_state(&coefficients);
+        let mut samples = vec![record(0.0, &state, &response, &omega, &coefficients)];
         let mut frames = Vec::new();
         if frame_every > 0 {
-            frames.push(frame(0.0, &state, &response, omega));
+            frames.push(self.frame(0.0, state.beta, &response, &omega));
         }
         let mut previous: Option<PitchState> = None;
         for n in 1..=steps {
             let t = (n as f64 * dt).min(self.time.duration);
             let h = t - (n - 1) as f64 * dt;
             let (new_response, new_omega, new_coefficients) = evaluate(loads, t)?;
-            // BDF2 needs equal steps: the shortened last step restarts with implicit Euler.
-            let prev = if (h - dt).abs() < 1e-12 * dt {
-                previous
-            } else {
-                None
-            };
-            let next = step(
-                self.time.integrator,
-                h,
-                prev,
-                state,
-                &coefficients,
-                &new_coefficients,
-            );
-            if !next.beta.is_finite() || !next.rate.is_finite() || next.rate.abs() > 1e6 {
-                return Err(FlagellaError::NonFinite {
-                    quantity: format!(
-                        "pitch at t = {t:.4} s: the {} integration diverged (dt = {dt} s; explicit Euler \
-                         needs dt < 2 I/c = {:.4e} s)",
-                        self.time.integrator.name(),
-                        2.0 * inertia / new_coefficients.damping
-                    ),
-                });
-            }
+            let next = self.advance(previous, state, &coefficients, &new_coefficients, h, t)?;
             previous = Some(state);
             state = next;
             response = new_response;
             omega = new_omega;
             coefficients = new_coefficients;
             if n % self.time.output_every == 0 || n == steps {
-                samples.push(record(t, &state, &response, omega, &coefficients));
+                samples.push(record(t, &state, &response, &omega, &coefficients));
             }
             if frame_every > 0 && (n % frame_every == 0 || n == steps) {
-                frames.push(frame(t, &state, &response, omega));
+                frames.push(self.frame(t, state.beta, &response, &omega));
             }
             progress(n, steps);
         }
         Ok(PivotRun { samples, frames })
     }
 
-    /// Period average of the driving torque and the damping for constant rates `omega`,
-    /// sampling `samples` phases over one period of the relative motion (spectrally accurate
-    /// for the periodic loads). Equal magnitudes give the period `2 pi / |omega|`; otherwise the
-    /// average runs over both phases independently (the long-time average for incommensurate
-    /// rates).
-    pub fn period_average(
-        &self,
-        loads: &mut dyn LoadProvider,
-        omega: [f64; 2],
-        samples: usize,
-    ) -> Result<PeriodAverage> {
+    /// Period average of the driving torque and the damping for constant rates `omega`.
+    ///
+    /// When every non-zero rate has the same magnitude `w`, the configuration repeats after
+    /// `2 pi / w`: `samples` equispaced times of that period (spectrally accurate for the
+    /// periodic loads). With two distinct magnitudes the long-time average runs over the two
+    /// groups' phases independently (`samples^2` points of the 2-torus); more than two
+    /// distinct magnitudes are refused.
+    pub fn period_average(&self, loads: &mut dyn LoadProvider, omega: &[f64], samples: usize) -> Result<PeriodAverage> {
+        let n = self.robot.count();
         let mut torque = Vec::new();
         let mut damping = Vec::new();
-        let mut thrust = [0.0; 2];
+        let mut thrust = vec![0.0; n];
         let mut push = |response: &PhaseResponse, this: &Self| {
             let (t, c) = this.torque_and_damping(response, omega);
             torque.push(t);
             damping.push(c);
             let l = response.loads(omega);
-            thrust[0] += l.force[0].z;
-            thrust[1] += l.force[1].z;
+            for (sum, f) in thrust.iter_mut().zip(&l.force) {
+                *sum += f.z;
+            }
         };
-        let equal = (omega[0].abs() - omega[1].abs()).abs() <= 1e-12 * omega[0].abs().max(omega[1].abs())
-            || omega[0] == 0.0
-            || omega[1] == 0.0;
+        let largest = omega.iter().fold(0.0f64, |m, w| m.max(w.abs()));
+        let equal = omega
+            .iter()
+            .all(|w| *w == 0.0 || (w.abs() - largest).abs() <= 1e-12 * largest);
         if equal {
-            let w = omega[0].abs().max(omega[1].abs());
-            let period = if w > 0.0 {
-                2.0 * std::f64::consts::PI / w
-            } else {
-                1.0
-            };
+            let period = if largest > 0.0 { 2.0 * PI / largest } else { 1.0 };
             for m in 0..samples {
                 let t = period * m as f64 / samples as f64;
-                let phase = self.robot.phase_after([omega[0] * t, omega[1] * t]);
-                push(&loads.response(phase)?, self);
+                let turned: Vec<f64> = omega.iter().map(|w| w * t).collect();
+                push(&loads.response(&self.robot.phase_after(&turned))?, self);
             }
         } else {
+            // Two groups of equal |omega|: each group's phases move together.
+            let mut magnitudes: Vec<f64> = Vec::new();
+            for w in omega.iter().filter(|w| **w != 0.0) {
+                if !magnitudes
+                    .iter()
+                    .any(|m| (m - w.abs()).abs() <= 1e-12 * m.max(w.abs()))
+                {
+                    magnitudes.push(w.abs());
+                }
+            }
+            if magnitudes.len() > 2 {
+                return Err(FlagellaError::invalid(
+                    "flagellum",
+                    format!("{} distinct spin magnitudes", magnitudes.len()),
+                    "period averages need at most two distinct |omega| (the phase torus is sampled \
+                     on a grid of samples^groups points)",
+                ));
+            }
+            let group = |w: f64| {
+                magnitudes
+                    .iter()
+                    .position(|m| (m - w.abs()).abs() <= 1e-12 * m.max(w.abs()))
+            };
             for a in 0..samples {
                 for b in 0..samples {
-                    let phase = [
-                        2.0 * std::f64::consts::PI * a as f64 / samples as f64,
-                        2.0 * std::f64::consts::PI * b as f64 / samples as f64,
+                    let angle = [
+                        2.0 * PI * a as f64 / samples as f64,
+                        2.0 * PI * b as f64 / samples as f64,
                     ];
-                    push(&loads.response(phase)?, self);
+                    let turned: Vec<f64> = omega
+                        .iter()
+                        .map(|w| group(*w).map_or(0.0, |g| w.signum() * angle[g]))
+                        .collect();
+                    push(&loads.response(&self.robot.phase_after(&turned))?, self);
                 }
             }
         }
@@ -389,7 +378,7 @@ impl PivotModel {
             damping: mean(&damping),
             torque_over_damping: mean(&weighted),
             inverse_damping: mean(&inverse_damping),
-            thrust: [thrust[0] / count, thrust[1] / count],
+            thrust: thrust.iter().map(|t| t / count).collect(),
         })
     }
 
@@ -421,7 +410,7 @@ impl PivotModel {
 }
 
 /// Period-averaged loads.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct PeriodAverage {
     /// Mean driving torque about `y_B` (N m).
     pub torque_y: f64,
@@ -434,7 +423,7 @@ pub struct PeriodAverage {
     /// Mean of the inverse damping (1/(N m s)).
     pub inverse_damping: f64,
     /// Mean thrust (`z_B` force on the body) of each flagellum (N).
-    pub thrust: [f64; 2],
+    pub thrust: Vec<f64>,
 }
 
 /// The analytic steady state.

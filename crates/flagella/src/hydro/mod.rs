@@ -10,9 +10,12 @@
 //!   correction for spin about the tangent.
 //! * [`resistance`]: the 6x6 grand resistance matrix `[F; T] = -K [U; Omega]`.
 //! * [`linear`]: LU with partial pivoting and a condition estimate.
+//! * [`pair`]: a fast solver for two identical helices on parallel axes (block-preconditioned
+//!   GMRES with one factorised, rotated self block).
 
 pub mod kernel;
 pub mod linear;
+pub mod pair;
 pub mod resistance;
 pub mod rft;
 pub mod rss;

@@ -36,16 +36,19 @@ impl ResistanceMatrix {
     }
 }
 
+/// The six unit rigid motions `(U, Omega)`: translations along x, y, z, then rotations.
+pub fn unit_motions() -> [(Vec3, Vec3); 6] {
+    std::array::from_fn(|m| {
+        let mut e = [0.0; 6];
+        e[m] = 1.0;
+        (Vec3::new(e[0], e[1], e[2]), Vec3::new(e[3], e[4], e[5]))
+    })
+}
+
 /// The 6x6 resistance matrix of every filament of `system`, moving as one rigid body, about
 /// `reference_point`.
 pub fn resistance_matrix(system: &HydroSystem, reference_point: &Vec3) -> ResistanceMatrix {
-    let motions: Vec<(Vec3, Vec3)> = (0..6)
-        .map(|i| {
-            let mut e = [0.0; 6];
-            e[i] = 1.0;
-            (Vec3::new(e[0], e[1], e[2]), Vec3::new(e[3], e[4], e[5]))
-        })
-        .collect();
+    let motions = unit_motions();
     let velocity_sets: Vec<_> = motions
         .iter()
         .map(|(u, w)| system.rigid_velocities(u, w, reference_point))
@@ -53,13 +56,7 @@ pub fn resistance_matrix(system: &HydroSystem, reference_point: &Vec3) -> Resist
     let densities = system.force_densities_multi(&velocity_sets);
     let mut matrix = Mat6::zeros();
     for (col, (set, (_, w))) in densities.iter().zip(&motions).enumerate() {
-        let mut force = Vec3::zeros();
-        let mut torque = Vec3::zeros();
-        for (i, density) in set.iter().enumerate() {
-            let (f, t) = system.filament_totals(i, density, reference_point, w);
-            force += f;
-            torque += t;
-        }
+        let (force, torque) = system.totals(set, reference_point, w);
         for r in 0..3 {
             matrix[(r, col)] = force[r];
             matrix[(r + 3, col)] = torque[r];

@@ -272,6 +272,20 @@ impl HydroSystem {
         }
         (force, torque)
     }
+
+    /// Total force and torque about `about` on the fluid from every filament with the given
+    /// force densities (one set per filament), rigid rotation `angular_velocity` for the
+    /// rotlet correction.
+    pub fn totals(&self, densities: &[Vec<Vec3>], about: &Vec3, angular_velocity: &Vec3) -> (Vec3, Vec3) {
+        let mut force = Vec3::zeros();
+        let mut torque = Vec3::zeros();
+        for (i, density) in densities.iter().enumerate() {
+            let (f, t) = self.filament_totals(i, density, about, angular_velocity);
+            force += f;
+            torque += t;
+        }
+        (force, torque)
+    }
 }
 
 /// Regularization of every segment of every filament, validated.

@@ -1,9 +1,11 @@
-//! ParaView time series of a run: one `.vtp` per frame (both flagella as polylines with their
-//! nodal force densities on the body, the head as a cylinder) and a `.pvd` collection.
+//! ParaView time series of a run: one `.vtp` per frame (every flagellum as a polyline with
+//! its nodal force densities on the body, the head as an outline of its shape) and a `.pvd`
+//! collection.
 
 use super::vtk::{cylinder_surface, write_vtp, PolyLineSet, PvdCollection};
-use crate::body::Robot;
-use crate::dynamics::pivot::Frame;
+use crate::body::{HeadShape, Robot};
+use crate::dynamics::frame::Frame;
+use crate::Vec3;
 use std::path::Path;
 
 /// Writes `dir/<stem>_NNNNN.vtp` for every frame and `dir/<stem>.pvd` collecting them.
@@ -34,13 +36,20 @@ pub fn write_frames(dir: &Path, stem: &str, robot: &Robot, frames: &[Frame]) -> 
         }
         let centre = frame.translation;
         let axis = frame.rotation * crate::Vec3::z();
-        let mut head = cylinder_surface(
-            [centre.x, centre.y, centre.z],
-            [axis.x, axis.y, axis.z],
-            robot.head.radius,
-            robot.head.height,
-            24,
-        );
+        let mut head = match robot.head.shape {
+            HeadShape::Cylinder { radius, height } => cylinder_surface(
+                [centre.x, centre.y, centre.z],
+                [axis.x, axis.y, axis.z],
+                radius,
+                height,
+                24,
+            ),
+            HeadShape::Sphere { radius } => round_outline(radius, radius, &to_inertial),
+            HeadShape::Spheroid {
+                semi_major,
+                semi_minor,
+            } => round_outline(semi_major, semi_minor, &to_inertial),
+        };
         head.point_scalars
             .push(("flagellum".into(), vec![0.0; head.points.len()]));
         pieces.push(head);
@@ -49,4 +58,37 @@ pub fn write_frames(dir: &Path, stem: &str, robot: &Robot, frames: &[Frame]) -> 
         collection.push(frame.time, name);
     }
     collection.write(&dir.join(format!("{stem}.pvd")))
+}
+
+/// A spheroid's outline (semi-axis `axial` along `z_B`, `lateral` across it) as 12 meridians
+/// and 5 parallels, named `"head"`, mapped by `to_inertial`.
+fn round_outline(axial: f64, lateral: f64, to_inertial: &dyn Fn(&Vec3) -> [f64; 3]) -> PolyLineSet {
+    let (meridians, per_line) = (12, 24);
+    let mut points = Vec::new();
+    let mut lines = Vec::new();
+    let point = |polar: f64, azimuth: f64| {
+        Vec3::new(
+            lateral * polar.sin() * azimuth.cos(),
+            lateral * polar.sin() * azimuth.sin(),
+            axial * polar.cos(),
+        )
+    };
+    let pi = std::f64::consts::PI;
+    for m in 0..meridians {
+        let azimuth = 2.0 * pi * m as f64 / meridians as f64;
+        let start = points.len();
+        for k in 0..=per_line {
+            points.push(to_inertial(&point(pi * k as f64 / per_line as f64, azimuth)));
+        }
+        lines.push((start..points.len()).collect());
+    }
+    for p in 1..=5 {
+        let polar = pi * p as f64 / 6.0;
+        let start = points.len();
+        for k in 0..per_line {
+            points.push(to_inertial(&point(polar, 2.0 * pi * k as f64 / per_line as f64)));
+        }
+        lines.push((start..points.len()).chain(std::iter::once(start)).collect());
+    }
+    PolyLineSet::new("head", points, lines)
 }

@@ -1,4 +1,10 @@
-//! Output writers (VTK for ParaView).
+//! Outputs: atomic writes, named-column tables (CSV), the time series of runs, VTK for
+//! ParaView.
 
+pub mod atomic;
 pub mod frames;
+pub mod table;
+pub mod timeseries;
 pub mod vtk;
+
+pub use table::Table;

@@ -293,27 +293,9 @@ fn invalid(msg: String) -> io::Error {
 }
 
 /// `<path>.tmp`, beside `path`.
-fn tmp_path(path: &Path) -> PathBuf {
-    let mut s = path.as_os_str().to_owned();
-    s.push(".tmp");
-    PathBuf::from(s)
-}
-
-/// Writes `bytes` to `<path>.tmp` and renames it to `path`; the temporary file is removed
-/// if anything fails.
+/// Writes `bytes` atomically ([`super::atomic::write_bytes`]).
 fn write_atomically(path: &Path, bytes: &[u8]) -> io::Result<()> {
-    let tmp = tmp_path(path);
-    let result = (|| {
-        let mut f = std::fs::File::create(&tmp)?;
-        f.write_all(bytes)?;
-        f.flush()?;
-        drop(f);
-        std::fs::rename(&tmp, path)
-    })();
-    if result.is_err() {
-        let _ = std::fs::remove_file(&tmp);
-    }
-    result
+    super::atomic::write_bytes(path, bytes)
 }
 
 /// A ParaView `.pvd` collection: the frames of a time series, each a file with its time.
@@ -442,6 +424,13 @@ pub fn cylinder_surface(
 mod tests {
     use super::*;
 
+    /// Whether `path`'s directory holds a temporary file of an atomic write.
+    fn tmp_path_exists(path: &Path) -> bool {
+        std::fs::read_dir(path.parent().unwrap())
+            .map(|d| d.flatten().any(|e| e.file_name().to_string_lossy().contains(".tmp.")))
+            .unwrap_or(false)
+    }
+
     /// A fresh directory for one test; `FLAGELLA_VTK_DIR` (if set) keeps the files, e.g.
     /// to open them in ParaView.
     struct TempDir(PathBuf, bool);
@@ -509,7 +498,7 @@ mod tests {
         let head = cylinder_surface([0.0, 0.0, 0.0], [0.0, 0.0, 1.0], 0.05, 0.1, 16);
         let pieces = [head.clone(), helix()];
         write_vtp(&path, &pieces).unwrap();
-        assert!(!tmp_path(&path).exists(), "temporary file left behind");
+        assert!(!tmp_path_exists(&path), "temporary file left behind");
         let xml = std::fs::read_to_string(&path).unwrap();
         assert!(xml.starts_with("<?xml version=\"1.0\"?>\n<VTKFile type=\"PolyData\" version=\"1.0\" byte_order=\"LittleEndian\">"));
         assert!(xml.trim_end().ends_with("</VTKFile>"));
@@ -598,7 +587,7 @@ mod tests {
             write_vtp(&path, &[dup]).unwrap_err().kind(),
             io::ErrorKind::InvalidInput
         );
-        assert!(!path.exists() && !tmp_path(&path).exists());
+        assert!(!path.exists() && !tmp_path_exists(&path));
         // A missing directory is an I/O error, and leaves nothing behind.
         let missing = dir.0.join("no/such/dir/f.vtp");
         assert!(write_vtp(&missing, &[]).is_err());
@@ -635,7 +624,7 @@ mod tests {
         assert_eq!(pvd.len(), 4);
         let path = dir.0.join("run.pvd");
         pvd.write(&path).unwrap();
-        assert!(!tmp_path(&path).exists());
+        assert!(!tmp_path_exists(&path));
         let xml = std::fs::read_to_string(&path).unwrap();
         assert!(xml.contains("<VTKFile type=\"Collection\""));
         assert!(xml.contains("<Collection>") && xml.contains("</Collection>"));

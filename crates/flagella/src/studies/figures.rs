@@ -21,12 +21,12 @@
 //! study is of the helix alone. Independent parameter points run in parallel (rayon), each
 //! single-threaded, collected in input order, so the results are deterministic.
 
-use crate::body::{FlagellumDesign, Head, Robot, SpinSchedule};
+use crate::body::{FlagellumDesign, Head, Motor, Robot, SpinSchedule};
 use crate::dynamics::free::{FreeModel, FreeSetup};
-use crate::dynamics::integrator::Integrator;
-use crate::dynamics::loads::{phase_response, DirectLoads, LoadProvider, LoadRequest};
+use crate::dynamics::integrator::{Integrator, TimeStepping};
+use crate::dynamics::loads::{phase_response, provider_for, DirectLoads, LoadProvider, LoadRequest};
 use crate::dynamics::modes::{four_modes, ModeResult};
-use crate::dynamics::pivot::{PivotModel, PivotSetup, TimeStepping};
+use crate::dynamics::pivot::{PivotModel, PivotSetup};
 use crate::dynamics::Coupling;
 use crate::geometry::{Handedness, Shape};
 use crate::hydro::{HydroModel, HydroSystem, RssOptions};
@@ -95,12 +95,13 @@ pub fn normalised_design(
 
 /// A robot with the paper's head carrying `design` at spacing `d`.
 pub fn robot_with(design: &FlagellumDesign, spacing: f64) -> Robot {
-    Robot {
-        head: Head::paper(),
-        flagellum: design.clone(),
+    Robot::pair(
+        Head::paper(),
+        design,
         spacing,
-        initial_phase: [0.0, 0.0],
-    }
+        [0.0, 0.0],
+        [Motor::Constant(1.0), Motor::Constant(-1.0)],
+    )
 }
 
 fn linspace(a: f64, b: f64, n: usize) -> Vec<f64> {
@@ -143,7 +144,7 @@ pub fn pair_average(
     let robot = robot_with(design, spacing);
     robot.validate()?;
     let request = LoadRequest {
-        reference: Vec3::new(0.0, 0.0, 0.5 * robot.head.height),
+        reference: Vec3::new(0.0, 0.0, robot.head.shape.half_length()),
         resistance: false,
         check_condition: false,
     };
@@ -154,16 +155,16 @@ pub fn pair_average(
     for m in 0..n {
         // One period of the relative motion at unit rates: t in [0, 2 pi).
         let t = 2.0 * PI * m as f64 / n as f64;
-        let phase = robot.phase_after([signs[0] * t, signs[1] * t]);
+        let phase = robot.phase_after(&[signs[0] * t, signs[1] * t]);
         let r = phase_response(
             &robot,
             &ctx.model,
             ctx.viscosity,
             ctx.segment_length,
-            phase,
+            &phase,
             &request,
         )?;
-        let l = r.loads(signs);
+        let l = r.loads(&signs);
         force[0] += l.force[0];
         force[1] += l.force[1];
         torques.push(l.torque[0].y + l.torque[1].y);
@@ -193,7 +194,8 @@ pub fn isolated_force(design: &FlagellumDesign, ctx: &FigureContext) -> Result<V
         ctx.viscosity,
         faer::Par::Seq,
     )?;
-    let spin = Robot::spin_vector(1.0);
+    // A flagellum along +z_B spinning at unit rate (angular velocity -z_B).
+    let spin = -Vec3::z();
     let velocities: Vec<Vec3> = filament.nodes.iter().map(|x| spin.cross(&(x - origin))).collect();
     let density = system.force_densities(&[velocities]);
     let (f, _) = system.filament_totals(0, &density[0], &origin, &spin);
@@ -220,9 +222,9 @@ pub struct Fig4Modes {
     /// Force density on the body (the flagellum receives it from the fluid) (N/m).
     pub node_density: Vec<[f64; 3]>,
     /// Resultant force on the body per flagellum at the initial phases, `[mode][flagellum]` (N).
-    pub resultant: Vec<[[f64; 3]; 2]>,
+    pub resultant: Vec<Vec<[f64; 3]>>,
     /// Tip (extremity) of each flagellum, body frame (m).
-    pub tip: [[f64; 3]; 2],
+    pub tip: Vec<[f64; 3]>,
 }
 
 /// Fig. 4 for `robot` at `|omega|`.
@@ -232,7 +234,7 @@ pub fn fig4_modes(ctx: &FigureContext, robot: &Robot, omega: f64) -> Result<Fig4
         coupling: ctx.coupling,
         viscosity: ctx.viscosity,
         setup: FreeSetup::default(),
-        spin: SpinSchedule::Constant([omega, -omega]),
+        spin: SpinSchedule::constant(&[omega, -omega]),
         time: TimeStepping {
             dt: 0.01,
             duration: 1.0,
@@ -248,7 +250,7 @@ pub fn fig4_modes(ctx: &FigureContext, robot: &Robot, omega: f64) -> Result<Fig4
         model.load_request(),
     );
     let modes = four_modes(&model, &mut loads, omega, ctx.phase_samples)?;
-    let response = loads.response(robot.initial_phase)?;
+    let response = loads.response(&robot.initial_phases())?;
     let mut out = Fig4Modes {
         omega,
         modes: Vec::new(),
@@ -257,15 +259,16 @@ pub fn fig4_modes(ctx: &FigureContext, robot: &Robot, omega: f64) -> Result<Fig4
         node_position: Vec::new(),
         node_density: Vec::new(),
         resultant: Vec::new(),
-        tip: [[0.0; 3]; 2],
+        tip: response
+            .filaments
+            .iter()
+            .map(|f| (*f.nodes.last().unwrap_or(&Vec3::zeros())).into())
+            .collect(),
     };
-    for (i, f) in response.filaments.iter().enumerate() {
-        out.tip[i] = (*f.nodes.last().unwrap_or(&Vec3::zeros())).into();
-    }
     for m in &modes {
-        let densities = response.densities(m.omega);
-        let l = response.loads(m.omega);
-        out.resultant.push([l.force[0].into(), l.force[1].into()]);
+        let densities = response.densities(&m.omega);
+        let l = response.loads(&m.omega);
+        out.resultant.push(l.force.iter().map(|f| (*f).into()).collect());
         for (i, f) in response.filaments.iter().enumerate() {
             for (k, x) in f.nodes.iter().enumerate() {
                 out.node_mode.push(m.mode);
@@ -504,7 +507,7 @@ pub fn pivot_model(ctx: &FigureContext, robot: &Robot, omega: f64, duration: f64
         coupling: ctx.coupling,
         viscosity: ctx.viscosity,
         setup: PivotSetup::default(),
-        spin: SpinSchedule::Constant([omega, -omega]),
+        spin: SpinSchedule::constant(&[omega, -omega]),
         time: TimeStepping {
             dt,
             duration,
@@ -543,7 +546,7 @@ pub struct PitchRun {
     /// Period-averaged exact torque (N m).
     pub torque: f64,
     /// Period-averaged thrust of each flagellum (N).
-    pub thrust: [f64; 2],
+    pub thrust: Vec<f64>,
 }
 
 fn pitch_run(ctx: &FigureContext, robot: &Robot, omega: f64, duration: f64, dt: f64) -> Result<PitchRun> {
@@ -551,7 +554,7 @@ fn pitch_run(ctx: &FigureContext, robot: &Robot, omega: f64, duration: f64, dt: 
     let mut loads = direct(ctx, &model);
     // The run follows the counter-rotating phase line: tabulated loads (equal to the
     // direct solve to rounding, tests/fast_paths.rs) make the time stepping cheap.
-    let mut table = super::phase_table::provider_for(loads.clone(), &model.spin, 64)?;
+    let mut table = provider_for(loads.clone(), &model.spin, 64)?;
     let run = model.simulate(table.as_mut(), 0, &mut |_, _| {})?;
     let period = 2.0 * PI / omega.abs();
     let end = run.samples.last().map_or(0.0, |s| s.time);
@@ -561,7 +564,7 @@ fn pitch_run(ctx: &FigureContext, robot: &Robot, omega: f64, duration: f64, dt: 
         .filter(|s| s.time > end - period + 1e-12)
         .map(|s| s.beta)
         .collect();
-    let average = model.period_average(&mut loads, [omega, -omega], ctx.phase_samples)?;
+    let average = model.period_average(&mut loads, &[omega, -omega], ctx.phase_samples)?;
     let steady = model.steady_state(&average).map_or(f64::NAN, |s| s.pitch);
     Ok(PitchRun {
         omega,
@@ -577,7 +580,7 @@ fn pitch_run(ctx: &FigureContext, robot: &Robot, omega: f64, duration: f64, dt: 
 fn steady_pitch(ctx: &FigureContext, robot: &Robot, omega: f64) -> Result<(f64, f64)> {
     let model = pivot_model(ctx, robot, omega, 1.0, 0.01);
     let mut loads = direct(ctx, &model);
-    let average = model.period_average(&mut loads, [omega, -omega], ctx.phase_samples)?;
+    let average = model.period_average(&mut loads, &[omega, -omega], ctx.phase_samples)?;
     Ok((
         model.steady_state(&average).map_or(f64::NAN, |s| s.pitch),
         average.torque_y,
@@ -650,33 +653,28 @@ pub fn fig6_pitch(ctx: &FigureContext, request: &Fig6Request) -> Result<Fig6Pitc
         Vec::new()
     };
     let runs = runs.into_iter().collect::<Result<Vec<_>>>()?;
-    let r = robot.flagellum.helix_radius;
+    let paper_design = FlagellumDesign::paper();
+    let r = paper_design.helix_radius;
     let omega = 20.9;
     let spacing = 3.5 * r;
     let radius: Vec<Result<(f64, f64)>> = request
         .r_over_lambda
         .par_iter()
         .map(|&x| {
-            let mut design = robot.flagellum.clone();
+            let mut design = paper_design.clone();
             design.pitch = r / x;
             design.axial_length = 15.0 * r;
-            let mut rb = robot.clone();
-            rb.flagellum = design;
-            rb.spacing = spacing;
-            steady_pitch(ctx, &rb, omega)
+            steady_pitch(ctx, &robot_with(&design, spacing), omega)
         })
         .collect();
     let length: Vec<Result<(f64, f64)>> = request
         .lambda_over_l
         .par_iter()
         .map(|&x| {
-            let mut design = robot.flagellum.clone();
+            let mut design = paper_design.clone();
             design.pitch = r / 0.2;
             design.axial_length = design.pitch / x;
-            let mut rb = robot.clone();
-            rb.flagellum = design;
-            rb.spacing = spacing;
-            steady_pitch(ctx, &rb, omega)
+            steady_pitch(ctx, &robot_with(&design, spacing), omega)
         })
         .collect();
     let radius = radius.into_iter().collect::<Result<Vec<_>>>()?;
@@ -732,28 +730,28 @@ pub fn fig_rss_forces(
         check_condition: false,
     };
     // The loads repeat every period: compute one period, then tile it exactly.
-    let one: Vec<Result<[Vec3; 2]>> = (0..samples_per_period)
+    let one: Vec<Result<Vec<Vec3>>> = (0..samples_per_period)
         .into_par_iter()
         .map(|k| {
             let t = times[k];
-            let phase = robot.phase_after([omega[0] * t, omega[1] * t]);
+            let phase = robot.phase_after(&[omega[0] * t, omega[1] * t]);
             let r = phase_response(
                 &robot,
                 &ctx.model,
                 ctx.viscosity,
                 ctx.segment_length,
-                phase,
+                &phase,
                 &request,
             )?;
-            Ok(r.loads(omega).force)
+            Ok(r.loads(&omega).force)
         })
         .collect();
     let one = one.into_iter().collect::<Result<Vec<_>>>()?;
-    let scale = thrust_scale(&robot.flagellum, ctx.viscosity);
+    let scale = thrust_scale(&FlagellumDesign::paper(), ctx.viscosity);
     let mut force: [[Vec<f64>; 3]; 2] = Default::default();
     let mut force_bar: [[Vec<f64>; 3]; 2] = Default::default();
     for k in 0..n {
-        let f = one[k % samples_per_period];
+        let f = &one[k % samples_per_period];
         for i in 0..2 {
             for c in 0..3 {
                 force[i][c].push(f[i][c]);
@@ -840,8 +838,8 @@ pub fn fig7_control(
         .map(|&w| {
             let model = pivot_model(ctx, &robot, w, 1.0, dt);
             let mut loads = direct(ctx, &model);
-            let a = model.period_average(&mut loads, [w, -w], ctx.phase_samples)?;
-            Ok((a.thrust, a.torque_y))
+            let a = model.period_average(&mut loads, &[w, -w], ctx.phase_samples)?;
+            Ok(([a.thrust[0], a.thrust[1]], a.torque_y))
         })
         .collect();
     let rows = rows.into_iter().collect::<Result<Vec<_>>>()?;
@@ -858,7 +856,13 @@ pub fn fig7_control(
     let identified = {
         let model = pivot_model(ctx, &robot, omegas[omegas.len() - 1], 1.0, dt);
         let mut loads = direct(ctx, &model);
-        crate::control::Identification::identify(&model, &mut loads, omegas, ctx.phase_samples)?
+        crate::control::Identification::identify(
+            &model,
+            &mut loads,
+            &crate::control::Actuation::paper(),
+            omegas,
+            ctx.phase_samples,
+        )?
     };
     let unlimited = crate::control::MotorLimits {
         max_spin_rate: f64::INFINITY,
@@ -866,7 +870,7 @@ pub fn fig7_control(
         f_max: None,
     };
     let solution =
-        crate::control::inverse::solve(&identified, stiffness, robot.spacing, beta_ref, &unlimited)?;
+        crate::control::inverse::solve(&identified, stiffness, robot.pair_spacing(), beta_ref, &unlimited)?;
     let u = solution.omega[0];
     let paper_omega = PAPER_CONTROL_RPM * 2.0 * PI / 60.0;
     let beta_at_paper = (g * paper_omega / stiffness).clamp(-1.0, 1.0).asin();
@@ -892,8 +896,8 @@ pub fn fig7_control(
         pitch: run.pitch,
         pitch_paper_rpm: paper_run.pitch,
         omega_ref_fit: stiffness * beta_ref.sin() / g,
-        paper_formula_rpm: solution.rpm_paper_formula,
-        paper_formula_paper_k_rpm: solution.rpm_paper_formula_paper_k,
+        paper_formula_rpm: solution.rpm_paper_formula.unwrap_or(f64::NAN),
+        paper_formula_paper_k_rpm: solution.rpm_paper_formula_paper_k.unwrap_or(f64::NAN),
         method: "flagella::control::inverse::solve: open-loop steady-state inverse k sin(beta_ref) = G u",
     })
 }

@@ -10,5 +10,4 @@
 
 pub mod design;
 pub mod figures;
-pub mod phase_table;
 pub mod sweep;

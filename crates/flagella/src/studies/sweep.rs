@@ -268,7 +268,7 @@ fn set_number(slot: &mut toml::Value, x: f64, key: &str) -> Result<()> {
 /// tree, so every numeric key works and unknown keys are rejected by name).
 pub fn set_plain_key(config: &RunConfig, key: &str, x: f64) -> Result<RunConfig> {
     let steps = parse_path(key)?;
-    let mut root = toml::Value::try_from(config).map_err(|e| FlagellaError::Parse {
+    let mut root = toml::Value::try_from(config.with_explicit_flagella()).map_err(|e| FlagellaError::Parse {
         message: format!("cannot serialise the base configuration: {e}"),
     })?;
     let mut node = &mut root;
@@ -368,7 +368,6 @@ pub fn apply_normalised(config: &mut RunConfig, values: &[(NormalisedKey, f64)])
             ));
         }
     }
-    let r = config.flagella.helix_radius;
     let (lam_l, r_lam, l_r) = (
         get(NormalisedKey::LambdaOverL),
         get(NormalisedKey::ROverLambda),
@@ -381,33 +380,63 @@ pub fn apply_normalised(config: &mut RunConfig, values: &[(NormalisedKey, f64)])
             "at most two of lambda_over_l, R_over_lambda, l_over_R (R is fixed)",
         ));
     }
-    if let Some(q) = r_lam {
-        config.flagella.pitch = r / q;
-    }
-    if let Some(q) = l_r {
-        config.flagella.axial_length = q * r;
-    }
-    if let Some(q) = lam_l {
-        if l_r.is_some() {
-            config.flagella.pitch = q * config.flagella.axial_length;
-        } else {
-            config.flagella.axial_length = config.flagella.pitch / q;
+    *config = config.with_explicit_flagella();
+    // The shape ratios apply to every flagellum, each keeping its own R.
+    let set_shape = |r: f64, pitch: &mut f64, axial_length: &mut f64| {
+        if let Some(q) = r_lam {
+            *pitch = r / q;
         }
+        if let Some(q) = l_r {
+            *axial_length = q * r;
+        }
+        if let Some(q) = lam_l {
+            if l_r.is_some() {
+                *pitch = q * *axial_length;
+            } else {
+                *axial_length = *pitch / q;
+            }
+        }
+    };
+    let signed = |base: f64, w: f64| if base < 0.0 { -w } else if base > 0.0 { w } else { 0.0 };
+    if let Some(pair) = config.flagella.as_mut() {
+        let r = pair.helix_radius;
+        set_shape(r, &mut pair.pitch, &mut pair.axial_length);
+        if let Some(q) = get(NormalisedKey::DOverR) {
+            pair.spacing = q * r;
+        }
+    } else if get(NormalisedKey::DOverR).is_some() {
+        return Err(FlagellaError::invalid(
+            "d_over_R",
+            "with [[flagellum]]",
+            "the `d_over_R` axis sets the spacing of the [flagella] pair: use plain `flagellum[i].position` \
+             axes for other layouts",
+        ));
     }
-    if let Some(q) = get(NormalisedKey::DOverR) {
-        config.flagella.spacing = q * r;
+    for f in config.flagellum.iter_mut() {
+        set_shape(f.helix_radius, &mut f.pitch, &mut f.axial_length);
     }
     if let Some(w) = get(NormalisedKey::Omega) {
-        if config.spin.table_time.is_some() || config.spin.table_omega.is_some() {
-            return Err(FlagellaError::invalid(
+        let table = |what: &str| {
+            FlagellaError::invalid(
                 "omega",
                 w,
-                "the `omega` axis needs constant rates: remove the spin table from [base]",
-            ));
+                format!("the `omega` axis needs constant rates: remove the spin table from [base] ({what})"),
+            )
+        };
+        if let Some(spin) = config.spin.as_mut() {
+            if spin.table_time.is_some() || spin.table_omega.is_some() {
+                return Err(table("spin"));
+            }
+            let base = spin.omega.unwrap_or(crate::config::DEFAULT_OMEGA);
+            let signed_pair = |b: f64| if b < 0.0 { -w } else { w };
+            spin.omega = Some([signed_pair(base[0]), signed_pair(base[1])]);
         }
-        let base = config.spin.omega.unwrap_or([20.94, -20.94]);
-        let signed = |b: f64| if b < 0.0 { -w } else { w };
-        config.spin.omega = Some([signed(base[0]), signed(base[1])]);
+        for (i, f) in config.flagellum.iter_mut().enumerate() {
+            if f.table_time.is_some() || f.table_omega.is_some() {
+                return Err(table(&format!("flagellum[{i}]")));
+            }
+            f.omega = Some(signed(f.omega.unwrap_or(0.0), w));
+        }
     }
     Ok(())
 }
@@ -761,7 +790,7 @@ struct Recording {
 }
 
 impl LoadProvider for Recording {
-    fn response(&mut self, phase: [f64; 2]) -> Result<PhaseResponse> {
+    fn response(&mut self, phase: &[f64]) -> Result<PhaseResponse> {
         let r = self.inner.response(phase)?;
         if self.condition.is_none() {
             self.condition = r.condition;
@@ -771,11 +800,12 @@ impl LoadProvider for Recording {
 }
 
 /// Evaluates `quantity` for one run configuration (single-threaded). The outputs start with
-/// the point's geometry and rates (`helix_radius_m`, `pitch_m`, `axial_length_m`,
-/// `spacing_m`, `omega_1_rad_s`, `omega_2_rad_s`), then:
+/// the point's geometry (of flagellum 1: `helix_radius_m`, `pitch_m`, `axial_length_m`; the
+/// pair's `spacing_m` when the robot is a pair) and rates (`omega_{i}_rad_s`, `i = 1..N`),
+/// then:
 ///
-/// * loads: `thrust_1_N`, `thrust_2_N`, `torque_y_N_m`, `torque_amplitude_N_m`,
-///   `damping_N_m_s`, `F_bar`, `T_bar`, `condition`;
+/// * loads: `thrust_{i}_N`, `torque_y_N_m`, `torque_amplitude_N_m`, `damping_N_m_s`, `F_bar`
+///   (of flagellum 1), `T_bar`, `condition`;
 /// * steady: `torque_y_N_m`, `steady_torque_N_m`, `steady_pitch_analytic_rad`,
 ///   `time_constant_s`;
 /// * pivot: `steady_pitch_rad`, `steady_pitch_analytic_rad` (NaN if the robot tumbles),
@@ -790,10 +820,10 @@ pub fn evaluate_config(
     let problem = config.build()?;
     let setup = match &problem.setup {
         Setup::Pivot(s) => s.clone(),
-        Setup::Free(_) => {
+        Setup::Free(_) | Setup::Clamped => {
             return Err(FlagellaError::invalid(
                 "setup",
-                "free",
+                config.setup.name(),
                 "sweeps evaluate the pivot set-up",
             ))
         }
@@ -804,24 +834,28 @@ pub fn evaluate_config(
         condition: None,
     };
     let omega = problem.spin.omega(problem.time.duration);
-    let f = &problem.robot.flagellum;
+    let f = &problem.robot.flagella[0].design;
     let mut out: Vec<(String, f64)> = Vec::new();
     let mut put = |name: &str, v: f64| out.push((name.to_string(), v));
     put("helix_radius_m", f.helix_radius);
     put("pitch_m", f.pitch);
     put("axial_length_m", f.axial_length);
-    put("spacing_m", problem.robot.spacing);
-    put("omega_1_rad_s", omega[0]);
-    put("omega_2_rad_s", omega[1]);
+    if let Some(d) = problem.robot.pair_spacing() {
+        put("spacing_m", d);
+    }
+    for (i, w) in omega.iter().enumerate() {
+        put(&format!("omega_{}_rad_s", i + 1), *w);
+    }
+    let w = omega.iter().fold(0.0f64, |m, w| m.max(w.abs()));
     match quantity {
         Quantity::Loads => {
-            let avg = model.period_average(&mut loads, omega, phase_samples)?;
-            let w = omega[0].abs().max(omega[1].abs());
+            let avg = model.period_average(&mut loads, &omega, phase_samples)?;
             let l = f.contour_length_per_turn();
             let mu = problem.viscosity;
             let r = f.helix_radius;
-            put("thrust_1_N", avg.thrust[0]);
-            put("thrust_2_N", avg.thrust[1]);
+            for (i, t) in avg.thrust.iter().enumerate() {
+                put(&format!("thrust_{}_N", i + 1), *t);
+            }
             put("torque_y_N_m", avg.torque_y);
             put("torque_amplitude_N_m", avg.torque_amplitude);
             put("damping_N_m_s", avg.damping);
@@ -830,7 +864,7 @@ pub fn evaluate_config(
             put("condition", loads.condition.unwrap_or(f64::NAN));
         }
         Quantity::Steady => {
-            let avg = model.period_average(&mut loads, omega, phase_samples)?;
+            let avg = model.period_average(&mut loads, &omega, phase_samples)?;
             let s = model.steady_state(&avg)?;
             put("torque_y_N_m", avg.torque_y);
             put("steady_torque_N_m", s.torque);
@@ -841,7 +875,6 @@ pub fn evaluate_config(
             let run = model.simulate(&mut loads, 0, &mut |_, _| {})?;
             let samples = &run.samples;
             let end = samples.last().map_or(0.0, |s| s.time);
-            let w = omega[0].abs().max(omega[1].abs());
             let window = if w > 0.0 {
                 (2.0 * std::f64::consts::PI / w).min(0.5 * end)
             } else {
@@ -856,7 +889,7 @@ pub fn evaluate_config(
             let amplitude = 0.5
                 * (last.iter().cloned().fold(f64::MIN, f64::max)
                     - last.iter().cloned().fold(f64::MAX, f64::min));
-            let avg = model.period_average(&mut loads, omega, phase_samples)?;
+            let avg = model.period_average(&mut loads, &omega, phase_samples)?;
             let analytic = model.steady_state(&avg).map_or(f64::NAN, |s| s.pitch);
             let start = samples[0].beta;
             let rise = samples

@@ -1,54 +1,64 @@
 //! The body-frame loads tabulated over the spin phase and interpolated.
 //!
-//! In the body frame the loads depend only on the two phases. When the flagella spin with
-//! opposite rates (`omega_2 = -omega_1`, the tumbling and attitude-control case) the phases
-//! stay on the line `phi_1 + phi_2 = const`; with equal rates on `phi_2 - phi_1 = const`.
-//! Along such a line the loads are smooth `2 pi`-periodic functions of `s = phi_1`, so `M`
-//! equispaced samples and trigonometric interpolation,
+//! In the body frame the loads depend only on the flagella's phases. When every motor runs
+//! at `sigma_j` times one reference schedule (`sigma_j` in `{-1, 0, +1}`: the paper's
+//! counter-rotation `(w, -w)`, co-rotation, any sign pattern of equal rates, motors at rest),
+//! the phases stay on one line of the phase torus, `phi_j(s) = phi_j(0) + c_j s` with
+//! `c_j = -chi_j sigma_j` normalised so that the first turning flagellum has `c = +1`. Along
+//! the line the loads are smooth `2 pi`-periodic functions of `s`, so `M` equispaced samples
+//! and trigonometric interpolation,
 //! `f(s) = sum_m f_m w_m(s)`, `w_m(s) = sin(M x / 2) cot(x / 2) / M`, `x = s - s_m` (even `M`),
 //! converge spectrally. One table (built once per robot geometry) then serves every time
 //! step of every run at any spin rate: the loads are linear in the rates at fixed phases.
 //! Off the line the provider falls back to the direct solve.
 
-use crate::dynamics::loads::{DirectLoads, LoadProvider, PhaseResponse};
+use super::{DirectLoads, LoadProvider, PhaseResponse};
+use crate::body::SpinSchedule;
 use crate::{FlagellaError, Mat6, Result, Vec3};
 use std::f64::consts::PI;
 
-/// A line in the phase torus: `phi_2 = offset + slope phi_1`, `slope = -1` or `+1`.
-#[derive(Debug, Clone, Copy, PartialEq)]
+/// A line in the phase torus: `phi_j = offset_j + slope_j s`, `slope_j` in `{-1, 0, +1}`.
+#[derive(Debug, Clone, PartialEq)]
 pub struct PhaseLine {
-    /// `phi_2` at `phi_1 = 0` (rad).
-    pub offset: f64,
-    /// `-1` (opposite rates) or `+1` (equal rates).
-    pub slope: f64,
+    /// `phi_j` at `s = 0` (rad).
+    pub offset: Vec<f64>,
+    /// `d phi_j / d s`.
+    pub slope: Vec<f64>,
+    /// The flagellum whose phase is `offset + s` (slope `+1`).
+    pub reference: usize,
 }
 
 impl PhaseLine {
-    /// The line followed by opposite spin rates from the initial phases.
-    pub fn counter_rotating(initial_phase: [f64; 2]) -> Self {
-        PhaseLine {
-            offset: initial_phase[0] + initial_phase[1],
-            slope: -1.0,
+    /// The line followed from `initial_phase` when the motors run in the sign pattern
+    /// `signs` (see the module doc) and the flagella have chiralities `chirality`. `None`
+    /// when no flagellum turns.
+    pub fn new(initial_phase: &[f64], signs: &[f64], chirality: &[f64]) -> Option<Self> {
+        let raw: Vec<f64> = signs.iter().zip(chirality).map(|(s, c)| -s * c).collect();
+        let reference = raw.iter().position(|c| *c != 0.0)?;
+        let flip = raw[reference];
+        Some(PhaseLine {
+            offset: initial_phase.to_vec(),
+            slope: raw.iter().map(|c| c * flip).collect(),
+            reference,
+        })
+    }
+
+    /// The phases at parameter `s`.
+    pub fn phase_at(&self, s: f64) -> Vec<f64> {
+        self.offset.iter().zip(&self.slope).map(|(o, c)| o + c * s).collect()
+    }
+
+    /// The parameter `s` of `phase` if it lies on the line (modulo `2 pi`).
+    pub fn parameter(&self, phase: &[f64]) -> Option<f64> {
+        if phase.len() != self.offset.len() {
+            return None;
         }
-    }
-
-    /// The line followed by equal spin rates from the initial phases.
-    pub fn co_rotating(initial_phase: [f64; 2]) -> Self {
-        PhaseLine {
-            offset: initial_phase[1] - initial_phase[0],
-            slope: 1.0,
-        }
-    }
-
-    fn phase_at(&self, s: f64) -> [f64; 2] {
-        [s, self.offset + self.slope * s]
-    }
-
-    /// Whether `phase` lies on the line (modulo `2 pi`).
-    pub fn contains(&self, phase: [f64; 2]) -> bool {
-        let expected = self.offset + self.slope * phase[0];
-        let diff = (phase[1] - expected).rem_euclid(2.0 * PI);
-        diff.min(2.0 * PI - diff) < 1e-9
+        let s = phase[self.reference] - self.offset[self.reference];
+        let on_line = phase.iter().zip(self.phase_at(s)).all(|(p, expected)| {
+            let diff = (p - expected).rem_euclid(2.0 * PI);
+            diff.min(2.0 * PI - diff) < 1e-9
+        });
+        on_line.then_some(s)
     }
 }
 
@@ -71,7 +81,7 @@ impl TabulatedLoads {
             ));
         }
         let table = (0..samples)
-            .map(|m| direct.response(line.phase_at(2.0 * PI * m as f64 / samples as f64)))
+            .map(|m| direct.response(&line.phase_at(2.0 * PI * m as f64 / samples as f64)))
             .collect::<Result<Vec<_>>>()?;
         Ok(TabulatedLoads {
             direct,
@@ -106,13 +116,14 @@ impl TabulatedLoads {
             .collect()
     }
 
-    fn interpolate(&self, phase: [f64; 2]) -> Result<PhaseResponse> {
-        let w = self.weights(phase[0]);
+    fn interpolate(&self, s: f64, phase: &[f64]) -> Result<PhaseResponse> {
+        let w = self.weights(s);
         let first = &self.table[0];
-        let mut force = [[Vec3::zeros(); 2]; 2];
-        let mut torque = [[Vec3::zeros(); 2]; 2];
+        let n = first.count();
+        let mut force = vec![vec![Vec3::zeros(); n]; n];
+        let mut torque = vec![vec![Vec3::zeros(); n]; n];
         let mut resistance = first.resistance.map(|_| Mat6::zeros());
-        let mut density: [Vec<Vec<Vec3>>; 2] = first.density.clone();
+        let mut density = first.density.clone();
         for d in density.iter_mut() {
             for f in d.iter_mut() {
                 f.iter_mut().for_each(|v| *v = Vec3::zeros());
@@ -122,8 +133,8 @@ impl TabulatedLoads {
             if *wm == 0.0 {
                 continue;
             }
-            for i in 0..2 {
-                for j in 0..2 {
+            for i in 0..n {
+                for j in 0..n {
                     force[i][j] += *wm * r.force[i][j];
                     torque[i][j] += *wm * r.torque[i][j];
                 }
@@ -151,36 +162,30 @@ impl TabulatedLoads {
 }
 
 impl LoadProvider for TabulatedLoads {
-    fn response(&mut self, phase: [f64; 2]) -> Result<PhaseResponse> {
-        if self.line.contains(phase) {
-            self.interpolate(phase)
-        } else {
-            self.fallbacks += 1;
-            self.direct.response(phase)
+    fn response(&mut self, phase: &[f64]) -> Result<PhaseResponse> {
+        match self.line.parameter(phase) {
+            Some(s) => self.interpolate(s, phase),
+            None => {
+                self.fallbacks += 1;
+                self.direct.response(phase)
+            }
         }
     }
 }
 
 /// The fastest exact provider for a run with `spin`: a table along the phase line when the
-/// rates stay opposite (or equal) for the whole schedule, the direct solve otherwise.
-pub fn provider_for(
-    direct: DirectLoads,
-    spin: &crate::body::SpinSchedule,
-    samples: usize,
-) -> Result<Box<dyn LoadProvider>> {
-    use crate::body::SpinSchedule;
-    let rows: Vec<[f64; 2]> = match spin {
-        SpinSchedule::Constant(w) => vec![*w],
-        SpinSchedule::Table { omegas, .. } => omegas.clone(),
-    };
-    let initial = direct.robot.initial_phase;
-    let line = if rows.iter().all(|w| w[1] == -w[0]) {
-        Some(PhaseLine::counter_rotating(initial))
-    } else if rows.iter().all(|w| w[1] == w[0]) {
-        Some(PhaseLine::co_rotating(initial))
-    } else {
-        None
-    };
+/// motors keep one sign pattern of one schedule for the whole run, the direct solve
+/// otherwise.
+pub fn provider_for(direct: DirectLoads, spin: &SpinSchedule, samples: usize) -> Result<Box<dyn LoadProvider>> {
+    let chirality: Vec<f64> = direct
+        .robot
+        .flagella
+        .iter()
+        .map(|f| f.design.handedness.chirality())
+        .collect();
+    let line = spin
+        .sign_pattern()
+        .and_then(|signs| PhaseLine::new(&direct.robot.initial_phases(), &signs, &chirality));
     Ok(match line {
         Some(line) => Box::new(TabulatedLoads::new(direct, line, samples)?),
         None => Box::new(direct),

@@ -1,0 +1,102 @@
+//! The clamped set-up: the head held fixed while the motors turn; the flagella's loads on
+//! the head (thrust and torque measurements, as on a force sensor) against time.
+
+use super::frame::Frame;
+use super::integrator::TimeStepping;
+use super::loads::{LoadProvider, LoadRequest, PhaseResponse};
+use crate::body::{Robot, SpinSchedule};
+use crate::{FlagellaError, Result, Vec3};
+
+/// One recorded time level.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ClampedSample {
+    /// Time (s).
+    pub time: f64,
+    /// Spin rates (rad/s).
+    pub omega: Vec<f64>,
+    /// Force on the head from each flagellum, body frame (N).
+    pub force: Vec<Vec3>,
+    /// Torque on the head from each flagellum about the COG, body frame (N m).
+    pub torque: Vec<Vec3>,
+}
+
+/// Output of a clamped run.
+#[derive(Debug, Clone)]
+pub struct ClampedRun {
+    /// Recorded samples.
+    pub samples: Vec<ClampedSample>,
+    /// Snapshots for visualisation.
+    pub frames: Vec<Frame>,
+}
+
+/// The clamped robot.
+#[derive(Debug, Clone)]
+pub struct ClampedModel {
+    /// The robot.
+    pub robot: Robot,
+    /// Spin rates.
+    pub spin: SpinSchedule,
+    /// Time stepping (only the sampling: nothing moves but the flagella).
+    pub time: TimeStepping,
+}
+
+impl ClampedModel {
+    /// Loads about the COG (the head does not move: no resistance needed).
+    pub fn load_request(&self) -> LoadRequest {
+        LoadRequest {
+            reference: Vec3::zeros(),
+            resistance: false,
+            check_condition: true,
+        }
+    }
+
+    /// Records the loads at every step.
+    pub fn simulate(
+        &self,
+        loads: &mut dyn LoadProvider,
+        frame_every: usize,
+        progress: &mut dyn FnMut(usize, usize),
+    ) -> Result<ClampedRun> {
+        self.time.validate()?;
+        self.spin.validate()?;
+        self.robot.validate()?;
+        if self.spin.len() != self.robot.count() {
+            return Err(FlagellaError::invalid(
+                "flagellum",
+                format!("{} motors for {} flagella", self.spin.len(), self.robot.count()),
+                "one motor per flagellum",
+            ));
+        }
+        let steps = self.time.steps();
+        let frame = |t: f64, response: &PhaseResponse, omega: &[f64]| Frame {
+            time: t,
+            rotation: nalgebra::UnitQuaternion::identity(),
+            translation: Vec3::zeros(),
+            filaments: response.filaments.clone(),
+            densities: response.densities(omega),
+        };
+        let mut samples = Vec::new();
+        let mut frames = Vec::new();
+        for n in 0..=steps {
+            let t = (n as f64 * self.time.dt).min(self.time.duration);
+            let omega = self.spin.omega(t);
+            let response = loads.response(&self.robot.phase_after(&self.spin.turned(t)))?;
+            if n % self.time.output_every == 0 || n == steps {
+                let l = response.loads(&omega);
+                samples.push(ClampedSample {
+                    time: t,
+                    omega: omega.clone(),
+                    force: l.force,
+                    torque: l.torque,
+                });
+            }
+            if frame_every > 0 && (n % frame_every == 0 || n == steps) {
+                frames.push(frame(t, &response, &omega));
+            }
+            if n > 0 {
+                progress(n, steps);
+            }
+        }
+        Ok(ClampedRun { samples, frames })
+    }
+}

@@ -1,0 +1,247 @@
+//! One place that builds and runs a simulation: robot + fluid + discretisation + set-up
+//! (pivot, free or clamped) + time stepping -> samples, snapshots and a summary.
+//!
+//! [`Simulation::run`] picks the fastest exact load provider ([`provider_for`]: a spectral
+//! table along the phase line when the motors keep one sign pattern, the direct solve
+//! otherwise), integrates the set-up's equations with its own `advance` step and computes
+//! the summary ([`super::summary`]). Front ends (the CLI, Python) only write what it returns.
+
+use super::clamped::{ClampedModel, ClampedRun};
+use super::free::{FreeModel, FreeRun, FreeSetup};
+use super::integrator::{Integrator, TimeStepping};
+use super::loads::{provider_for, DirectLoads, LoadProvider, LoadRequest};
+use super::pivot::{PivotModel, PivotRun, PivotSetup};
+use super::summary::{self, ClampedSummary, FreeSummary, PivotSummary, RunInfo};
+use super::{Coupling, ReynoldsNumbers};
+use crate::body::{Robot, SpinSchedule};
+use crate::hydro::{HydroModel, RssOptions};
+use crate::Result;
+
+/// Samples of the phase table (spectral interpolation: 64 reproduce the direct solve to
+/// rounding for the paper's robot, tests/fast_paths.rs).
+pub const PHASE_TABLE_SAMPLES: usize = 64;
+
+/// The experiment set-up.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Setup {
+    /// 1-DOF pitch about a pivot (the paper's steering joint).
+    Pivot(PivotSetup),
+    /// 6-DOF free swimming.
+    Free(FreeSetup),
+    /// The head held fixed.
+    Clamped,
+}
+
+impl Setup {
+    /// The config word.
+    pub fn name(&self) -> &'static str {
+        match self {
+            Setup::Pivot(_) => "pivot",
+            Setup::Free(_) => "free",
+            Setup::Clamped => "clamped",
+        }
+    }
+}
+
+/// A complete simulation description.
+#[derive(Debug, Clone)]
+pub struct Simulation {
+    /// The robot (its motors drive the run unless `spin` is changed).
+    pub robot: Robot,
+    /// Hydrodynamic model.
+    pub model: HydroModel,
+    /// Viscosity (Pa s).
+    pub viscosity: f64,
+    /// Fluid density (kg/m^3), for the Reynolds numbers only.
+    pub density: f64,
+    /// Segment length of the discretisation (m).
+    pub segment_length: f64,
+    /// Coupling of hydrodynamics and body motion.
+    pub coupling: Coupling,
+    /// Set-up.
+    pub setup: Setup,
+    /// Motor schedule.
+    pub spin: SpinSchedule,
+    /// Time stepping.
+    pub time: TimeStepping,
+    /// A ParaView snapshot every this many steps (0: none).
+    pub frame_every: usize,
+}
+
+/// What a run produced.
+#[derive(Debug, Clone)]
+pub enum SimulationRun {
+    /// A pivot run.
+    Pivot {
+        /// Samples and snapshots.
+        run: PivotRun,
+        /// Summary.
+        summary: PivotSummary,
+    },
+    /// A free-swimming run.
+    Free {
+        /// Samples and snapshots.
+        run: FreeRun,
+        /// Summary.
+        summary: FreeSummary,
+    },
+    /// A clamped run.
+    Clamped {
+        /// Samples and snapshots.
+        run: ClampedRun,
+        /// Summary.
+        summary: ClampedSummary,
+    },
+}
+
+impl SimulationRun {
+    /// The snapshots.
+    pub fn frames(&self) -> &[super::frame::Frame] {
+        match self {
+            SimulationRun::Pivot { run, .. } => &run.frames,
+            SimulationRun::Free { run, .. } => &run.frames,
+            SimulationRun::Clamped { run, .. } => &run.frames,
+        }
+    }
+
+    /// The summary as JSON.
+    pub fn summary_json(&self) -> serde_json::Value {
+        let value = match self {
+            SimulationRun::Pivot { summary, .. } => serde_json::to_value(summary),
+            SimulationRun::Free { summary, .. } => serde_json::to_value(summary),
+            SimulationRun::Clamped { summary, .. } => serde_json::to_value(summary),
+        };
+        value.unwrap_or(serde_json::Value::Null)
+    }
+}
+
+impl Simulation {
+    /// `robot` on the pivot at its COG in glycerin (viscosity 1 Pa s, density 1260 kg/m^3),
+    /// RSS with the paper's regularization and 5 mm segments, the paper coupling, its own
+    /// motors, 15 s in steps of 10 ms (BDF2), no snapshots.
+    pub fn new(robot: Robot) -> Self {
+        let spin = robot.spin_schedule();
+        Simulation {
+            robot,
+            model: HydroModel::Rss(RssOptions::default()),
+            viscosity: 1.0,
+            density: 1260.0,
+            segment_length: 5e-3,
+            coupling: Coupling::Paper,
+            setup: Setup::Pivot(PivotSetup::default()),
+            spin,
+            time: TimeStepping {
+                dt: 0.01,
+                duration: 15.0,
+                integrator: Integrator::Bdf2,
+                output_every: 1,
+            },
+            frame_every: 0,
+        }
+    }
+
+    /// The same simulation with another set-up.
+    pub fn with_setup(mut self, setup: Setup) -> Self {
+        self.setup = setup;
+        self
+    }
+
+    /// The same simulation with another duration and step (s).
+    pub fn with_time(mut self, duration: f64, dt: f64) -> Self {
+        self.time.duration = duration;
+        self.time.dt = dt;
+        self
+    }
+
+    /// The pivot model of this simulation at `setup`.
+    pub fn pivot_model(&self, setup: &PivotSetup) -> PivotModel {
+        PivotModel {
+            robot: self.robot.clone(),
+            coupling: self.coupling,
+            viscosity: self.viscosity,
+            setup: setup.clone(),
+            spin: self.spin.clone(),
+            time: self.time,
+        }
+    }
+
+    /// The free-swimming model of this simulation at `setup`.
+    pub fn free_model(&self, setup: &FreeSetup) -> FreeModel {
+        FreeModel {
+            robot: self.robot.clone(),
+            coupling: self.coupling,
+            viscosity: self.viscosity,
+            setup: setup.clone(),
+            spin: self.spin.clone(),
+            time: self.time,
+        }
+    }
+
+    /// The direct load provider for `request`.
+    pub fn direct_loads(&self, request: LoadRequest) -> DirectLoads {
+        DirectLoads::new(
+            self.robot.clone(),
+            self.model,
+            self.viscosity,
+            self.segment_length,
+            request,
+        )
+    }
+
+    /// The fastest exact load provider of this simulation's motor schedule for `request`.
+    pub fn loads(&self, request: LoadRequest) -> Result<Box<dyn LoadProvider>> {
+        provider_for(self.direct_loads(request), &self.spin, PHASE_TABLE_SAMPLES)
+    }
+
+    /// Reynolds numbers of the run (largest spin rate, helix and filament radius).
+    pub fn reynolds(&self) -> ReynoldsNumbers {
+        let (helix, filament) = self.robot.flagella.iter().fold((0.0f64, 0.0f64), |(h, f), fl| {
+            (h.max(fl.design.helix_radius), f.max(fl.design.filament_radius))
+        });
+        ReynoldsNumbers::new(self.density, self.spin.max_abs(), helix, filament, self.viscosity)
+    }
+
+    fn info(&self) -> RunInfo {
+        RunInfo::new(
+            self.setup.name(),
+            &self.model,
+            self.coupling,
+            &self.time,
+            self.robot.count(),
+        )
+    }
+
+    /// Runs the simulation; `progress(step, total)` after every step.
+    pub fn run(&self, progress: &mut dyn FnMut(usize, usize)) -> Result<SimulationRun> {
+        match &self.setup {
+            Setup::Pivot(setup) => {
+                let model = self.pivot_model(setup);
+                model.validate()?;
+                let mut loads = self.loads(model.load_request())?;
+                let run = model.simulate(loads.as_mut(), self.frame_every, progress)?;
+                let mut direct = self.direct_loads(model.load_request());
+                let summary = summary::pivot_summary(self.info(), &model, &mut direct, &run, self.reynolds())?;
+                Ok(SimulationRun::Pivot { run, summary })
+            }
+            Setup::Free(setup) => {
+                let model = self.free_model(setup);
+                model.validate()?;
+                let mut loads = self.loads(model.load_request())?;
+                let run = model.simulate(loads.as_mut(), self.frame_every, progress)?;
+                let summary = summary::free_summary(self.info(), &model, &run, self.reynolds());
+                Ok(SimulationRun::Free { run, summary })
+            }
+            Setup::Clamped => {
+                let model = ClampedModel {
+                    robot: self.robot.clone(),
+                    spin: self.spin.clone(),
+                    time: self.time,
+                };
+                let mut loads = self.loads(model.load_request())?;
+                let run = model.simulate(loads.as_mut(), self.frame_every, progress)?;
+                let summary = summary::clamped_summary(self.info(), &run, self.reynolds());
+                Ok(SimulationRun::Clamped { run, summary })
+            }
+        }
+    }
+}

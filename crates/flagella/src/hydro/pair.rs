@@ -1,0 +1,470 @@
+//! A fast solver for two identical rigid helices on parallel axes (the paper's pair and the
+//! design-space studies of its Fig. 5).
+//!
+//! The helices only rotate about their own axes, so the self-interaction block of each is a
+//! rotated constant: with `Q = I (x) R_z(chi phi)` acting node by node,
+//! `A_jj(phi) = Q A_11(0) Q^T` exactly (the kernel is covariant, `S(R x) = R S(x) R^T`, and
+//! translation invariant, so both share one block). The block is assembled and
+//! LU-factorised once per geometry; for each pair of phases only the two cross blocks are
+//! assembled, and the full system
+//!
+//! ```text
+//! [ Q1 S Q1^T   C12      ] [f1]            [u1]
+//! [ C21         Q2 S Q2^T] [f2] = 8 pi mu  [u2]
+//! ```
+//!
+//! is solved by GMRES on the system preconditioned by the exact (rotated, factorised)
+//! block diagonal: `O(N^2)` per iteration instead of the `O(N^3)` of a fresh LU. The
+//! isolated helix's thrust is a single solve with `S`.
+
+use super::linear::LuFactor;
+use super::rss::{assemble_block, assemble_block_into};
+use super::system::segment_epsilons;
+use super::{totals, Regularization};
+use crate::geometry::{Filament, Helix, Shape};
+use crate::{FlagellaError, Mat3, Result, Vec3};
+use faer::linalg::matmul::matmul;
+use faer::{Accum, Mat, MatMut, MatRef, Par};
+use std::f64::consts::PI;
+
+/// Relative residual to which the design-space pair solves are converged: far below the
+/// discretisation error (about 1 %) of the 5 mm segments.
+pub const MAP_TOLERANCE: f64 = 1e-8;
+
+/// Period-averaged loads of a pair per unit spin rate, about the midpoint of the two
+/// attachment points (the head face centre).
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct PairLoads {
+    /// Mean thrust (`z` force on the body) of each flagellum per unit `|omega|` (N s/rad).
+    pub thrust: [f64; 2],
+    /// Mean turnover torque (`y` component on the body) per unit `|omega|` (N m s/rad).
+    pub torque_y: f64,
+    /// Half the peak-to-peak oscillation of the torque over the phases (N m s/rad).
+    pub torque_amplitude: f64,
+    /// Largest number of Krylov iterations used by one solve.
+    pub iterations: usize,
+}
+
+/// A factorised self block shared by both flagella of a pair.
+pub struct PairSolver {
+    chirality: f64,
+    spin_axis: Vec3,
+    spacing: f64,
+    viscosity: f64,
+    base: Filament,
+    epsilon: Vec<f64>,
+    lu: LuFactor,
+    regularization: Regularization,
+}
+
+/// Rotation of a helix of chirality `chi` at phase `phi` relative to phase 0 (about its axis
+/// `z`): the angle `chi phi`.
+fn phase_rotation(chirality: f64, phase: f64) -> Mat3 {
+    let angle = chirality * phase;
+    *nalgebra::Rotation3::from_axis_angle(&Vec3::z_axis(), angle).matrix()
+}
+
+/// Multiplies every node's 3-vector (rows `3i..3i+3` of every column) by `r`.
+fn rotate_nodes(mut m: MatMut<'_, f64>, r: &Mat3) {
+    for col in 0..m.ncols() {
+        for node in 0..m.nrows() / 3 {
+            let v = Vec3::new(m[(3 * node, col)], m[(3 * node + 1, col)], m[(3 * node + 2, col)]);
+            let w = r * v;
+            for c in 0..3 {
+                m[(3 * node + c, col)] = w[c];
+            }
+        }
+    }
+}
+
+impl PairSolver {
+    /// Discretises `helix` (its origin and axis are replaced by the origin and `e_z`, its
+    /// phase by 0), assembles and factorises its self block. `spacing` is the distance
+    /// between the two axes; `spin_axis` the angular velocity of a flagellum per unit spin
+    /// rate (the robot's convention, `-e_z`).
+    pub fn new(
+        helix: &Helix,
+        spacing: f64,
+        regularization: Regularization,
+        viscosity: f64,
+        segment_length: f64,
+        spin_axis: Vec3,
+    ) -> Result<Self> {
+        crate::error::require_positive("fluid.viscosity", viscosity)?;
+        let helix = Helix {
+            origin: Vec3::zeros(),
+            axis: Vec3::z(),
+            phase: 0.0,
+            ..helix.clone()
+        };
+        let base = Shape::Helix(helix.clone()).discretize(segment_length, "flagellum")?;
+        let epsilon = segment_epsilons(std::slice::from_ref(&base), &regularization)?.remove(0);
+        let self_block = assemble_block(&base.nodes, &base, &epsilon);
+        let lu = LuFactor::new(self_block, Par::Seq)?;
+        Ok(PairSolver {
+            chirality: helix.handedness.chirality(),
+            spin_axis,
+            spacing,
+            viscosity,
+            base,
+            epsilon,
+            lu,
+            regularization,
+        })
+    }
+
+    /// Nodes per flagellum.
+    pub fn nodes(&self) -> usize {
+        self.base.node_count()
+    }
+
+    /// Flagellum `j` (0 at `x = +d/2`, 1 at `x = -d/2`) at `phase`, with its axis point.
+    pub fn flagellum(&self, j: usize, phase: f64) -> (Filament, Vec3) {
+        let axis_point = Vec3::new(if j == 0 { 0.5 } else { -0.5 } * self.spacing, 0.0, 0.0);
+        let r = nalgebra::Rotation3::from_matrix_unchecked(phase_rotation(self.chirality, phase));
+        (self.base.transformed(&r, &Vec3::zeros(), &axis_point), axis_point)
+    }
+
+    /// Thrust (`z` force) on the body of the isolated flagellum per unit spin rate (N s/rad).
+    pub fn isolated_thrust(&self) -> f64 {
+        let spin = self.spin_axis;
+        let n = self.base.node_count();
+        let mut rhs = Mat::from_fn(3 * n, 1, |row, _| {
+            8.0 * PI * self.viscosity * spin.cross(&self.base.nodes[row / 3])[row % 3]
+        });
+        self.lu.solve_in_place(rhs.as_mut());
+        let density: Vec<Vec3> = (0..n)
+            .map(|k| Vec3::new(rhs[(3 * k, 0)], rhs[(3 * k + 1, 0)], rhs[(3 * k + 2, 0)]))
+            .collect();
+        -totals::total_force(&self.base, &density).z
+    }
+
+    /// Force densities on the fluid of both flagella at `phase` spinning at `omega`, by the
+    /// block-preconditioned GMRES (to relative residual `tolerance`); with the number of
+    /// iterations.
+    pub fn solve(
+        &self,
+        phase: [f64; 2],
+        omega: [f64; 2],
+        tolerance: f64,
+    ) -> Result<([Vec<Vec3>; 2], [Filament; 2], usize)> {
+        let mut buffers = [Vec::new(), Vec::new()];
+        self.solve_with(phase, omega, tolerance, &mut buffers)
+    }
+
+    /// [`solve`](Self::solve) reusing `buffers` for the two cross blocks (no fresh
+    /// allocation of `O(N^2)` memory per phase).
+    pub fn solve_with(
+        &self,
+        phase: [f64; 2],
+        omega: [f64; 2],
+        tolerance: f64,
+        buffers: &mut [Vec<f64>; 2],
+    ) -> Result<([Vec<Vec3>; 2], [Filament; 2], usize)> {
+        let (f0, a0) = self.flagellum(0, phase[0]);
+        let (f1, a1) = self.flagellum(1, phase[1]);
+        let n = self.base.node_count();
+        let [b01, b10] = buffers;
+        assemble_block_into(b01, &f0.nodes, &f1, &self.epsilon);
+        assemble_block_into(b10, &f1.nodes, &f0, &self.epsilon);
+        let operator = PairOperator {
+            n3: 3 * n,
+            rotation: [
+                phase_rotation(self.chirality, phase[0]),
+                phase_rotation(self.chirality, phase[1]),
+            ],
+            c01: MatRef::from_column_major_slice(b01, 3 * n, 3 * n),
+            c10: MatRef::from_column_major_slice(b10, 3 * n, 3 * n),
+        };
+        let scale = 8.0 * PI * self.viscosity;
+        let spin = [omega[0] * self.spin_axis, omega[1] * self.spin_axis];
+        let rhs_of = |filament: &Filament, axis: Vec3, w: Vec3| {
+            Mat::from_fn(3 * n, 1, |row, _| {
+                scale * w.cross(&(filament.nodes[row / 3] - axis))[row % 3]
+            })
+        };
+        let rhs = [rhs_of(&f0, a0, spin[0]), rhs_of(&f1, a1, spin[1])];
+        let (x, iterations) = operator.gmres(&self.lu, &rhs, tolerance)?;
+        let split = |m: &Mat<f64>| {
+            (0..n)
+                .map(|k| Vec3::new(m[(3 * k, 0)], m[(3 * k + 1, 0)], m[(3 * k + 2, 0)]))
+                .collect::<Vec<_>>()
+        };
+        Ok(([split(&x[0]), split(&x[1])], [f0, f1], iterations))
+    }
+
+    /// Period-averaged pair loads per unit `|omega|` for spin signs `signs` (e.g. `[1, -1]`
+    /// counter-rotation), from `samples` equally spaced times of one period, each solved to
+    /// relative residual `tolerance`.
+    ///
+    /// For counter-rotation the half turn `R_pi` about the central axis `z` maps the
+    /// configuration at `s` onto the one at `-s - pi` with both spins reversed, so
+    /// `T_y(s) = T_y(-s - pi)` and the thrusts swap with a sign, `F_1(s) = -F_2(-s - pi)`:
+    /// only the samples of one half need a solve (5 of 8), the others follow exactly.
+    pub fn pair_loads(&self, signs: [f64; 2], samples: usize, tolerance: f64) -> Result<PairLoads> {
+        let counter = signs[0] == -signs[1] && samples % 2 == 0;
+        let mut torque = vec![f64::NAN; samples];
+        let mut thrust = vec![[f64::NAN; 2]; samples];
+        let mut iterations = 0;
+        let mut buffers = [Vec::new(), Vec::new()];
+        for m in 0..samples {
+            if !torque[m].is_nan() {
+                continue;
+            }
+            let s = 2.0 * PI * m as f64 / samples as f64;
+            // The phase moves by -chi sigma per unit turned angle (docs/model.md section 1).
+            let phase = [-(self.chirality * signs[0]) * s, -(self.chirality * signs[1]) * s];
+            let (density, filaments, iters) = self.solve_with(phase, signs, tolerance, &mut buffers)?;
+            iterations = iterations.max(iters);
+            let mut t = 0.0;
+            let mut f = [0.0; 2];
+            for j in 0..2 {
+                f[j] = -totals::total_force(&filaments[j], &density[j]).z;
+                t -= totals::total_torque(&filaments[j], &density[j], &Vec3::zeros()).y;
+            }
+            torque[m] = t;
+            thrust[m] = f;
+            if counter {
+                // s_m -> -s_m - pi, i.e. index m -> -m - samples/2 (mod samples).
+                let partner = (2 * samples - m - samples / 2) % samples;
+                if torque[partner].is_nan() {
+                    torque[partner] = t;
+                    thrust[partner] = [-f[1], -f[0]];
+                }
+            }
+        }
+        let n = samples as f64;
+        let max = torque.iter().cloned().fold(f64::MIN, f64::max);
+        let min = torque.iter().cloned().fold(f64::MAX, f64::min);
+        Ok(PairLoads {
+            thrust: [
+                thrust.iter().map(|f| f[0]).sum::<f64>() / n,
+                thrust.iter().map(|f| f[1]).sum::<f64>() / n,
+            ],
+            torque_y: torque.iter().sum::<f64>() / n,
+            torque_amplitude: 0.5 * (max - min),
+            iterations,
+        })
+    }
+
+    /// The regularization in use.
+    pub fn regularization(&self) -> Regularization {
+        self.regularization
+    }
+}
+
+/// The full pair matrix applied without forming it.
+#[derive(Debug)]
+struct PairOperator<'a> {
+    n3: usize,
+    rotation: [Mat3; 2],
+    c01: MatRef<'a, f64>,
+    c10: MatRef<'a, f64>,
+}
+
+impl PairOperator<'_> {
+    /// `y = x + P^-1 C x`: the pair operator left-preconditioned by its exact block diagonal
+    /// `P = diag(A11, A22)`, so only the coupling `C` (the cross blocks) remains.
+    fn preconditioned(&self, lu: &LuFactor, x: &[Mat<f64>; 2]) -> [Mat<f64>; 2] {
+        let mut out = [Mat::<f64>::zeros(self.n3, 1), Mat::<f64>::zeros(self.n3, 1)];
+        matmul(
+            out[0].as_mut(),
+            Accum::Replace,
+            self.c01,
+            x[1].as_ref(),
+            1.0,
+            Par::Seq,
+        );
+        matmul(
+            out[1].as_mut(),
+            Accum::Replace,
+            self.c10,
+            x[0].as_ref(),
+            1.0,
+            Par::Seq,
+        );
+        for j in 0..2 {
+            rotate_nodes(out[j].as_mut(), &self.rotation[j].transpose());
+            lu.solve_in_place(out[j].as_mut());
+            rotate_nodes(out[j].as_mut(), &self.rotation[j]);
+            out[j] += &x[j];
+        }
+        out
+    }
+
+    /// GMRES (restarted every 60 iterations, modified Gram-Schmidt Arnoldi, Givens
+    /// rotations; Saad & Schultz 1986) on the block-preconditioned system
+    /// `(I + P^-1 C) f = P^-1 b`, converged to relative residual `tolerance`. One iteration
+    /// costs two cross-block products and two triangular solves, like a Gauss-Seidel sweep,
+    /// but the Krylov space converges in far fewer iterations when the flagella interact
+    /// strongly (long flagella close together).
+    fn gmres(&self, lu: &LuFactor, rhs: &[Mat<f64>; 2], tolerance: f64) -> Result<([Mat<f64>; 2], usize)> {
+        let n = self.n3;
+        let solve_diagonal = |j: usize, mut v: Mat<f64>| {
+            rotate_nodes(v.as_mut(), &self.rotation[j].transpose());
+            lu.solve_in_place(v.as_mut());
+            rotate_nodes(v.as_mut(), &self.rotation[j]);
+            v
+        };
+        let flatten = |v: &[Mat<f64>; 2]| -> Vec<f64> { (0..2 * n).map(|i| v[i / n][(i % n, 0)]).collect() };
+        let unflatten = |v: &[f64]| -> [Mat<f64>; 2] {
+            [
+                Mat::from_fn(n, 1, |i, _| v[i]),
+                Mat::from_fn(n, 1, |i, _| v[n + i]),
+            ]
+        };
+        let dot = |a: &[f64], b: &[f64]| a.iter().zip(b).map(|(x, y)| x * y).sum::<f64>();
+        let b = flatten(&[
+            solve_diagonal(0, rhs[0].clone()),
+            solve_diagonal(1, rhs[1].clone()),
+        ]);
+        let b_norm = dot(&b, &b).sqrt();
+        // The block-diagonal solution is the initial guess (no interaction).
+        let mut x = b.clone();
+        let restart = 60;
+        let mut total = 0;
+        for _cycle in 0..10 {
+            let ax = flatten(&self.preconditioned(lu, &unflatten(&x)));
+            let r: Vec<f64> = b.iter().zip(&ax).map(|(bi, ai)| bi - ai).collect();
+            let beta = dot(&r, &r).sqrt();
+            if beta <= tolerance * b_norm {
+                return Ok((unflatten(&x), total));
+            }
+            let mut basis: Vec<Vec<f64>> = vec![r.iter().map(|v| v / beta).collect()];
+            let mut h = vec![vec![0.0; restart]; restart + 1];
+            let mut cs = vec![0.0; restart];
+            let mut sn = vec![0.0; restart];
+            let mut g = vec![0.0; restart + 1];
+            g[0] = beta;
+            let mut k_used = 0;
+            for k in 0..restart {
+                total += 1;
+                let mut w = flatten(&self.preconditioned(lu, &unflatten(&basis[k])));
+                for (i, v) in basis.iter().enumerate() {
+                    h[i][k] = dot(&w, v);
+                    w.iter_mut().zip(v).for_each(|(wi, vi)| *wi -= h[i][k] * vi);
+                }
+                h[k + 1][k] = dot(&w, &w).sqrt();
+                for i in 0..k {
+                    let t = cs[i] * h[i][k] + sn[i] * h[i + 1][k];
+                    h[i + 1][k] = -sn[i] * h[i][k] + cs[i] * h[i + 1][k];
+                    h[i][k] = t;
+                }
+                let denom = h[k][k].hypot(h[k + 1][k]);
+                cs[k] = h[k][k] / denom;
+                sn[k] = h[k + 1][k] / denom;
+                h[k][k] = denom;
+                h[k + 1][k] = 0.0;
+                g[k + 1] = -sn[k] * g[k];
+                g[k] *= cs[k];
+                k_used = k + 1;
+                let subdiagonal = dot(&w, &w).sqrt();
+                if g[k + 1].abs() <= tolerance * b_norm || subdiagonal == 0.0 {
+                    break;
+                }
+                basis.push(w.iter().map(|v| v / subdiagonal).collect());
+            }
+            // Back substitution for the Krylov coefficients, then update x.
+            let mut y = vec![0.0; k_used];
+            for i in (0..k_used).rev() {
+                let sum: f64 = (i + 1..k_used).map(|j| h[i][j] * y[j]).sum();
+                y[i] = (g[i] - sum) / h[i][i];
+            }
+            for (yi, v) in y.iter().zip(&basis) {
+                x.iter_mut().zip(v).for_each(|(xi, vi)| *xi += yi * vi);
+            }
+            if !x.iter().all(|v| v.is_finite()) {
+                break;
+            }
+        }
+        let ax = flatten(&self.preconditioned(lu, &unflatten(&x)));
+        let residual = b
+            .iter()
+            .zip(&ax)
+            .map(|(bi, ai)| (bi - ai).powi(2))
+            .sum::<f64>()
+            .sqrt()
+            / b_norm;
+        if residual <= tolerance {
+            return Ok((unflatten(&x), total));
+        }
+        Err(FlagellaError::NonFinite {
+            quantity: format!("GMRES pair solve: relative residual {residual:.2e} after {total} iterations"),
+        })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::hydro::rss::assemble;
+
+    #[test]
+    fn operator_matches_the_assembled_matrix() {
+        let helix = Helix {
+            shaft_length: 5e-3,
+            ..Helix::paper_table1()
+        };
+        let solver = PairSolver::new(&helix, 0.022, Regularization::paper(), 1.0, 0.005, -Vec3::z()).unwrap();
+        let phase = [0.4, -0.9];
+        let (f0, _) = solver.flagellum(0, phase[0]);
+        let (f1, _) = solver.flagellum(1, phase[1]);
+        let eps = segment_epsilons(&[f0.clone(), f1.clone()], &Regularization::paper()).unwrap();
+        let full = assemble(&[f0.clone(), f1.clone()], &eps);
+        let n = solver.nodes();
+        let c01 = assemble_block(&f0.nodes, &f1, &solver.epsilon);
+        let c10 = assemble_block(&f1.nodes, &f0, &solver.epsilon);
+        let operator = PairOperator {
+            n3: 3 * n,
+            rotation: [
+                phase_rotation(1.0, phase[0]),
+                phase_rotation(1.0, phase[1]),
+            ],
+            c01: c01.as_ref(),
+            c10: c10.as_ref(),
+        };
+        // The rotated self block equals the directly assembled diagonal block.
+        let x = Mat::from_fn(3 * n, 1, |i, _| ((i * 37 % 11) as f64 - 5.0) / 7.0);
+        for (j, f) in [&f0, &f1].into_iter().enumerate() {
+            let mut local = x.clone();
+            rotate_nodes(local.as_mut(), &operator.rotation[j].transpose());
+            let mut y = Mat::<f64>::zeros(3 * n, 1);
+            let self_block = assemble_block(&solver.base.nodes, &solver.base, &solver.epsilon);
+            matmul(
+                y.as_mut(),
+                Accum::Replace,
+                self_block.as_ref(),
+                local.as_ref(),
+                1.0,
+                Par::Seq,
+            );
+            rotate_nodes(y.as_mut(), &operator.rotation[j]);
+            let direct = assemble_block(&f.nodes, f, &eps[j]);
+            let mut want = Mat::<f64>::zeros(3 * n, 1);
+            matmul(
+                want.as_mut(),
+                Accum::Replace,
+                direct.as_ref(),
+                x.as_ref(),
+                1.0,
+                Par::Seq,
+            );
+            let err = (0..3 * n)
+                .map(|i| (y[(i, 0)] - want[(i, 0)]).abs())
+                .fold(0.0, f64::max);
+            let scale = (0..3 * n).map(|i| want[(i, 0)].abs()).fold(0.0, f64::max);
+            assert!(
+                err < 1e-12 * scale,
+                "rotated self block differs by {:e}",
+                err / scale
+            );
+        }
+        // The cross blocks are the off-diagonal blocks of the full matrix.
+        for i in 0..3 * n {
+            for k in 0..3 * n {
+                assert_eq!(c01[(i, k)], full[(i, 3 * n + k)]);
+                assert_eq!(c10[(i, k)], full[(3 * n + i, k)]);
+            }
+        }
+    }
+}

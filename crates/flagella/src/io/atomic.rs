@@ -1,0 +1,78 @@
+//! Atomic file writes: every output goes to a temporary file beside its destination, is
+//! flushed to disk and renamed into place, so an interrupted run never leaves a half-written
+//! file under the final name.
+
+use crate::{FlagellaError, Result};
+use std::io::Write;
+use std::path::{Path, PathBuf};
+
+/// The temporary sibling of `path`: `.<name>.tmp.<pid>`.
+fn temporary(path: &Path) -> PathBuf {
+    let name = path
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    path.with_file_name(format!(".{name}.tmp.{}", std::process::id()))
+}
+
+/// Writes `bytes` to `path` atomically (temporary file, fsync, rename, then a best-effort
+/// fsync of the directory); the temporary file is removed on failure.
+pub fn write_bytes(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
+    let tmp = temporary(path);
+    let result = (|| {
+        let mut file = std::fs::File::create(&tmp)?;
+        file.write_all(bytes)?;
+        file.sync_all()?;
+        drop(file);
+        std::fs::rename(&tmp, path)
+    })();
+    if result.is_err() {
+        let _ = std::fs::remove_file(&tmp);
+        return result;
+    }
+    if let Some(parent) = path.parent() {
+        if let Ok(d) = std::fs::File::open(parent) {
+            let _ = d.sync_all();
+        }
+    }
+    Ok(())
+}
+
+/// [`write_bytes`] with the error naming the path.
+pub fn write(path: &Path, bytes: &[u8]) -> Result<()> {
+    write_bytes(path, bytes).map_err(|e| io_error(path, e))
+}
+
+/// Pretty JSON of `value` with a trailing newline, written atomically.
+pub fn write_json<T: serde::Serialize + ?Sized>(path: &Path, value: &T) -> Result<()> {
+    let text = serde_json::to_string_pretty(value).map_err(|e| io_error(path, e))? + "\n";
+    write(path, text.as_bytes())
+}
+
+/// An I/O error on `path`.
+pub fn io_error(path: &Path, e: impl std::fmt::Display) -> FlagellaError {
+    FlagellaError::Io {
+        path: path.display().to_string(),
+        message: e.to_string(),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn writes_atomically_and_leaves_no_temporary() {
+        let dir = std::env::temp_dir().join(format!("flagella-atomic-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let path = dir.join("a.txt");
+        write(&path, b"one").unwrap();
+        write(&path, b"two").unwrap();
+        assert_eq!(std::fs::read(&path).unwrap(), b"two");
+        let names: Vec<_> = std::fs::read_dir(&dir).unwrap().flatten().map(|e| e.file_name()).collect();
+        assert_eq!(names.len(), 1, "{names:?}");
+        let e = write(&dir.join("missing").join("b.txt"), b"x").unwrap_err();
+        assert!(e.to_string().contains("missing"), "{e}");
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+}

@@ -1,0 +1,91 @@
+//! Columnar tables of numbers with named columns (units in the names, e.g. `time_s`,
+//! `f1x_N`), the form of every time series the library returns; written as CSV with a
+//! header row. Numbers use Rust's shortest round-trip exponent form (`{:e}`), so a CSV reads
+//! back to the same bits; a non-finite value (never expected) is an empty cell.
+
+use crate::Result;
+use std::path::Path;
+
+/// A table: `header[c]` names column `c`; every row has one value per column.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct Table {
+    /// Column names with units.
+    pub header: Vec<String>,
+    /// Rows.
+    pub rows: Vec<Vec<f64>>,
+}
+
+impl Table {
+    /// An empty table with these columns.
+    pub fn new(header: Vec<String>) -> Self {
+        Table {
+            header,
+            rows: Vec::new(),
+        }
+    }
+
+    /// Appends a row (its length must equal the header's).
+    pub fn push(&mut self, row: Vec<f64>) {
+        debug_assert_eq!(row.len(), self.header.len());
+        self.rows.push(row);
+    }
+
+    /// Column `name` as a vector, if present.
+    pub fn column(&self, name: &str) -> Option<Vec<f64>> {
+        let c = self.header.iter().position(|h| h == name)?;
+        Some(self.rows.iter().map(|r| r[c]).collect())
+    }
+
+    /// The CSV text.
+    pub fn to_csv(&self) -> String {
+        let mut out = self.header.join(",");
+        out.push('\n');
+        for row in &self.rows {
+            let cells: Vec<String> = row.iter().map(|v| format_cell(*v)).collect();
+            out.push_str(&cells.join(","));
+            out.push('\n');
+        }
+        out
+    }
+
+    /// Writes the CSV atomically.
+    pub fn write_csv(&self, path: &Path) -> Result<()> {
+        super::atomic::write(path, self.to_csv().as_bytes())
+    }
+}
+
+/// Round-trip formatting of one cell; non-finite values become empty cells.
+pub fn format_cell(v: f64) -> String {
+    if v.is_finite() {
+        format!("{v:e}")
+    } else {
+        String::new()
+    }
+}
+
+/// Column names for a 3-vector: `<prefix>x_<unit>`, `<prefix>y_<unit>`, `<prefix>z_<unit>`.
+pub fn vector_columns(prefix: &str, unit: &str) -> Vec<String> {
+    ["x", "y", "z"]
+        .iter()
+        .map(|c| format!("{prefix}{c}_{unit}"))
+        .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn csv_round_trips_the_numbers() {
+        let mut t = Table::new(vec!["a_s".into(), "b_m".into()]);
+        t.push(vec![0.1 + 0.2, -1e-300]);
+        t.push(vec![f64::NAN, 3.0]);
+        let csv = t.to_csv();
+        let lines: Vec<&str> = csv.lines().collect();
+        assert_eq!(lines[0], "a_s,b_m");
+        let cells: Vec<f64> = lines[1].split(',').map(|c| c.parse().unwrap()).collect();
+        assert_eq!(cells, vec![0.1 + 0.2, -1e-300]);
+        assert_eq!(lines[2], ",3e0");
+        assert_eq!(t.column("b_m"), Some(vec![-1e-300, 3.0]));
+    }
+}
