@@ -4,8 +4,6 @@
 mod commands;
 mod diagnostics;
 mod output;
-#[allow(dead_code)]
-mod plot;
 mod progress;
 
 use clap::{Parser, Subcommand};

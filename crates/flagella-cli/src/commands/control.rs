@@ -7,7 +7,6 @@
 
 use crate::diagnostics::load_config;
 use crate::output::{vector_columns, write_csv, write_json};
-use crate::plot::{line_plot, LinePlot, Series, Style};
 use crate::progress::bar;
 use flagella::body::SpinSchedule;
 use flagella::config::{ControlConfig, ControlProblem, Setup};
@@ -19,6 +18,7 @@ use flagella::dynamics::free::FreeModel;
 use flagella::dynamics::loads::DirectLoads;
 use flagella::dynamics::pivot::PivotModel;
 use flagella::dynamics::ReynoldsNumbers;
+use flagella_plot::{line_plot, LinePlot, Series, Style};
 use serde_json::json;
 use std::path::Path;
 

@@ -4,14 +4,14 @@
 //! numbers). The data come from `flagella::studies::figures`; this verb only writes.
 
 use crate::output::{write_csv, write_json};
-use crate::plot::{
-    heat_map, line_plot, quiver_panels, Arrow, HeatMap, LinePlot, Marker, MarkerShape, QuiverPanel, Series,
-    Style,
-};
 use crate::progress::bar;
 use anyhow::{Context, Result};
 use flagella::body::Robot;
 use flagella::studies::figures::{self as figs, FigureContext};
+use flagella_plot::{
+    heat_map, line_plot, quiver_panels, Arrow, HeatMap, LinePlot, Marker, MarkerShape, QuiverPanel, Series,
+    Style,
+};
 use serde_json::{json, Value};
 use std::fmt::Write as _;
 use std::path::Path;

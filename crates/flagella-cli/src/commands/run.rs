@@ -3,7 +3,6 @@
 
 use crate::diagnostics::load_config;
 use crate::output::{vector_columns, write_csv, write_json};
-use crate::plot::{line_plot, LinePlot, Series, Style};
 use crate::progress::bar;
 use anyhow::Context;
 use flagella::body::SpinSchedule;
@@ -13,6 +12,7 @@ use flagella::dynamics::loads::DirectLoads;
 use flagella::dynamics::pivot::{PivotModel, PivotRun};
 use flagella::dynamics::ReynoldsNumbers;
 use flagella::studies::phase_table::provider_for;
+use flagella_plot::{line_plot, LinePlot, Series, Style};
 
 /// Samples of the phase table (spectral interpolation: 64 reproduce the direct solve to
 /// rounding for the paper's robot, see tests/fast_paths.rs).
