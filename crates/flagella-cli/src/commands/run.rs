@@ -3,7 +3,7 @@
 //! and a ParaView time series.
 
 use crate::diagnostics::load_config;
-use crate::plot::{line_plot, LinePlot, Series, Style};
+use flagella_plot::{line_plot, LinePlot, Series, Style};
 use crate::progress::bar;
 use flagella::config::{RunConfig, RunProblem};
 use flagella::dynamics::simulation::{Simulation, SimulationRun};
