@@ -13,13 +13,14 @@ use criterion::{criterion_group, criterion_main, Criterion};
 use faer::Par;
 use flagella::body::{FlagellumDesign, Robot, SpinSchedule};
 use flagella::dynamics::integrator::Integrator;
+use flagella::dynamics::integrator::TimeStepping;
 use flagella::dynamics::loads::DirectLoads;
-use flagella::dynamics::pivot::{PivotModel, PivotSetup, TimeStepping};
+use flagella::dynamics::loads::{PhaseLine, TabulatedLoads};
+use flagella::dynamics::pivot::{PivotModel, PivotSetup};
 use flagella::dynamics::Coupling;
 use flagella::geometry::{Handedness, Shape};
 use flagella::hydro::{totals, HydroModel, HydroSystem, Regularization, RssOptions};
 use flagella::studies::design::design_point;
-use flagella::studies::phase_table::{PhaseLine, TabulatedLoads};
 use flagella::Vec3;
 use std::hint::black_box;
 use std::time::Duration;
@@ -30,7 +31,7 @@ fn pivot_model() -> PivotModel {
         coupling: Coupling::Paper,
         viscosity: 1.0,
         setup: PivotSetup::default(),
-        spin: SpinSchedule::Constant([20.94, -20.94]),
+        spin: SpinSchedule::constant(&[20.94, -20.94]),
         time: TimeStepping {
             dt: 0.01,
             duration: 5.0,
@@ -69,7 +70,7 @@ fn pivot_run(c: &mut Criterion) {
         b.iter(|| {
             let mut loads = TabulatedLoads::new(
                 direct(),
-                PhaseLine::counter_rotating(model.robot.initial_phase),
+                PhaseLine::new(&model.robot.initial_phases(), &[1.0, -1.0], &[1.0, 1.0]).unwrap(),
                 64,
             )
             .unwrap();
@@ -119,7 +120,7 @@ fn dense_pair_torque(design: &FlagellumDesign, spacing: f64, phases: usize) -> f
         let system = HydroSystem::new(&model, &filaments, 1.0, Par::Seq).unwrap();
         let velocities: Vec<Vec<Vec3>> = (0..2)
             .map(|j| {
-                let spin = Robot::spin_vector(if j == 0 { 1.0 } else { -1.0 });
+                let spin = -(if j == 0 { 1.0 } else { -1.0 }) * Vec3::z();
                 let axis = Vec3::new(if j == 0 { 0.5 } else { -0.5 } * spacing, 0.0, 0.0);
                 filaments[j]
                     .nodes

@@ -14,8 +14,9 @@ use flagella::control::lqr::{care, care_companion_closed_form, design, riccati_r
 use flagella::control::*;
 use flagella::dynamics::free::{FreeModel, FreeSetup};
 use flagella::dynamics::integrator::Integrator;
+use flagella::dynamics::integrator::TimeStepping;
 use flagella::dynamics::loads::DirectLoads;
-use flagella::dynamics::pivot::{PivotModel, PivotSetup, TimeStepping};
+use flagella::dynamics::pivot::{PivotModel, PivotSetup};
 use flagella::dynamics::Coupling;
 use flagella::hydro::{HydroModel, RssOptions};
 use flagella::FlagellaError;
@@ -29,7 +30,7 @@ fn pivot(dt: f64, duration: f64) -> PivotModel {
         coupling: Coupling::Paper,
         viscosity: 1.0,
         setup: PivotSetup::default(),
-        spin: SpinSchedule::Constant([0.0, 0.0]),
+        spin: SpinSchedule::constant(&[0.0, 0.0]),
         time: TimeStepping {
             dt,
             duration,
@@ -51,7 +52,7 @@ fn loads(robot: &Robot, request: flagella::dynamics::loads::LoadRequest) -> Dire
 
 fn identify(model: &PivotModel) -> Identification {
     let mut l = loads(&model.robot, model.load_request());
-    Identification::identify(model, &mut l, &[10.0, 20.94], 32).unwrap()
+    Identification::identify(model, &mut l, &Actuation::paper(), &[10.0, 20.94], 32).unwrap()
 }
 
 fn limits(max: f64) -> MotorLimits {
@@ -64,6 +65,7 @@ fn limits(max: f64) -> MotorLimits {
 
 fn options(controller: ControllerKind, reference: Reference, max: f64) -> ClosedLoopOptions {
     ClosedLoopOptions {
+        actuation: Actuation::paper(),
         controller,
         reference,
         limits: limits(max),
@@ -101,7 +103,7 @@ fn identified_model_is_linear_stable_and_its_steady_state_matches_the_plateau() 
     assert!(id.differential_gain > 0.0 && id.thrust_slope < 0.0);
     let ss = StateSpace::new(&model, &id);
     let eig = ss.eigenvalues();
-    eprintln!("A = {} B = {} eig = {eig:?}", ss.a, ss.b);
+    eprintln!("A = {} B = {:?} eig = {eig:?}", ss.a, ss.b);
     assert!(ss.is_stable() && ss.is_controllable());
     // Overdamped pair: -k/c (slow righting) and -c/I (head inertia), to O(k I / c^2).
     let (k, c, i) = (ss.stiffness, ss.damping, ss.inertia);
@@ -138,7 +140,7 @@ fn inverse_problem_for_35_deg_is_refused_at_30_rad_s_and_reproduced_at_150_rad_s
     let model = pivot(0.01, 20.0);
     let id = identify(&model);
     let k = model.robot.head.righting_stiffness();
-    let d = model.robot.spacing;
+    let d = model.robot.pair_spacing();
     let beta_ref = 35.0 * DEG;
     let err = inverse::solve(&id, k, d, beta_ref, &limits(30.0)).unwrap_err();
     let largest = inverse::max_reachable_pitch(&id, k, &limits(30.0));
@@ -208,11 +210,12 @@ fn riccati_solver_agrees_with_the_closed_form_and_stabilises() {
     assert!(rel < 1e-9 && res < 1e-9);
     // With the integral state (no closed form): residual and closed-loop eigenvalues.
     let id = Identification {
+        pattern: vec![1.0, -1.0],
         omegas: vec![10.0, 20.94],
         differential_gain: g,
         common_gain: 0.0,
         thrust_slope: -5.93e-4,
-        paper_torque_gain: 1.3e-5,
+        paper_torque_gain: Some(1.3e-5),
         torque_oscillation_per_rate: 0.0,
         linearity_deviation: 0.0,
         damping: c,
@@ -369,7 +372,7 @@ fn free_swimmer_turns_to_the_target_and_swims_along_it() {
         coupling: Coupling::Paper,
         viscosity: 1.0,
         setup: FreeSetup::default(),
-        spin: SpinSchedule::Constant([0.0; 2]),
+        spin: SpinSchedule::constant(&[0.0; 2]),
         time: TimeStepping {
             dt: 0.01,
             duration: 20.0,
@@ -378,9 +381,10 @@ fn free_swimmer_turns_to_the_target_and_swims_along_it() {
         },
     };
     let mut l = loads(&robot, model.load_request());
-    let map = FreeTurnMap::identify(&model, &mut l, 20.94, 32).unwrap();
+    let map = FreeTurnMap::identify(&model, &mut l, &Actuation::paper(), 20.94, 32).unwrap();
     eprintln!("{map:?}");
     let options = FreeControlOptions {
+        actuation: Actuation::paper(),
         target: [1.0, 1.0, 1.0],
         limits: limits(30.0),
         turn_gain: 1.0,

@@ -6,8 +6,8 @@
 
 use flagella::body::FlagellumDesign;
 use flagella::geometry::Shape;
+use flagella::hydro::pair::PairSolver;
 use flagella::hydro::{totals, HydroModel, HydroSystem, Regularization, RssOptions};
-use flagella::studies::design::PairSolver;
 use flagella::Vec3;
 
 const TOL: f64 = 1e-12;
@@ -21,7 +21,15 @@ fn max_relative(a: &[Vec3], b: &[Vec3]) -> f64 {
 fn pair_solver_equals_the_direct_solve() {
     let design = FlagellumDesign::paper();
     let spacing = 0.022;
-    let solver = PairSolver::new(&design, spacing, Regularization::paper(), 1.0, 0.005).unwrap();
+    let solver = PairSolver::new(
+        &design.helix(Vec3::zeros(), 0.0),
+        spacing,
+        Regularization::paper(),
+        1.0,
+        0.005,
+        -Vec3::z(),
+    )
+    .unwrap();
     for (phase, omega) in [
         ([0.3, -1.1], [1.0, -1.0]),
         ([2.0, 2.5], [1.0, 1.0]),
@@ -50,7 +58,7 @@ fn pair_solver_equals_the_direct_solve() {
         let system = HydroSystem::new(&model, &direct_filaments, 1.0, faer::Par::Seq).unwrap();
         let velocities: Vec<Vec<Vec3>> = (0..2)
             .map(|j| {
-                let spin = flagella::body::Robot::spin_vector(omega[j]);
+                let spin = -omega[j] * Vec3::z();
                 let axis = Vec3::new(if j == 0 { 0.5 } else { -0.5 } * spacing, 0.0, 0.0);
                 direct_filaments[j]
                     .nodes
@@ -83,7 +91,7 @@ fn pair_solver_equals_the_direct_solve() {
         faer::Par::Seq,
     )
     .unwrap();
-    let spin = flagella::body::Robot::spin_vector(1.0);
+    let spin = -Vec3::z();
     let d = system.force_densities(&[f.nodes.iter().map(|x| spin.cross(x)).collect()]);
     let direct = -totals::total_force(&f, &d[0]).z;
     assert!((solver.isolated_thrust() - direct).abs() < 1e-12 * direct.abs());
@@ -93,7 +101,7 @@ fn pair_solver_equals_the_direct_solve() {
 fn tabulated_loads_equal_the_direct_solve() {
     use flagella::body::Robot;
     use flagella::dynamics::loads::{DirectLoads, LoadProvider, LoadRequest};
-    use flagella::studies::phase_table::{PhaseLine, TabulatedLoads};
+    use flagella::dynamics::loads::{PhaseLine, TabulatedLoads};
     let robot = Robot::paper();
     let request = LoadRequest {
         reference: Vec3::zeros(),
@@ -102,17 +110,16 @@ fn tabulated_loads_equal_the_direct_solve() {
     };
     let model = HydroModel::Rss(RssOptions::default());
     let direct = || DirectLoads::new(robot.clone(), model, 1.0, 0.005, request);
-    for (line, label) in [
-        (PhaseLine::counter_rotating(robot.initial_phase), "counter"),
-        (PhaseLine::co_rotating(robot.initial_phase), "co"),
-    ] {
-        let mut table = TabulatedLoads::new(direct(), line, 64).unwrap();
+    let phases = robot.initial_phases();
+    for (signs, label) in [([1.0, -1.0], "counter"), ([1.0, 1.0], "co")] {
+        let line = PhaseLine::new(&phases, &signs, &[1.0, 1.0]).unwrap();
+        let mut table = TabulatedLoads::new(direct(), line.clone(), 64).unwrap();
         let mut reference = direct();
         let mut worst: f64 = 0.0;
         for s in [0.123, 1.7, 2.9, 4.44, 6.1] {
-            let phase = [s, line.offset + line.slope * s];
-            let fast = table.response(phase).unwrap();
-            let slow = reference.response(phase).unwrap();
+            let phase = line.phase_at(s);
+            let fast = table.response(&phase).unwrap();
+            let slow = reference.response(&phase).unwrap();
             let scale_f = slow.force.iter().flatten().map(|v| v.norm()).fold(0.0, f64::max);
             let scale_t = slow.torque.iter().flatten().map(|v| v.norm()).fold(0.0, f64::max);
             for i in 0..2 {
@@ -136,7 +143,15 @@ fn counter_rotating_pair_symmetry_halves_the_phase_solves() {
     // with both spins reversed): the averaged loads with the symmetry equal those solved at
     // every sample.
     let design = FlagellumDesign::paper();
-    let solver = PairSolver::new(&design, 0.022, Regularization::paper(), 1.0, 0.005).unwrap();
+    let solver = PairSolver::new(
+        &design.helix(Vec3::zeros(), 0.0),
+        0.022,
+        Regularization::paper(),
+        1.0,
+        0.005,
+        -Vec3::z(),
+    )
+    .unwrap();
     let s: f64 = 0.7;
     let torque_at = |s: f64| {
         let phase = [-s, s];

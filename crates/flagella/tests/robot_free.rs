@@ -7,8 +7,8 @@
 use flagella::body::{Robot, SpinSchedule};
 use flagella::dynamics::free::{FreeModel, FreeSetup};
 use flagella::dynamics::integrator::Integrator;
+use flagella::dynamics::integrator::TimeStepping;
 use flagella::dynamics::loads::DirectLoads;
-use flagella::dynamics::pivot::TimeStepping;
 use flagella::dynamics::Coupling;
 use flagella::hydro::{HydroModel, RssOptions};
 use flagella::Vec3;
@@ -16,13 +16,14 @@ use std::f64::consts::PI;
 
 fn free(omega: [f64; 2], coupling: Coupling, duration: f64) -> FreeModel {
     let mut robot = Robot::paper();
-    robot.initial_phase = [0.0, PI];
+    robot.flagella[0].phase = 0.0;
+    robot.flagella[1].phase = PI;
     FreeModel {
         robot,
         coupling,
         viscosity: 1.0,
         setup: FreeSetup::default(),
-        spin: SpinSchedule::Constant(omega),
+        spin: SpinSchedule::constant(&omega),
         time: TimeStepping {
             dt: 0.01,
             duration,

@@ -7,9 +7,9 @@
 use flagella::body::{Robot, SpinSchedule};
 use flagella::dynamics::free::{FreeModel, FreeSetup};
 use flagella::dynamics::integrator::Integrator;
+use flagella::dynamics::integrator::TimeStepping;
 use flagella::dynamics::loads::DirectLoads;
 use flagella::dynamics::modes::{four_modes, Motion};
-use flagella::dynamics::pivot::TimeStepping;
 use flagella::dynamics::Coupling;
 use flagella::hydro::{HydroModel, RftCoefficients, RssOptions};
 
@@ -19,7 +19,7 @@ fn free_model(coupling: Coupling) -> FreeModel {
         coupling,
         viscosity: 1.0,
         setup: FreeSetup::default(),
-        spin: SpinSchedule::Constant([20.94, -20.94]),
+        spin: SpinSchedule::constant(&[20.94, -20.94]),
         time: TimeStepping {
             dt: 0.01,
             duration: 1.0,

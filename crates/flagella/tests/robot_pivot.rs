@@ -5,8 +5,9 @@
 
 use flagella::body::{Robot, SpinSchedule};
 use flagella::dynamics::integrator::Integrator;
+use flagella::dynamics::integrator::TimeStepping;
 use flagella::dynamics::loads::DirectLoads;
-use flagella::dynamics::pivot::{PivotModel, PivotSetup, TimeStepping};
+use flagella::dynamics::pivot::{PivotModel, PivotSetup};
 use flagella::dynamics::Coupling;
 use flagella::hydro::{HydroModel, RssOptions};
 use std::f64::consts::PI;
@@ -17,7 +18,7 @@ fn pivot(omega: f64, coupling: Coupling, integrator: Integrator, dt: f64, durati
         coupling,
         viscosity: 1.0,
         setup: PivotSetup::default(),
-        spin: SpinSchedule::Constant([omega, -omega]),
+        spin: SpinSchedule::constant(&[omega, -omega]),
         time: TimeStepping {
             dt,
             duration,
@@ -44,7 +45,7 @@ fn plateau_equals_the_analytic_steady_state() {
         for omega in [2.0 * PI, 2.0 * PI / 0.3] {
             let model = pivot(omega, coupling, Integrator::Bdf2, 0.01, 20.0);
             let mut provider = loads(&model);
-            let average = model.period_average(&mut provider, [omega, -omega], 64).unwrap();
+            let average = model.period_average(&mut provider, &[omega, -omega], 64).unwrap();
             let steady = model.steady_state(&average).unwrap();
             let run = model.simulate(&mut provider, 0, &mut |_, _| {}).unwrap();
             // Mean pitch over the last three full periods of the spin (whole numbers of steps).
@@ -104,7 +105,7 @@ fn thrust_is_linear_in_omega() {
     let omegas = [2.0 * PI, 10.47, 15.71, 20.94];
     let thrust: Vec<f64> = omegas
         .iter()
-        .map(|&w| model.period_average(&mut provider, [w, -w], 32).unwrap().thrust[0])
+        .map(|&w| model.period_average(&mut provider, &[w, -w], 32).unwrap().thrust[0])
         .collect();
     // Least-squares slope through the origin; Stokes flow makes the relation exactly linear.
     let slope = omegas.iter().zip(&thrust).map(|(w, f)| w * f).sum::<f64>()
@@ -188,7 +189,7 @@ fn interaction_raises_counter_rotating_thrust_and_lowers_co_rotating() {
     // The isolated flagellum: one helix (with its shaft) spinning alone; its axial force is
     // constant in time because its configuration only rotates about the axis.
     let robot = Robot::paper();
-    let helix = Shape::Helix(robot.flagellum.helix(robot.attachment(0), 0.0))
+    let helix = Shape::Helix(robot.flagella[0].helix_at(0.0))
         .discretize(0.005, "f")
         .unwrap();
     let model = HydroModel::Rss(RssOptions {
@@ -196,8 +197,8 @@ fn interaction_raises_counter_rotating_thrust_and_lowers_co_rotating() {
         ..RssOptions::default()
     });
     let system = HydroSystem::new(&model, std::slice::from_ref(&helix), 1.0, faer::Par::Seq).unwrap();
-    let spin = Robot::spin_vector(1.0);
-    let axis = robot.attachment(0);
+    let spin = robot.flagella[0].spin_axis();
+    let axis = robot.flagella[0].position;
     let velocities = vec![helix
         .nodes
         .iter()
@@ -207,10 +208,11 @@ fn interaction_raises_counter_rotating_thrust_and_lowers_co_rotating() {
     let isolated = -system.filament_totals(0, &density[0], &axis, &spin).0.z;
     for spacing in [0.016, 0.022, 0.044, 0.088] {
         let mut m = pivot(1.0, Coupling::Paper, Integrator::Bdf2, 0.01, 1.0);
-        m.robot.spacing = spacing;
+        m.robot.flagella[0].position.x = 0.5 * spacing;
+        m.robot.flagella[1].position.x = -0.5 * spacing;
         let mut provider = loads(&m);
-        let counter = m.period_average(&mut provider, [1.0, -1.0], 32).unwrap().thrust[0];
-        let co = m.period_average(&mut provider, [1.0, 1.0], 32).unwrap().thrust[0];
+        let counter = m.period_average(&mut provider, &[1.0, -1.0], 32).unwrap().thrust[0];
+        let co = m.period_average(&mut provider, &[1.0, 1.0], 32).unwrap().thrust[0];
         eprintln!(
             "d = {spacing}: counter/isolated = {:.4}, co/isolated = {:.4}",
             counter / isolated,
@@ -236,7 +238,7 @@ fn overdamped_limit_reaches_the_same_plateau() {
     let model = pivot(omega, Coupling::Paper, Integrator::Overdamped, 0.01, 20.0);
     let mut provider = loads(&model);
     let steady = model
-        .steady_state(&model.period_average(&mut provider, [omega, -omega], 64).unwrap())
+        .steady_state(&model.period_average(&mut provider, &[omega, -omega], 64).unwrap())
         .unwrap();
     let run = model.simulate(&mut provider, 0, &mut |_, _| {}).unwrap();
     let last: Vec<f64> = run
@@ -267,7 +269,7 @@ fn coupled_resistance_equals_the_resistance_matrix_of_the_flagella() {
         resistance: true,
         check_condition: true,
     };
-    let response = phase_response(&robot, &model, 1.0, 0.005, [0.4, -0.4], &request).unwrap();
+    let response = phase_response(&robot, &model, 1.0, 0.005, &[0.4, -0.4], &request).unwrap();
     let system = HydroSystem::new(&model, &response.filaments, 1.0, faer::Par::Seq).unwrap();
     let k = resistance_matrix(&system, &reference).matrix;
     let err = (response.resistance.unwrap() - k).norm() / k.norm();

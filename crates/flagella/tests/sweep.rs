@@ -81,7 +81,7 @@ count = 3
         assert!((p.coordinates[1] - e.1).abs() < 1e-15, "{:?}", p.coordinates);
         let c = plan.config_at(p).unwrap();
         assert_eq!(c.head.mass, p.coordinates[0]);
-        assert_eq!(c.flagella.pitch, p.coordinates[1]);
+        assert_eq!(c.flagella.as_ref().unwrap().pitch, p.coordinates[1]);
     }
     // Endpoints of generated axes are exact.
     assert_eq!(points[2].coordinates[1], 0.04);
@@ -107,15 +107,20 @@ values = [1.5]
     )
     .unwrap();
     let c = plan.config_at(&plan.point(0)).unwrap();
-    assert_eq!(c.spin.omega, Some([20.94, -5.0]));
+    assert_eq!(c.spin.as_ref().unwrap().omega, Some([20.94, -5.0]));
     assert_eq!(c.time.output_every, 3);
     assert_eq!(c.head.c_t_coupled, Some(1.5));
 
     let err = |toml: &str| SweepPlan::from_toml(toml).unwrap_err().to_string();
     let unknown = err("name = \"x\"\n[[axis]]\nkey = \"head.bogus\"\nvalues = [1.0]\n");
     assert!(unknown.contains("bogus"), "{unknown}");
-    let unset = err("name = \"x\"\n[[axis]]\nkey = \"spin.omega[0]\"\nvalues = [1.0]\n");
+    let unset = err("name = \"x\"\n[[axis]]\nkey = \"head.inertia[0]\"\nvalues = [1.0]\n");
     assert!(unset.contains("not set in [base]"), "{unset}");
+    // The default pair's rates are written out, so one entry can be swept on its own.
+    let plan =
+        SweepPlan::from_toml("name = \"x\"\n[[axis]]\nkey = \"spin.omega[0]\"\nvalues = [1.0]\n").unwrap();
+    let c = plan.config_at(&plan.point(0)).unwrap();
+    assert_eq!(c.spin.as_ref().unwrap().omega, Some([1.0, -20.94]));
     let integer = err("name = \"x\"\n[[axis]]\nkey = \"time.output_every\"\nvalues = [2.5]\n");
     assert!(integer.contains("integer"), "{integer}");
     let text = err("name = \"x\"\n[[axis]]\nkey = \"coupling\"\nvalues = [1.0]\n");
@@ -161,26 +166,26 @@ values = [12.5]
         let c = plan.config_at(&p).unwrap();
         let (lam_l, r_lam, d_r) = (p.coordinates[0], p.coordinates[1], p.coordinates[2]);
         let lambda = r / r_lam;
-        assert_eq!(c.flagella.helix_radius, r);
-        assert_eq!(c.flagella.pitch, lambda);
-        assert_eq!(c.flagella.axial_length, lambda / lam_l);
-        assert_eq!(c.flagella.spacing, d_r * r);
-        assert_eq!(c.spin.omega, Some([-12.5, 12.5]));
+        assert_eq!(c.flagella.as_ref().unwrap().helix_radius, r);
+        assert_eq!(c.flagella.as_ref().unwrap().pitch, lambda);
+        assert_eq!(c.flagella.as_ref().unwrap().axial_length, lambda / lam_l);
+        assert_eq!(c.flagella.as_ref().unwrap().spacing, d_r * r);
+        assert_eq!(c.spin.as_ref().unwrap().omega, Some([-12.5, 12.5]));
     }
 
     // lambda/l with l/R: l = (l/R) R, lambda = (lambda/l) l.
     let mut c = flagella::config::RunConfig::default();
-    let r = c.flagella.helix_radius;
+    let r = flagella::body::FlagellumDesign::paper().helix_radius;
     apply_normalised(
         &mut c,
         &[(NormalisedKey::LambdaOverL, 0.4), (NormalisedKey::LOverR, 12.0)],
     )
     .unwrap();
-    assert_eq!(c.flagella.axial_length, 12.0 * r);
-    assert_eq!(c.flagella.pitch, 0.4 * (12.0 * r));
+    assert_eq!(c.flagella.as_ref().unwrap().axial_length, 12.0 * r);
+    assert_eq!(c.flagella.as_ref().unwrap().pitch, 0.4 * (12.0 * r));
     // The default spin pattern is counter-rotation.
     apply_normalised(&mut c, &[(NormalisedKey::Omega, 7.0)]).unwrap();
-    assert_eq!(c.spin.omega, Some([7.0, -7.0]));
+    assert_eq!(c.spin.as_ref().unwrap().omega, Some([7.0, -7.0]));
 }
 
 #[test]

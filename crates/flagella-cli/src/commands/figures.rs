@@ -173,6 +173,9 @@ fn fig4(ctx: &FigureContext, out: &Path) -> Result<Produced> {
             RightTurn => 2.0,
             Up => 3.0,
             Down => 4.0,
+            TurnAboutX => 5.0,
+            TurnAboutMinusX => 6.0,
+            AtRest => 0.0,
         }
     };
     let rows: Vec<Vec<f64>> = f
@@ -244,7 +247,7 @@ fn fig4(ctx: &FigureContext, out: &Path) -> Result<Produced> {
         .flat_map(|r| r.iter().map(|v| (v[0] * v[0] + v[2] * v[2]).sqrt()))
         .fold(0.0, f64::max);
     let head = &robot.head;
-    let (rh, hh) = (head.radius * 1e3, 0.5 * head.height * 1e3);
+    let (rh, hh) = (head.shape.lateral_radius() * 1e3, head.shape.half_length() * 1e3);
     let names = ["left turn", "right turn", "up", "down"];
     let mut panels = Vec::new();
     for (mi, m) in f.modes.iter().enumerate() {
@@ -1313,6 +1316,7 @@ fn fig_rss(ctx: &FigureContext, out: &Path) -> Result<Produced> {
 fn fig7(ctx: &FigureContext, out: &Path) -> Result<Produced> {
     let omegas: Vec<f64> = (1..=11).map(|k| 2.0 * k as f64).collect();
     let f = figs::fig7_control(ctx, &omegas, 35f64.to_radians(), 20.0, 0.01).map_err(anyhow::Error::msg)?;
+    let paper_spacing = Robot::paper().pair_spacing().unwrap_or(f64::NAN);
     let rows: Vec<Vec<f64>> = (0..f.omegas.len())
         .map(|i| {
             vec![
@@ -1455,8 +1459,8 @@ fn fig7(ctx: &FigureContext, out: &Path) -> Result<Produced> {
         f.thrust_slope[0].abs(),
         100.0 * (f.thrust_slope[0].abs() / 6e-4 - 1.0).abs(),
         f.torque_gain,
-        -Robot::paper().spacing * f.thrust_slope[0],
-        100.0 * (-Robot::paper().spacing * f.thrust_slope[0] / f.torque_gain - 1.0),
+        -paper_spacing * f.thrust_slope[0],
+        100.0 * (-paper_spacing * f.thrust_slope[0] / f.torque_gain - 1.0),
         f.method,
         f.omega_ref.abs(),
         f.omega_ref_fit.abs(),

@@ -1,37 +1,44 @@
-//! `flagella modes [CONFIG] [--json]`: the four locomotion modes (paper Fig. 4).
+//! `flagella modes [CONFIG] [--json]`: the locomotion modes of the spin-sign patterns (paper
+//! Fig. 4 for two flagella; every pattern, or the `[modes]` list, for N).
 
-use super::run::load;
+use crate::diagnostics::load_config;
+use flagella::config::RunConfig;
 use flagella::dynamics::free::FreeSetup;
-use flagella::dynamics::modes::four_modes;
+use flagella::dynamics::modes::modes;
 use std::path::Path;
 
 /// Runs the verb.
 pub fn run(path: Option<&Path>, json: bool) -> miette::Result<()> {
-    let (_, problem) = load(path)?;
-    let omega = problem.spin.max_abs();
-    let model = problem.free_model(&FreeSetup::default(), problem.spin.clone());
-    let mut loads = problem.direct_loads(model.load_request());
-    let modes = four_modes(&model, &mut loads, omega, 32).map_err(|e| miette::miette!("{e}"))?;
+    let (_, (problem, spec)) = load_config(path, RunConfig::from_toml, |c: &RunConfig| {
+        let problem = c.build()?;
+        let spec = c.modes_spec(&problem.robot)?;
+        Ok((problem, spec))
+    })?;
+    let simulation = problem.simulation();
+    let model = simulation.free_model(&FreeSetup::default());
+    let mut loads = simulation.direct_loads(model.load_request());
+    let results = modes(&model, &mut loads, spec.omega, &spec.patterns, spec.samples)
+        .map_err(|e| miette::miette!("{e}"))?;
     if json {
         let value = serde_json::json!({
             "model": problem.model.name(),
             "coupling": problem.coupling.name(),
-            "omega_rad_s": omega,
+            "omega_rad_s": spec.omega,
             "frame": "body frame, about the head centre; force/torque on the body, period-averaged; motion = overdamped free rigid motion",
-            "modes": modes,
+            "modes": results,
         });
         println!("{}", serde_json::to_string_pretty(&value).expect("finite JSON"));
     } else {
         println!(
-            "Four locomotion modes, |omega| = {omega} rad/s, model {}, coupling {} (body frame, on the body, period-averaged)",
+            "Locomotion modes, |omega| = {} rad/s, model {}, coupling {} (body frame, on the body, period-averaged)",
+            spec.omega,
             problem.model.name(),
             problem.coupling.name()
         );
         println!(
-            "{:<5} {:>9} {:>9} | {:>11} {:>11} {:>11} | {:>11} {:>11} {:>11} | {:>11} {:>11} | motion",
+            "{:<5} {:<18} | {:>11} {:>11} {:>11} | {:>11} {:>11} {:>11} | {:>11} {:>11} {:>11} | motion",
             "mode",
-            "omega1",
-            "omega2",
+            "signs",
             "Fx (N)",
             "Fy (N)",
             "Fz (N)",
@@ -39,14 +46,27 @@ pub fn run(path: Option<&Path>, json: bool) -> miette::Result<()> {
             "Ty (N m)",
             "Tz (N m)",
             "Vz (m/s)",
+            "Wx (rad/s)",
             "Wy (rad/s)"
         );
-        for m in &modes {
+        for m in &results {
+            let signs: String = m
+                .omega
+                .iter()
+                .map(|w| {
+                    if *w > 0.0 {
+                        '+'
+                    } else if *w < 0.0 {
+                        '-'
+                    } else {
+                        '0'
+                    }
+                })
+                .collect();
             println!(
-                "{:<5} {:>9.3} {:>9.3} | {:>11.3e} {:>11.3e} {:>11.3e} | {:>11.3e} {:>11.3e} {:>11.3e} | {:>11.3e} {:>11.3e} | {:?}",
+                "{:<5} {:<18} | {:>11.3e} {:>11.3e} {:>11.3e} | {:>11.3e} {:>11.3e} {:>11.3e} | {:>11.3e} {:>11.3e} {:>11.3e} | {:?}",
                 m.mode,
-                m.omega[0],
-                m.omega[1],
+                signs,
                 m.force[0],
                 m.force[1],
                 m.force[2],
@@ -54,6 +74,7 @@ pub fn run(path: Option<&Path>, json: bool) -> miette::Result<()> {
                 m.torque[1],
                 m.torque[2],
                 m.velocity[2],
+                m.angular_velocity[0],
                 m.angular_velocity[1],
                 m.motion
             );

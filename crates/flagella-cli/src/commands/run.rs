@@ -3,11 +3,11 @@
 //! and a ParaView time series.
 
 use crate::diagnostics::load_config;
-use flagella_plot::{line_plot, LinePlot, Series, Style};
 use crate::progress::bar;
 use flagella::config::{RunConfig, RunProblem};
 use flagella::dynamics::simulation::{Simulation, SimulationRun};
 use flagella::io::{atomic, timeseries, Table};
+use flagella_plot::{line_plot, LinePlot, Series, Style};
 use std::path::Path;
 
 /// Loads a run configuration, or the built-in paper robot when `path` is `None`.
@@ -23,7 +23,8 @@ pub fn run(path: Option<&Path>, out: &Path) -> miette::Result<()> {
     let simulation = problem.simulation();
     simulate_and_write(&simulation, out).map_err(|e| miette::miette!("{e:#}"))?;
     let config_copy = toml::to_string_pretty(&config).map_err(|e| miette::miette!("{e}"))?;
-    atomic::write(&out.join("config_used.toml"), config_copy.as_bytes()).map_err(|e| miette::miette!("{e}"))?;
+    atomic::write(&out.join("config_used.toml"), config_copy.as_bytes())
+        .map_err(|e| miette::miette!("{e}"))?;
     eprintln!("wrote {}", out.display());
     Ok(())
 }
@@ -50,7 +51,12 @@ pub fn simulate_and_write(simulation: &Simulation, out: &Path) -> anyhow::Result
         SimulationRun::Clamped { .. } => force_plot(out, simulation, &table)?,
     }
     if !result.frames().is_empty() {
-        flagella::io::frames::write_frames(&out.join("paraview"), "robot", &simulation.robot, result.frames())?;
+        flagella::io::frames::write_frames(
+            &out.join("paraview"),
+            "robot",
+            &simulation.robot,
+            result.frames(),
+        )?;
     }
     Ok(result)
 }
@@ -70,7 +76,15 @@ fn column_series(table: &Table, label: &str, y: &str, scale: f64, style: Style) 
 fn force_plot(out: &Path, simulation: &Simulation, table: &Table) -> anyhow::Result<()> {
     let n = simulation.robot.count();
     let mut series: Vec<Series> = (1..=n)
-        .map(|i| column_series(table, &format!("f{i} z (thrust {i})"), &format!("f{i}z_N"), 1.0, Style::Line))
+        .map(|i| {
+            column_series(
+                table,
+                &format!("f{i} z (thrust {i})"),
+                &format!("f{i}z_N"),
+                1.0,
+                Style::Line,
+            )
+        })
         .collect();
     series.push(column_series(table, "f1 x", "f1x_N", 1.0, Style::Dashed));
     series.push(column_series(table, "f1 y", "f1y_N", 1.0, Style::Dashed));
@@ -87,9 +101,20 @@ fn force_plot(out: &Path, simulation: &Simulation, table: &Table) -> anyhow::Res
     Ok(())
 }
 
-fn pivot_plots(out: &Path, simulation: &Simulation, table: &Table, steady: Option<f64>) -> anyhow::Result<()> {
+fn pivot_plots(
+    out: &Path,
+    simulation: &Simulation,
+    table: &Table,
+    steady: Option<f64>,
+) -> anyhow::Result<()> {
     let t = table.column("time_s").unwrap_or_default();
-    let mut pitch_series = vec![column_series(table, "simulated pitch", "pitch_deg", 1.0, Style::Line)];
+    let mut pitch_series = vec![column_series(
+        table,
+        "simulated pitch",
+        "pitch_deg",
+        1.0,
+        Style::Line,
+    )];
     if let Some(beta) = steady {
         pitch_series.push(Series::new(
             "analytic steady state",
@@ -113,7 +138,10 @@ fn pivot_plots(out: &Path, simulation: &Simulation, table: &Table, steady: Optio
     force_plot(out, simulation, table)?;
     let n = simulation.robot.count();
     let exact: Vec<String> = (1..=n).map(|i| format!("t{i}y_N_m")).collect();
-    let columns: Vec<Vec<f64>> = exact.iter().map(|c| table.column(c).unwrap_or_default()).collect();
+    let columns: Vec<Vec<f64>> = exact
+        .iter()
+        .map(|c| table.column(c).unwrap_or_default())
+        .collect();
     let total: Vec<(f64, f64)> = t
         .iter()
         .enumerate()

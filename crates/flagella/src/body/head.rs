@@ -145,11 +145,12 @@ impl HeadShape {
     pub fn unit_drag(&self, viscosity: f64) -> ([f64; 3], [f64; 3]) {
         let mu = viscosity;
         match *self {
-            HeadShape::Cylinder { radius, height } => (
-                [6.0 * PI * mu * radius; 3],
-                [8.0 * PI * mu * height.powi(3); 3],
-            ),
-            HeadShape::Sphere { radius } => ([6.0 * PI * mu * radius; 3], [8.0 * PI * mu * radius.powi(3); 3]),
+            HeadShape::Cylinder { radius, height } => {
+                ([6.0 * PI * mu * radius; 3], [8.0 * PI * mu * height.powi(3); 3])
+            }
+            HeadShape::Sphere { radius } => {
+                ([6.0 * PI * mu * radius; 3], [8.0 * PI * mu * radius.powi(3); 3])
+            }
             HeadShape::Spheroid {
                 semi_major,
                 semi_minor,
@@ -330,7 +331,10 @@ impl Head {
             (self.c_t, self.c_r)
         };
         let (translation, rotation) = self.shape.unit_drag(viscosity);
-        (Vec3::from(translation.map(|v| c_t * v)), Vec3::from(rotation.map(|v| c_r * v)))
+        (
+            Vec3::from(translation.map(|v| c_t * v)),
+            Vec3::from(rotation.map(|v| c_r * v)),
+        )
     }
 
     /// Righting stiffness `m g r_m` (N m): the righting moment is `-m g r_m sin(beta)`.

@@ -33,8 +33,17 @@ impl Robot {
 
     /// The paper's layout: two flagella of the same `design` along `z_B` on the head's far
     /// face at `x_B = +d/2` (flagellum 1) and `x_B = -d/2` (flagellum 2), `y_B = 0`.
-    pub fn pair(head: Head, design: &FlagellumDesign, spacing: f64, phase: [f64; 2], motors: [Motor; 2]) -> Self {
-        let height = head.shape.face_height(0.5 * spacing).unwrap_or(head.shape.half_length());
+    pub fn pair(
+        head: Head,
+        design: &FlagellumDesign,
+        spacing: f64,
+        phase: [f64; 2],
+        motors: [Motor; 2],
+    ) -> Self {
+        let height = head
+            .shape
+            .face_height(0.5 * spacing)
+            .unwrap_or(head.shape.half_length());
         let [m1, m2] = motors;
         let flagella = [(0.5 * spacing, phase[0], m1), (-0.5 * spacing, phase[1], m2)]
             .into_iter()
@@ -68,7 +77,11 @@ impl Robot {
 
     /// Phases after the motors have turned by `turned[j] = int omega_j dt` (rad).
     pub fn phase_after(&self, turned: &[f64]) -> Vec<f64> {
-        self.flagella.iter().zip(turned).map(|(f, t)| f.phase_after(*t)).collect()
+        self.flagella
+            .iter()
+            .zip(turned)
+            .map(|(f, t)| f.phase_after(*t))
+            .collect()
     }
 
     /// Every flagellum discretised at `phases`, body frame.

@@ -203,7 +203,10 @@ impl SpinSchedule {
             motors: (0..n)
                 .map(|j| Motor::Table {
                     times: times.clone(),
-                    omegas: rows.iter().map(|row| row.get(j).copied().unwrap_or(f64::NAN)).collect(),
+                    omegas: rows
+                        .iter()
+                        .map(|row| row.get(j).copied().unwrap_or(f64::NAN))
+                        .collect(),
                     interpolation,
                 })
                 .collect(),

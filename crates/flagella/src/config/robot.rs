@@ -2,7 +2,9 @@
 //! (`[flagella]` + `[spin]`, the shorthand) or as one `[[flagellum]]` table per flagellum.
 //! Without either, the robot is the paper's (Table I), counter-rotating at 20.94 rad/s.
 
-use crate::body::{Flagellum, FlagellumDesign, Head, HeadShape, Motor, MotorFields, Robot, SpinInterpolation};
+use crate::body::{
+    Flagellum, FlagellumDesign, Head, HeadShape, Motor, MotorFields, Robot, SpinInterpolation,
+};
 use crate::error::require_positive;
 use crate::geometry::Handedness;
 use crate::{FlagellaError, Result, Vec3};
@@ -312,13 +314,15 @@ impl SpinConfig {
             })
             .map_err(|e| match e {
                 // Table rates are rows of two: name the entry `[row][flagellum]`.
-                FlagellaError::InvalidParameter { field, value, allowed } if field.starts_with("spin.table_omega[") => {
-                    FlagellaError::InvalidParameter {
-                        field: format!("{field}[{j}]"),
-                        value,
-                        allowed,
-                    }
-                }
+                FlagellaError::InvalidParameter {
+                    field,
+                    value,
+                    allowed,
+                } if field.starts_with("spin.table_omega[") => FlagellaError::InvalidParameter {
+                    field: format!("{field}[{j}]"),
+                    value,
+                    allowed,
+                },
                 other => other,
             })?;
         }
@@ -468,7 +472,8 @@ impl FlagellumConfig {
         design.validate(&field)?;
         let position = Vec3::from(position);
         crate::geometry::finite_point(&format!("{field}.position"), &position)?;
-        let direction = crate::geometry::unit_axis(&format!("{field}.direction"), &Vec3::from(self.direction))?;
+        let direction =
+            crate::geometry::unit_axis(&format!("{field}.direction"), &Vec3::from(self.direction))?;
         crate::error::require_finite(&format!("{field}.phase"), self.phase)?;
         Ok(Flagellum {
             design,

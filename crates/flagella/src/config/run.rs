@@ -388,7 +388,10 @@ impl RunProblem {
     }
 
     /// The direct (solve at every call) load provider of this run's robot and model.
-    pub fn direct_loads(&self, request: crate::dynamics::loads::LoadRequest) -> crate::dynamics::loads::DirectLoads {
+    pub fn direct_loads(
+        &self,
+        request: crate::dynamics::loads::LoadRequest,
+    ) -> crate::dynamics::loads::DirectLoads {
         crate::dynamics::loads::DirectLoads::new(
             self.robot.clone(),
             self.model,

@@ -270,7 +270,8 @@ pub fn simulate_pivot(
     let mut omega = actuation.rates(applied);
     let mut frames = Vec::new();
     let response = loads.response(&model.robot.phase_after(&turned))?;
-    let mut coefficients = model.coefficients(&response, &omega, options.disturbance.map_or(0.0, |d| d.at(0.0)));
+    let mut coefficients =
+        model.coefficients(&response, &omega, options.disturbance.map_or(0.0, |d| d.at(0.0)));
     if model.time.integrator == crate::dynamics::integrator::Integrator::Overdamped {
         state = model.initial_state(&coefficients);
     }

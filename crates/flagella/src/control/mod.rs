@@ -10,6 +10,8 @@
 //! * [`closed_loop`]: the full nonlinear pivot simulation (RSS forces at the current phases,
 //!   `sin(beta)`, BDF2) driven by a controller with sampling, sensor noise, motor saturation,
 //!   a rate limit and a disturbance torque; tracking metrics.
+//! * [`session`]: a whole `flagella control` run: identification, inverse problem, closed
+//!   loop, summary and time series.
 //! * [`free_swimming`]: turning the free swimmer's axis to a target direction with the two
 //!   spin rates, then swimming along it (the paper's future work).
 //!
@@ -25,6 +27,7 @@ pub mod free_swimming;
 pub mod inverse;
 pub mod lqr;
 pub mod pid;
+pub mod session;
 pub mod state_space;
 
 pub use closed_loop::{
@@ -62,9 +65,7 @@ impl Actuation {
 
     /// Checks the pattern against a robot of `count` flagella (field `control.pattern`).
     pub fn validate(&self, count: usize) -> Result<()> {
-        let bad = |why: String| {
-            FlagellaError::invalid("control.pattern", format!("{:?}", self.pattern), why)
-        };
+        let bad = |why: String| FlagellaError::invalid("control.pattern", format!("{:?}", self.pattern), why);
         if self.pattern.len() != count {
             return Err(bad(format!("needs one entry per flagellum ({count})")));
         }
@@ -72,7 +73,9 @@ impl Actuation {
             return Err(bad("entries must lie in [-1, 1]".into()));
         }
         if self.pattern.iter().fold(0.0f64, |m, p| m.max(p.abs())) != 1.0 {
-            return Err(bad("the largest |entry| must be 1 (the motor limit applies to it)".into()));
+            return Err(bad(
+                "the largest |entry| must be 1 (the motor limit applies to it)".into(),
+            ));
         }
         Ok(())
     }

@@ -111,7 +111,10 @@ impl Identification {
             .map(|(w, y)| ((y / w - g) / g).abs())
             .fold(0.0, f64::max);
         let k = fit(&thrust);
-        let pair = model.robot.pair_spacing().filter(|_| *actuation == Actuation::paper());
+        let pair = model
+            .robot
+            .pair_spacing()
+            .filter(|_| *actuation == Actuation::paper());
         Ok(Identification {
             pattern: actuation.pattern.clone(),
             omegas: omegas.to_vec(),

@@ -7,13 +7,17 @@
 //! positive: down. For `N` flagella [`all_patterns`] lists the `2^N` patterns (or a caller
 //! passes its own list).
 //!
-//! Classification ([`Motion`]), with the conventions of [`crate::body`]: the sweep speed of
-//! the turning at the robot's far end, `|Omega_perp| L` (`Omega_perp` the angular velocity
-//! across `z_B`, `L` the robot's length), is compared with the swimming speed `|V_z|`. A
-//! turn is named by its axis as the paper does for its planar robot: about `+y_B` a left
-//! turn (the pitch `beta` grows), about `-y_B` a right turn; a turn whose `y_B` part is
-//! negligible (below 1e-6 of `|Omega_perp|`, as for symmetric layouts turning about `x_B`)
-//! is named by `x_B`. Translation along `+z_B` (towards the tips, up at `beta = 0`) is "up".
+//! Classification ([`Motion`]), with the conventions of [`crate::body`], is the paper's
+//! planar one: the sweep speed of the turning about `y_B` at the robot's far end,
+//! `|Omega_y| L` (`L` the robot's length), is compared with the swimming speed `|V_z|`; about
+//! `+y_B` a left turn (the pitch `beta` grows), about `-y_B` a right turn, else up or down
+//! (translation along `+z_B`, towards the tips, is "up"). A turn whose `y_B` part is
+//! negligible (below 1e-6 of the turning rate, as for symmetric layouts turning about
+//! `x_B`) is named by `x_B`, compared the same way. The full three-dimensional turning is
+//! reported beside it: `turn_rate` `|Omega_perp|` and `turn_axis` `Omega_perp / |Omega_perp|`
+//! (`Omega_perp` the angular velocity across `z_B`); for the paper's counter-rotating pair
+//! the axis is mostly `x_B` (the pair's lateral forces), although the paper names the
+//! modes by their `y_B` part.
 
 use super::free::FreeModel;
 use super::loads::LoadProvider;
@@ -62,7 +66,13 @@ pub struct ModeResult {
     /// Overdamped angular velocity, body frame (rad/s).
     #[serde(rename = "angular_velocity_rad_s")]
     pub angular_velocity: [f64; 3],
-    /// Classification.
+    /// Rate of turning of the axis `z_B`, `|Omega_perp|` (rad/s).
+    #[serde(rename = "turn_rate_rad_s")]
+    pub turn_rate: f64,
+    /// The axis of that turning, `Omega_perp / |Omega_perp|`, body frame (zero when the
+    /// turning is negligible: `|Omega_perp| L` below 1e-9 of the speed).
+    pub turn_axis: [f64; 3],
+    /// Classification (the paper's planar naming; see the module doc).
     pub motion: Motion,
 }
 
@@ -165,7 +175,17 @@ pub fn modes(
                 .unwrap_or_else(nalgebra::Vector6::zeros);
             let velocity = Vec3::new(nu[0], nu[1], nu[2]);
             let angular = Vec3::new(nu[3], nu[4], nu[5]);
+            let perp = Vec3::new(angular.x, angular.y, 0.0);
+            // A turning below 1e-9 of the swimming speed is rounding noise: no axis.
+            let turn_rate = perp.norm();
+            let negligible = turn_rate * length <= 1e-9 * velocity.norm();
             Ok(ModeResult {
+                turn_rate: if negligible { 0.0 } else { turn_rate },
+                turn_axis: if negligible {
+                    [0.0; 3]
+                } else {
+                    (perp / turn_rate).into()
+                },
                 mode: index + 1,
                 omega: rates,
                 force: force.into(),
@@ -179,7 +199,12 @@ pub fn modes(
 }
 
 /// The paper's four modes of a two-flagella robot (or every pattern of `N` flagella).
-pub fn four_modes(model: &FreeModel, loads: &mut dyn LoadProvider, omega: f64, samples: usize) -> Result<Vec<ModeResult>> {
+pub fn four_modes(
+    model: &FreeModel,
+    loads: &mut dyn LoadProvider,
+    omega: f64,
+    samples: usize,
+) -> Result<Vec<ModeResult>> {
     let patterns = all_patterns(model.robot.count())?;
     modes(model, loads, omega, &patterns, samples)
 }

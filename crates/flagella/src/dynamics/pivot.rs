@@ -130,19 +130,20 @@ impl PivotModel {
     /// its axis's lateral offset from `z_B`, `sum_j (a_j,perp x f_j)_y`; for the paper's pair
     /// `((f1 - f2) x d/2)_y`.
     pub fn approximate_torque_y(&self, force: &[Vec3]) -> f64 {
-        self.robot
-            .flagella
-            .iter()
-            .zip(force)
-            .fold(0.0, |s, (f, force)| {
-                let lever = Vec3::new(f.position.x, f.position.y, 0.0);
-                s + lever.cross(force).y
-            })
+        self.robot.flagella.iter().zip(force).fold(0.0, |s, (f, force)| {
+            let lever = Vec3::new(f.position.x, f.position.y, 0.0);
+            s + lever.cross(force).y
+        })
     }
 
     /// The pitch equation's coefficients at one time level: the response at the current
     /// phases, the rates `omega` and an external torque about `y_B` (N m).
-    pub fn coefficients(&self, response: &PhaseResponse, omega: &[f64], external_torque: f64) -> PitchCoefficients {
+    pub fn coefficients(
+        &self,
+        response: &PhaseResponse,
+        omega: &[f64],
+        external_torque: f64,
+    ) -> PitchCoefficients {
         let (torque, damping) = self.torque_and_damping(response, omega);
         PitchCoefficients {
             inertia: self.inertia(),
@@ -246,27 +247,29 @@ impl PivotModel {
         self.validate()?;
         let steps = self.time.steps();
         let dt = self.time.dt;
-        let evaluate = |loads: &mut dyn LoadProvider, t: f64| -> Result<(PhaseResponse, Vec<f64>, PitchCoefficients)> {
-            let omega = self.spin.omega(t);
-            let response = loads.response(&self.robot.phase_after(&self.spin.turned(t)))?;
-            let coefficients = self.coefficients(&response, &omega, 0.0);
-            Ok((response, omega, coefficients))
-        };
-        let record = |t: f64, state: &PitchState, response: &PhaseResponse, omega: &[f64], c: &PitchCoefficients| {
-            let l = response.loads(omega);
-            let resistance_torque = response.resistance.map_or(0.0, |k| -k[(4, 4)] * state.rate);
-            PivotSample {
-                time: t,
-                beta: state.beta,
-                rate: state.rate,
-                omega: omega.to_vec(),
-                torque_y: c.torque + resistance_torque,
-                torque_approx_y: self.approximate_torque_y(&l.force),
-                force: l.force,
-                torque: l.torque,
-                damping: c.damping,
-            }
-        };
+        let evaluate =
+            |loads: &mut dyn LoadProvider, t: f64| -> Result<(PhaseResponse, Vec<f64>, PitchCoefficients)> {
+                let omega = self.spin.omega(t);
+                let response = loads.response(&self.robot.phase_after(&self.spin.turned(t)))?;
+                let coefficients = self.coefficients(&response, &omega, 0.0);
+                Ok((response, omega, coefficients))
+            };
+        let record =
+            |t: f64, state: &PitchState, response: &PhaseResponse, omega: &[f64], c: &PitchCoefficients| {
+                let l = response.loads(omega);
+                let resistance_torque = response.resistance.map_or(0.0, |k| -k[(4, 4)] * state.rate);
+                PivotSample {
+                    time: t,
+                    beta: state.beta,
+                    rate: state.rate,
+                    omega: omega.to_vec(),
+                    torque_y: c.torque + resistance_torque,
+                    torque_approx_y: self.approximate_torque_y(&l.force),
+                    force: l.force,
+                    torque: l.torque,
+                    damping: c.damping,
+                }
+            };
         let (mut response, mut omega, mut coefficients) = evaluate(loads, 0.0)?;
         let mut state = self.initial_state(&coefficients);
         let mut samples = vec![record(0.0, &state, &response, &omega, &coefficients)];
@@ -303,7 +306,12 @@ impl PivotModel {
     /// periodic loads). With two distinct magnitudes the long-time average runs over the two
     /// groups' phases independently (`samples^2` points of the 2-torus); more than two
     /// distinct magnitudes are refused.
-    pub fn period_average(&self, loads: &mut dyn LoadProvider, omega: &[f64], samples: usize) -> Result<PeriodAverage> {
+    pub fn period_average(
+        &self,
+        loads: &mut dyn LoadProvider,
+        omega: &[f64],
+        samples: usize,
+    ) -> Result<PeriodAverage> {
         let n = self.robot.count();
         let mut torque = Vec::new();
         let mut damping = Vec::new();

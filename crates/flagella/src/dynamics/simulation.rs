@@ -220,7 +220,8 @@ impl Simulation {
                 let mut loads = self.loads(model.load_request())?;
                 let run = model.simulate(loads.as_mut(), self.frame_every, progress)?;
                 let mut direct = self.direct_loads(model.load_request());
-                let summary = summary::pivot_summary(self.info(), &model, &mut direct, &run, self.reynolds())?;
+                let summary =
+                    summary::pivot_summary(self.info(), &model, &mut direct, &run, self.reynolds())?;
                 Ok(SimulationRun::Pivot { run, summary })
             }
             Setup::Free(setup) => {

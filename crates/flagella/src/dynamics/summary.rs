@@ -178,13 +178,16 @@ pub fn pivot_summary(
         steady_pitch_deg: steady_simulated.to_degrees(),
         steady_pitch_analytic_rad: steady_analytic,
         steady_state_note: steady_error,
-        steady_torque_balance: "m g r_m sin(beta_ss) = <tau / c> / <1 / c> (period averages over the spin phase)",
+        steady_torque_balance:
+            "m g r_m sin(beta_ss) = <tau / c> / <1 / c> (period averages over the spin phase)",
         mean_thrust: average.thrust.clone(),
         mean_torque_y: average.torque_y,
         torque_oscillation_amplitude: average.torque_amplitude,
         mean_torque_y_simulated_window: mean(&|s| s.torque.iter().fold(0.0, |a, t| a + t.y)),
         mean_torque_y_paper_approximation: mean(&|s| s.torque_approx_y),
-        thrust_oscillation_amplitude: (0..n).map(|j| half_range(last.iter().map(|s| s.force[j].z))).collect(),
+        thrust_oscillation_amplitude: (0..n)
+            .map(|j| half_range(last.iter().map(|s| s.force[j].z)))
+            .collect(),
         pitch_oscillation_amplitude_rad: half_range(last.iter().map(|s| s.beta)),
         force_period_s: (w > 0.0).then(|| 2.0 * PI / w),
         time_constant_analytic_s: time_constant,
@@ -231,7 +234,12 @@ pub struct FreeSummary {
 }
 
 /// Summarises a free-swimming run.
-pub fn free_summary(info: RunInfo, model: &FreeModel, run: &FreeRun, reynolds: ReynoldsNumbers) -> FreeSummary {
+pub fn free_summary(
+    info: RunInfo,
+    model: &FreeModel,
+    run: &FreeRun,
+    reynolds: ReynoldsNumbers,
+) -> FreeSummary {
     let first = &run.samples[0];
     let last = run.samples.last().unwrap_or(first);
     let axis0 = first.state.axis();

@@ -416,10 +416,7 @@ mod tests {
         let c10 = assemble_block(&f1.nodes, &f0, &solver.epsilon);
         let operator = PairOperator {
             n3: 3 * n,
-            rotation: [
-                phase_rotation(1.0, phase[0]),
-                phase_rotation(1.0, phase[1]),
-            ],
+            rotation: [phase_rotation(1.0, phase[0]), phase_rotation(1.0, phase[1])],
             c01: c01.as_ref(),
             c10: c10.as_ref(),
         };

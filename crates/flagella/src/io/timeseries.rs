@@ -17,7 +17,9 @@ fn rate_columns(n: usize) -> Vec<String> {
 
 /// `f1x_N, f1y_N, f1z_N, f2x_N, ...` then `t1x_N_m, ...` for `n` flagella.
 fn load_columns(n: usize) -> Vec<String> {
-    let mut header: Vec<String> = (1..=n).flat_map(|i| vector_columns(&format!("f{i}"), "N")).collect();
+    let mut header: Vec<String> = (1..=n)
+        .flat_map(|i| vector_columns(&format!("f{i}"), "N"))
+        .collect();
     header.extend((1..=n).flat_map(|i| vector_columns(&format!("t{i}"), "N_m")));
     header
 }

@@ -34,8 +34,8 @@
 //! renamed over `path`, so a viewer watching the output never sees a half-written file.
 
 use std::fmt::Write as _;
-use std::io::{self, Write as _};
-use std::path::{Path, PathBuf};
+use std::io;
+use std::path::Path;
 
 /// A set of polylines sharing one point list, with optional per-point data; written as one
 /// `<Piece>` of a `.vtp` file by [`write_vtp`].
@@ -427,12 +427,17 @@ mod tests {
     /// Whether `path`'s directory holds a temporary file of an atomic write.
     fn tmp_path_exists(path: &Path) -> bool {
         std::fs::read_dir(path.parent().unwrap())
-            .map(|d| d.flatten().any(|e| e.file_name().to_string_lossy().contains(".tmp.")))
+            .map(|d| {
+                d.flatten()
+                    .any(|e| e.file_name().to_string_lossy().contains(".tmp."))
+            })
             .unwrap_or(false)
     }
 
     /// A fresh directory for one test; `FLAGELLA_VTK_DIR` (if set) keeps the files, e.g.
     /// to open them in ParaView.
+    use std::path::PathBuf;
+
     struct TempDir(PathBuf, bool);
 
     impl TempDir {

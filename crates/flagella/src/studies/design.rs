@@ -184,7 +184,6 @@ pub fn design_point(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::hydro::rss::assemble;
 
     #[test]
     fn rft_pair_has_no_interaction() {

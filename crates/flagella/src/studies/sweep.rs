@@ -268,9 +268,10 @@ fn set_number(slot: &mut toml::Value, x: f64, key: &str) -> Result<()> {
 /// tree, so every numeric key works and unknown keys are rejected by name).
 pub fn set_plain_key(config: &RunConfig, key: &str, x: f64) -> Result<RunConfig> {
     let steps = parse_path(key)?;
-    let mut root = toml::Value::try_from(config.with_explicit_flagella()).map_err(|e| FlagellaError::Parse {
-        message: format!("cannot serialise the base configuration: {e}"),
-    })?;
+    let mut root =
+        toml::Value::try_from(config.with_explicit_flagella()).map_err(|e| FlagellaError::Parse {
+            message: format!("cannot serialise the base configuration: {e}"),
+        })?;
     let mut node = &mut root;
     for (n, step) in steps.iter().enumerate() {
         let last = n + 1 == steps.len();
@@ -397,7 +398,15 @@ pub fn apply_normalised(config: &mut RunConfig, values: &[(NormalisedKey, f64)])
             }
         }
     };
-    let signed = |base: f64, w: f64| if base < 0.0 { -w } else if base > 0.0 { w } else { 0.0 };
+    let signed = |base: f64, w: f64| {
+        if base < 0.0 {
+            -w
+        } else if base > 0.0 {
+            w
+        } else {
+            0.0
+        }
+    };
     if let Some(pair) = config.flagella.as_mut() {
         let r = pair.helix_radius;
         set_shape(r, &mut pair.pitch, &mut pair.axial_length);

@@ -26,7 +26,13 @@ pub struct DirectLoads {
 impl DirectLoads {
     /// A direct provider; the condition number is checked on the first call only (the
     /// geometry only rotates, so it does not change).
-    pub fn new(robot: Robot, model: HydroModel, viscosity: f64, segment_length: f64, request: LoadRequest) -> Self {
+    pub fn new(
+        robot: Robot,
+        model: HydroModel,
+        viscosity: f64,
+        segment_length: f64,
+        request: LoadRequest,
+    ) -> Self {
         DirectLoads {
             robot,
             model,

@@ -135,7 +135,11 @@ pub fn phase_response(
 }
 
 /// Computes the loads from a prepared hydrodynamic system of the robot's flagella.
-pub fn response_from_system(robot: &Robot, system: &HydroSystem, request: &LoadRequest) -> Result<PhaseResponse> {
+pub fn response_from_system(
+    robot: &Robot,
+    system: &HydroSystem,
+    request: &LoadRequest,
+) -> Result<PhaseResponse> {
     let filaments = system.filaments().to_vec();
     let n = filaments.len();
     let spin_of = |i: usize, j: usize| {

@@ -45,7 +45,11 @@ impl PhaseLine {
 
     /// The phases at parameter `s`.
     pub fn phase_at(&self, s: f64) -> Vec<f64> {
-        self.offset.iter().zip(&self.slope).map(|(o, c)| o + c * s).collect()
+        self.offset
+            .iter()
+            .zip(&self.slope)
+            .map(|(o, c)| o + c * s)
+            .collect()
     }
 
     /// The parameter `s` of `phase` if it lies on the line (modulo `2 pi`).
@@ -176,7 +180,11 @@ impl LoadProvider for TabulatedLoads {
 /// The fastest exact provider for a run with `spin`: a table along the phase line when the
 /// motors keep one sign pattern of one schedule for the whole run, the direct solve
 /// otherwise.
-pub fn provider_for(direct: DirectLoads, spin: &SpinSchedule, samples: usize) -> Result<Box<dyn LoadProvider>> {
+pub fn provider_for(
+    direct: DirectLoads,
+    spin: &SpinSchedule,
+    samples: usize,
+) -> Result<Box<dyn LoadProvider>> {
     let chirality: Vec<f64> = direct
         .robot
         .flagella
