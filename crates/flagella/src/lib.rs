@@ -4,9 +4,9 @@
 //! flow. The crate mirrors the physics, from the bottom up:
 //!
 //! * [`geometry`]: helical, straight and spheroidal filament centre-lines and their
-//!   discretisation by contour length (MODEL.md section 1).
+//!   discretisation by contour length (docs/model.md section 1).
 //! * [`hydro`]: the hydrodynamic models that map rigid filament motion to force densities:
-//!   Regularized Stokeslet Segments (Cortez 2018, MODEL.md section 2) with the long-range
+//!   Regularized Stokeslet Segments (Cortez 2018, docs/model.md section 2) with the long-range
 //!   interaction between all filaments, and Resistive Force Theory (Gray & Hancock 1955,
 //!   Lighthill 1976) beside it; the 6x6 grand resistance matrix of any rigid set of filaments.
 //! * [`config`]: typed, validated TOML inputs (units in SI throughout).

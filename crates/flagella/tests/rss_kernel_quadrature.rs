@@ -1,4 +1,4 @@
-//! The closed-form RSS blocks `A1 = L int (1-a) S da`, `A2 = L int a S da` (MODEL.md
+//! The closed-form RSS blocks `A1 = L int (1-a) S da`, `A2 = L int a S da` (docs/model.md
 //! section 2) equal an independent adaptive Gauss-Kronrod quadrature of the same integral of
 //! the regularized Stokeslet to 1e-10 relative, for targets far from the segment, near it, on
 //! it, and collinear with it beyond either end (where the naive `L R + x.v` cancels).

@@ -27,7 +27,7 @@ pub mod summary;
 
 use serde::{Deserialize, Serialize};
 
-/// How the flagella's hydrodynamics enter the body's equations (MODEL.md section 3).
+/// How the flagella's hydrodynamics enter the body's equations (docs/model.md section 3).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
 #[serde(rename_all = "lowercase")]
 pub enum Coupling {

@@ -1,4 +1,4 @@
-//! Helical filaments of either handedness (MODEL.md section 1).
+//! Helical filaments of either handedness (docs/model.md section 1).
 //!
 //! In the helix's local frame, `r(t) = (R cos(t + phi), chi R sin(t + phi), lambda t / (2 pi))`
 //! for `t in [0, 2 pi l / lambda]`: radius `R`, pitch `lambda`, **axial** length `l`,

@@ -1,4 +1,4 @@
-//! Filament centre-lines and their discretisation (MODEL.md section 1).
+//! Filament centre-lines and their discretisation (docs/model.md section 1).
 //!
 //! A [`Filament`] is a polyline of nodes with a local cross-section radius, the input of
 //! every hydrodynamic model. It is produced from a [`Shape`]:

@@ -1,4 +1,4 @@
-//! The regularized Stokeslet segment kernel (Cortez 2018; MODEL.md section 2).
+//! The regularized Stokeslet segment kernel (Cortez 2018; docs/model.md section 2).
 //!
 //! For a target `x_m` and a segment from `x_k` to `x_{k+1}` carrying a force density that
 //! varies linearly from `f_k` to `f_{k+1}`, the velocity induced at `x_m` is
@@ -13,9 +13,9 @@
 //! the regularized Stokeslet of the blob `15 eps^4 / (8 pi (r^2 + eps^2)^(7/2))`.
 //!
 //! Near the segment the integrals `T_nm = int a^n R^-m da` are evaluated in closed form by
-//! the recursions of MODEL.md section 2, with the cancellation-free form
+//! the recursions of docs/model.md section 2, with the cancellation-free form
 //! `L R + x_a.v = (L^2 eps^2 + |x_a x v|^2) / (L R - x_a.v)` where `x_a.v < 0` (points
-//! collinear with the segment beyond its start). Far from the segment (distance to the
+//! collinear with the segment beyond its end node `x_{k+1}`). Far from the segment (distance to the
 //! midpoint above [`FAR_FIELD_RATIO`] segment lengths) the recursions lose digits to
 //! cancellation while the integrand is smooth, so Gauss-Legendre rules are used: an
 //! `n`-point rule errs by about `(4 D/L)^-2n` (Bernstein-ellipse bound), so 6 points beyond
@@ -104,7 +104,7 @@ pub fn segment_kernel(target: &Vec3, start: &Vec3, end: &Vec3, epsilon: f64) -> 
     }
 }
 
-/// `L R + x.v` without cancellation (MODEL.md section 2).
+/// `L R + x.v` without cancellation (docs/model.md section 2).
 #[inline]
 fn log_argument(x: &Vec3, v: &Vec3, length: f64, big_r: f64, x_dot_v: f64, eps_sq: f64) -> f64 {
     if x_dot_v >= 0.0 {

@@ -1,7 +1,7 @@
 //! Dense LU with partial pivoting (faer) and a 1-norm condition estimate.
 //!
 //! The RSS matrix is not symmetric, so LU with partial pivoting is the right factorisation
-//! (never LDLT or Cholesky, MODEL.md section 2). The parallelism is passed in explicitly
+//! (never LDLT or Cholesky, docs/model.md section 2). The parallelism is passed in explicitly
 //! (`faer::Par::Seq` inside parallel sweeps) so results never depend on the thread count.
 //! The condition number is estimated with Hager's method as refined by Higham (1988,
 //! LAPACK `dlacon`): a few solves with `A` and `A^T`, `O(n^2)` each.

@@ -1,4 +1,4 @@
-//! Assembly of the Regularized Stokeslet Segments system (MODEL.md section 2).
+//! Assembly of the Regularized Stokeslet Segments system (docs/model.md section 2).
 //!
 //! Over the nodes of all filaments (filament-major, three components per node) the
 //! velocities and force densities satisfy `8 pi mu U = A F` with

@@ -1,4 +1,4 @@
-//! Totals of piecewise-linear force densities, integrated exactly (MODEL.md section 2).
+//! Totals of piecewise-linear force densities, integrated exactly (docs/model.md section 2).
 //!
 //! With `f` linear on segment `k` of length `L_k`:
 //! `F = sum_k (L_k/2)(f_k + f_{k+1})` and, about a point `c`,

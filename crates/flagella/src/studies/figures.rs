@@ -12,7 +12,7 @@
 //!   against time (paper Fig. RSS a.2).
 //! * [`fig7_control`]: thrust against `omega` with the fitted slopes and the controlled pitch.
 //!
-//! Normalisation (MODEL.md section 5): `F_bar = F / (mu omega R L)`, `T_bar = T / (mu omega R^2
+//! Normalisation (docs/model.md section 5): `F_bar = F / (mu omega R L)`, `T_bar = T / (mu omega R^2
 //! L)`, `L = sqrt((2 pi R)^2 + lambda^2)`; `F` the `z_B` force on the body, `T` the `y_B`
 //! torque. Signs are kept (our convention makes the thrust of `omega > 0` negative); the
 //! maps report magnitudes where they are drawn on log scales.
