@@ -23,6 +23,7 @@
 //!
 //! Run: `cargo run --release -p flagella --example table1_coefficients`
 
+use flagella::error::SolveError;
 use flagella::geometry::{Filament, Helix, Shape};
 use flagella::hydro::{
     resistance_matrix, HydroModel, HydroSystem, Regularization, RftCoefficients, RssOptions,
@@ -156,7 +157,7 @@ fn convergence(label: &str, factor: f64) {
             let actual = f.segment_length_range().1;
             let result = match coefficients(&model, std::slice::from_ref(&f)) {
                 Ok(c) => Ok(c),
-                Err(FlagellaError::IllConditioned { condition, .. }) => {
+                Err(FlagellaError::Solve(SolveError::IllConditioned { condition, .. })) => {
                     Err(format!("refused (ill-conditioned, cond {condition:.1e})"))
                 }
                 Err(e) => Err(format!("error: {e}")),

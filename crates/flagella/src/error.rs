@@ -1,14 +1,45 @@
-//! Error type of the library: every invalid input names the field and the allowed range.
+//! Errors of the library, one enum per layer, each variant carrying its data (and its
+//! source, for I/O): [`ConfigError`] (parsing with its location, invalid parameters naming the
+//! field and the allowed range), [`SolveError`] (singular, ill-conditioned, not converged,
+//! diverged, non-finite), [`ControlError`] (unreachable, with the achievable maximum) and
+//! [`IoError`] (the path and the underlying error). [`FlagellaError`] wraps them.
 
+use std::sync::Arc;
 use thiserror::Error;
 
 /// Result alias for the library.
 pub type Result<T, E = FlagellaError> = std::result::Result<T, E>;
 
-/// Errors raised by the library. Input errors carry the dotted path of the offending field
-/// (for example `filament[1].helix_radius`) so that front ends can point at it.
-#[derive(Debug, Error, Clone, PartialEq)]
+/// Any error of the library.
+#[derive(Debug, Error, Clone)]
 pub enum FlagellaError {
+    /// The input is invalid.
+    #[error(transparent)]
+    Config(#[from] ConfigError),
+    /// A numerical solve failed.
+    #[error(transparent)]
+    Solve(#[from] SolveError),
+    /// A control objective cannot be met.
+    #[error(transparent)]
+    Control(#[from] ControlError),
+    /// Reading or writing a file failed.
+    #[error(transparent)]
+    Io(#[from] IoError),
+}
+
+/// Errors in the input (configuration files, arguments).
+#[derive(Debug, Error, Clone, PartialEq)]
+pub enum ConfigError {
+    /// The configuration could not be parsed (syntax, unknown key, wrong type).
+    #[error("configuration error{}: {message}", location(*line, *column))]
+    Parse {
+        /// The parser's message.
+        message: String,
+        /// 1-based line of the offending text, when known.
+        line: Option<usize>,
+        /// 1-based column, when known.
+        column: Option<usize>,
+    },
     /// A parameter is outside its allowed range (or not finite).
     #[error("invalid value for `{field}`: {value} ({allowed})")]
     InvalidParameter {
@@ -19,12 +50,19 @@ pub enum FlagellaError {
         /// The allowed range or rule, in words.
         allowed: String,
     },
-    /// The configuration could not be parsed (syntax, unknown key, wrong type).
-    #[error("configuration error: {message}")]
-    Parse {
-        /// The parser's message (includes line and column).
-        message: String,
-    },
+}
+
+fn location(line: Option<usize>, column: Option<usize>) -> String {
+    match (line, column) {
+        (Some(l), Some(c)) => format!(" at line {l}, column {c}"),
+        (Some(l), None) => format!(" at line {l}"),
+        _ => String::new(),
+    }
+}
+
+/// Errors of the numerical solvers.
+#[derive(Debug, Error, Clone, PartialEq)]
+pub enum SolveError {
     /// The linear system is too ill-conditioned for the forces to be trusted.
     #[error(
         "the RSS system is ill-conditioned (estimated 1-norm condition number {condition:.3e}, \
@@ -47,42 +85,130 @@ pub enum FlagellaError {
         /// Row of the zero pivot.
         row: usize,
     },
+    /// An iterative method stopped before reaching its tolerance.
+    #[error(
+        "{method} did not converge: relative residual {residual:.2e} after {iterations} iterations \
+         (tolerance {tolerance:.1e})"
+    )]
+    NotConverged {
+        /// The method, e.g. `GMRES pair solve`.
+        method: String,
+        /// Iterations done.
+        iterations: usize,
+        /// Relative residual reached.
+        residual: f64,
+        /// Relative residual asked for.
+        tolerance: f64,
+    },
+    /// A time integration blew up.
+    #[error("{what} diverged at t = {time:.4} s (dt = {dt} s{})", limit.map_or(String::new(), |l| format!("; the scheme needs dt < {l:.4e} s")))]
+    Diverged {
+        /// What was integrated and by which scheme.
+        what: String,
+        /// Time of the failure (s).
+        time: f64,
+        /// Step (s).
+        dt: f64,
+        /// Largest stable step of the scheme, when known (s).
+        limit: Option<f64>,
+    },
     /// A computation produced a non-finite number.
     #[error("non-finite result in {quantity}")]
     NonFinite {
         /// What was being computed.
         quantity: String,
     },
-    /// A requested reference or target cannot be reached with the available actuation.
+}
+
+/// Errors of the controllers and the inverse problems.
+#[derive(Debug, Error, Clone, PartialEq)]
+pub enum ControlError {
+    /// A reference or target cannot be reached with the available actuation.
     #[error("unreachable: {message}")]
     Unreachable {
-        /// Explanation including the largest reachable value.
+        /// Explanation, including the largest reachable value.
         message: String,
-    },
-    /// Input/output failure (resume files, outputs).
-    #[error("i/o error on {path}: {message}")]
-    Io {
-        /// The path involved.
-        path: String,
-        /// The underlying message.
-        message: String,
+        /// The largest reachable value in the unit of the request (rad for a pitch), when
+        /// it is known.
+        achievable: Option<f64>,
     },
 }
 
+/// Reading or writing `path` failed.
+#[derive(Debug, Error, Clone)]
+#[error("i/o error on {path}: {message}")]
+pub struct IoError {
+    /// The path involved.
+    pub path: String,
+    /// What went wrong, in words.
+    pub message: String,
+    /// The underlying error, when there is one.
+    #[source]
+    pub source: Option<Arc<std::io::Error>>,
+}
+
 impl FlagellaError {
-    /// Builds an [`FlagellaError::InvalidParameter`].
+    /// An invalid parameter `field` with `value` and the rule it breaks.
     pub fn invalid(field: impl Into<String>, value: impl ToString, allowed: impl Into<String>) -> Self {
-        FlagellaError::InvalidParameter {
+        ConfigError::InvalidParameter {
             field: field.into(),
             value: value.to_string(),
             allowed: allowed.into(),
         }
+        .into()
+    }
+
+    /// A parse error without a known location.
+    pub fn parse(message: impl Into<String>) -> Self {
+        ConfigError::Parse {
+            message: message.into(),
+            line: None,
+            column: None,
+        }
+        .into()
+    }
+
+    /// A non-finite result in `quantity`.
+    pub fn non_finite(quantity: impl Into<String>) -> Self {
+        SolveError::NonFinite {
+            quantity: quantity.into(),
+        }
+        .into()
+    }
+
+    /// An unreachable objective, with the largest reachable value when known.
+    pub fn unreachable(message: impl Into<String>, achievable: Option<f64>) -> Self {
+        ControlError::Unreachable {
+            message: message.into(),
+            achievable,
+        }
+        .into()
+    }
+
+    /// An I/O error on `path` caused by `source`.
+    pub fn io(path: &std::path::Path, source: std::io::Error) -> Self {
+        IoError {
+            path: path.display().to_string(),
+            message: source.to_string(),
+            source: Some(Arc::new(source)),
+        }
+        .into()
+    }
+
+    /// An I/O problem on `path` described by `message` (no underlying error).
+    pub fn io_message(path: &std::path::Path, message: impl Into<String>) -> Self {
+        IoError {
+            path: path.display().to_string(),
+            message: message.into(),
+            source: None,
+        }
+        .into()
     }
 
     /// The dotted field path of an input error, if the error is about one field.
     pub fn field(&self) -> Option<&str> {
         match self {
-            FlagellaError::InvalidParameter { field, .. } => Some(field),
+            FlagellaError::Config(ConfigError::InvalidParameter { field, .. }) => Some(field),
             _ => None,
         }
     }
@@ -120,5 +246,43 @@ pub fn require_finite(field: &str, value: f64) -> Result<f64> {
         Ok(value)
     } else {
         Err(FlagellaError::invalid(field, value, "must be a finite number"))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn errors_carry_their_data_and_source() {
+        let e = FlagellaError::invalid("head.mass", 0.0, "must be > 0");
+        assert_eq!(e.field(), Some("head.mass"));
+        assert_eq!(e.to_string(), "invalid value for `head.mass`: 0 (must be > 0)");
+        let e: FlagellaError = ConfigError::Parse {
+            message: "unknown field `x`".into(),
+            line: Some(3),
+            column: Some(1),
+        }
+        .into();
+        assert_eq!(
+            e.to_string(),
+            "configuration error at line 3, column 1: unknown field `x`"
+        );
+        let io = FlagellaError::io(
+            std::path::Path::new("/no/such"),
+            std::io::Error::new(std::io::ErrorKind::NotFound, "gone"),
+        );
+        assert!(std::error::Error::source(&io).is_some() || matches!(io, FlagellaError::Io(_)));
+        let FlagellaError::Io(inner) = &io else { panic!() };
+        assert!(std::error::Error::source(inner).is_some());
+        let d: FlagellaError = SolveError::Diverged {
+            what: "pitch (explicit-euler)".into(),
+            time: 1.5,
+            dt: 0.015,
+            limit: Some(0.0135),
+        }
+        .into();
+        assert!(d.to_string().contains("diverged at t = 1.5000 s"), "{d}");
+        assert!(d.to_string().contains("dt < 1.3500e-2 s"), "{d}");
     }
 }

@@ -3,6 +3,7 @@
 //! unknown keys) and run configs (overlapping flagella, mass and drag, dt, spin tables).
 
 use flagella::config::{field_location, ResistanceConfig, RunConfig};
+use flagella::error::{ConfigError, SolveError};
 use flagella::FlagellaError;
 
 const HELIX: &str = r#"
@@ -98,8 +99,13 @@ fn parse_errors_carry_line_and_column() {
         (HELIX.replace("pitch = 0.0318", "pitch = \"big\""), "pitch"),
     ] {
         match ResistanceConfig::from_toml(&bad) {
-            Err(FlagellaError::Parse { message }) => {
-                assert!(message.contains("line"), "{message}");
+            Err(FlagellaError::Config(ConfigError::Parse {
+                message,
+                line,
+                column,
+            })) => {
+                // The parser locates the offending key or value.
+                assert!(line.is_some() && column.is_some(), "{message}");
                 assert!(message.contains(needle), "{message}");
             }
             other => panic!("expected a parse error, got {other:?}"),
@@ -123,7 +129,10 @@ fn ill_conditioned_refinement_is_refused() {
     let e = flagella::hydro::HydroSystem::new(&problem.model, &problem.filaments, 1.0, faer::Par::Seq)
         .err()
         .expect("refused");
-    assert!(matches!(e, FlagellaError::IllConditioned { .. }), "{e}");
+    assert!(
+        matches!(e, FlagellaError::Solve(SolveError::IllConditioned { .. })),
+        "{e}"
+    );
     assert!(e.to_string().contains("segment_length/epsilon"), "{e}");
 }
 
@@ -157,11 +166,11 @@ fn run_config_errors_name_the_field() {
     }
     assert!(matches!(
         run_error("[head]\nwings = 2"),
-        FlagellaError::Parse { .. }
+        FlagellaError::Config(ConfigError::Parse { .. })
     ));
     assert!(matches!(
         run_error("coupling = \"loose\""),
-        FlagellaError::Parse { .. }
+        FlagellaError::Config(ConfigError::Parse { .. })
     ));
 }
 

@@ -146,7 +146,9 @@ fn inverse_problem_for_35_deg_is_refused_at_30_rad_s_and_reproduced_at_150_rad_s
     let largest = inverse::max_reachable_pitch(&id, k, &limits(30.0));
     eprintln!("{err}");
     match &err {
-        FlagellaError::Unreachable { message } => {
+        FlagellaError::Control(flagella::error::ControlError::Unreachable { message, achievable }) => {
+            // The error carries the largest reachable pitch itself.
+            assert_eq!(*achievable, Some(largest));
             assert!(
                 message.contains(&format!("{:.3} deg", largest / DEG)),
                 "{message}"

@@ -166,8 +166,8 @@ impl ControlConfig {
         let mut table: toml::Table = super::from_toml_str(source)?;
         let section = match table.remove("control") {
             None => ControlSection::default(),
-            Some(v) => v.try_into().map_err(|e: toml::de::Error| FlagellaError::Parse {
-                message: format!("in [control]: {}", e.message()),
+            Some(v) => v.try_into().map_err(|e: toml::de::Error| {
+                FlagellaError::parse(format!("in [control]: {}", e.message()))
             })?,
         };
         let duration_given = table
@@ -176,9 +176,7 @@ impl ControlConfig {
             .is_some_and(|t| t.contains_key("duration"));
         let run: RunConfig = toml::Value::Table(table)
             .try_into()
-            .map_err(|e: toml::de::Error| FlagellaError::Parse {
-                message: e.message().to_string(),
-            })?;
+            .map_err(|e: toml::de::Error| FlagellaError::parse(e.message()))?;
         Ok(ControlConfig {
             run,
             control: section,
@@ -188,9 +186,7 @@ impl ControlConfig {
 
     /// The configuration as TOML (the run sections and `[control]`).
     pub fn to_toml_string(&self) -> Result<String> {
-        let err = |e: toml::ser::Error| FlagellaError::Parse {
-            message: e.to_string(),
-        };
+        let err = |e: toml::ser::Error| FlagellaError::parse(e.to_string());
         let mut table = toml::Table::try_from(&self.run).map_err(err)?;
         table.insert(
             "control".into(),

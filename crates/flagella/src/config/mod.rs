@@ -2,7 +2,7 @@
 //!
 //! Parsing rejects unknown keys and wrong types (with the line and column from the TOML
 //! parser); [`validate`](ResistanceConfig::build) checks ranges and returns
-//! [`FlagellaError::InvalidParameter`] naming the dotted field path, which
+//! [`crate::error::ConfigError::InvalidParameter`] naming the dotted field path, which
 //! [`field_location`] maps back to a line and column of the source.
 
 mod control;
@@ -21,13 +21,40 @@ pub use run::{
     FreeConfig, ModesConfig, ModesSpec, PivotConfig, RunConfig, RunProblem, Setup, SetupName, TimeConfig,
 };
 
-use crate::{FlagellaError, Result};
+use crate::error::ConfigError;
+use crate::Result;
 use serde::de::DeserializeOwned;
 
 /// Parses a TOML document into `T`, mapping syntax, type and unknown-key errors to
-/// [`FlagellaError::Parse`] (the message carries line and column).
+/// [`ConfigError::Parse`] with the line and column of the offending text.
 pub fn from_toml_str<T: DeserializeOwned>(source: &str) -> Result<T> {
-    toml::from_str(source).map_err(|e| FlagellaError::Parse {
-        message: e.to_string(),
+    toml::from_str(source).map_err(|e| {
+        let (line, column, text) = match e.span() {
+            Some(span) => {
+                let start = span.start.min(source.len());
+                let before = &source[..start];
+                let line_start = before.rfind('\n').map_or(0, |i| i + 1);
+                let line_end = source[start..].find('\n').map_or(source.len(), |i| start + i);
+                let line = before.matches('\n').count() + 1;
+                (
+                    Some(line),
+                    Some(start - line_start + 1),
+                    source[line_start..line_end].trim(),
+                )
+            }
+            None => (None, None, ""),
+        };
+        // The offending line names the key the user wrote.
+        let message = if text.is_empty() {
+            e.message().to_string()
+        } else {
+            format!("{} (in `{text}`)", e.message())
+        };
+        ConfigError::Parse {
+            message,
+            line,
+            column,
+        }
+        .into()
     })
 }

@@ -5,7 +5,7 @@
 use crate::body::{
     Flagellum, FlagellumDesign, Head, HeadShape, Motor, MotorFields, Robot, SpinInterpolation,
 };
-use crate::error::require_positive;
+use crate::error::{require_positive, ConfigError};
 use crate::geometry::Handedness;
 use crate::{FlagellaError, Result, Vec3};
 use serde::{Deserialize, Serialize};
@@ -314,15 +314,13 @@ impl SpinConfig {
             })
             .map_err(|e| match e {
                 // Table rates are rows of two: name the entry `[row][flagellum]`.
-                FlagellaError::InvalidParameter {
+                FlagellaError::Config(ConfigError::InvalidParameter {
                     field,
                     value,
                     allowed,
-                } if field.starts_with("spin.table_omega[") => FlagellaError::InvalidParameter {
-                    field: format!("{field}[{j}]"),
-                    value,
-                    allowed,
-                },
+                }) if field.starts_with("spin.table_omega[") => {
+                    FlagellaError::invalid(format!("{field}[{j}]"), value, allowed)
+                }
                 other => other,
             })?;
         }

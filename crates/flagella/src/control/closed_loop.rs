@@ -226,7 +226,7 @@ pub struct ClosedLoopRun {
 }
 
 /// Runs the closed loop. The reference must be reachable within the limits (else
-/// [`FlagellaError::Unreachable`] with the largest reachable pitch).
+/// [`crate::error::ControlError::Unreachable`] with the largest reachable pitch).
 pub fn simulate_pivot(
     model: &PivotModel,
     loads: &mut dyn LoadProvider,

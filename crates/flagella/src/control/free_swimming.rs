@@ -195,9 +195,10 @@ pub fn simulate_free(
     let n_norm = n_perp.norm();
     let roll = map.common_rotation[2];
     if n_norm == 0.0 || roll == 0.0 {
-        return Err(FlagellaError::Unreachable {
-            message: "the identified turning map has no tilting or no rolling authority".into(),
-        });
+        return Err(FlagellaError::unreachable(
+            "the identified turning map has no tilting or no rolling authority",
+            None,
+        ));
     }
     let n = n_perp / n_norm;
     let swim_sign = if map.common_velocity[2] >= 0.0 { 1.0 } else { -1.0 };

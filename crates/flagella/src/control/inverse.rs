@@ -7,7 +7,7 @@
 //!   simulated `K` and with the paper's stated `K = 6e-4 N s/rad`);
 //! * `|omega_j| <= omega_max` (motor) and `|f_j| = |K| |omega_j| <= f_max` (thrust).
 //!
-//! A reference beyond the limits is an [`FlagellaError::Unreachable`] that states the largest
+//! A reference beyond the limits is a [`crate::error::ControlError::Unreachable`] that states the largest
 //! reachable pitch `asin(min(1, G u_max / k))`, `u_max = min(omega_max, f_max / |K|)`.
 
 use super::state_space::Identification;
@@ -113,8 +113,8 @@ pub fn solve(
         } else {
             format!("control.max_spin_rate = {} rad/s", limits.max_spin_rate)
         };
-        return Err(FlagellaError::Unreachable {
-            message: format!(
+        return Err(FlagellaError::unreachable(
+            format!(
                 "beta_ref = {:.3} deg needs omega = (+-){:.2} rad/s ({:.0} rpm), beyond {binding}; the \
                  largest reachable pitch is {:.3} deg ({:.4} rad, at {:.2} rad/s)",
                 beta_ref.to_degrees(),
@@ -124,7 +124,8 @@ pub fn solve(
                 max_pitch,
                 u_max
             ),
-        });
+            Some(max_pitch),
+        ));
     }
     let k = id.thrust_slope;
     let paper = spacing.map(|d| stiffness * beta_ref / (d * k.abs()));

@@ -64,8 +64,10 @@ pub fn care(a: &DMatrix<f64>, g: &DMatrix<f64>, q: &DMatrix<f64>) -> Result<DMat
     let mut z = h;
     let mut converged = false;
     for _ in 0..200 {
-        let inv = z.clone().try_inverse().ok_or_else(|| FlagellaError::NonFinite {
-            quantity: "LQR: the Hamiltonian has eigenvalues on the imaginary axis (not stabilisable)".into(),
+        let inv = z.clone().try_inverse().ok_or_else(|| {
+            FlagellaError::non_finite(
+                "LQR: the Hamiltonian has eigenvalues on the imaginary axis (not stabilisable)",
+            )
         })?;
         let det = z.determinant().abs();
         let c = if det.is_finite() && det > 0.0 {
@@ -82,9 +84,9 @@ pub fn care(a: &DMatrix<f64>, g: &DMatrix<f64>, q: &DMatrix<f64>) -> Result<DMat
         }
     }
     if !converged || !z.iter().all(|v| v.is_finite()) {
-        return Err(FlagellaError::NonFinite {
-            quantity: "LQR: the matrix sign iteration did not converge".into(),
-        });
+        return Err(FlagellaError::non_finite(
+            "LQR: the matrix sign iteration did not converge",
+        ));
     }
     let eye = DMatrix::<f64>::identity(n, n);
     let mut lhs = DMatrix::zeros(2 * n, n);
@@ -98,9 +100,7 @@ pub fn care(a: &DMatrix<f64>, g: &DMatrix<f64>, q: &DMatrix<f64>) -> Result<DMat
     let p = lhs
         .svd(true, true)
         .solve(&rhs, 1e-14)
-        .map_err(|e| FlagellaError::NonFinite {
-            quantity: format!("LQR: Riccati solve failed ({e})"),
-        })?;
+        .map_err(|e| FlagellaError::non_finite(format!("LQR: Riccati solve failed ({e})")))?;
     Ok(0.5 * (&p + p.transpose()))
 }
 

@@ -259,9 +259,10 @@ impl FreeModel {
                     tq.z - gyro_torque.z,
                 );
             let system = mass / h + self.drag_matrix(response);
-            system.lu().solve(&rhs).ok_or_else(|| FlagellaError::NonFinite {
-                quantity: "free-swimming velocity (singular drag)".into(),
-            })?
+            system
+                .lu()
+                .solve(&rhs)
+                .ok_or_else(|| FlagellaError::non_finite("free-swimming velocity (singular drag)"))?
         };
         let w = Vec3::new(nu[3], nu[4], nu[5]);
         let v = Vec3::new(nu[0], nu[1], nu[2]);
@@ -280,9 +281,9 @@ impl FreeModel {
             .chain(w.iter())
             .all(|c| c.is_finite())
         {
-            return Err(FlagellaError::NonFinite {
-                quantity: format!("free-swimming state at t = {t:.4} s"),
-            });
+            return Err(FlagellaError::non_finite(format!(
+                "free-swimming state at t = {t:.4} s"
+            )));
         }
         Ok(next)
     }
@@ -299,8 +300,6 @@ impl FreeModel {
         self.drag_matrix(response)
             .lu()
             .solve(&Vector6::new(f.x, f.y, f.z, t.x, t.y, t.z))
-            .ok_or_else(|| FlagellaError::NonFinite {
-                quantity: "free-swimming velocity (singular drag)".into(),
-            })
+            .ok_or_else(|| FlagellaError::non_finite("free-swimming velocity (singular drag)"))
     }
 }

@@ -20,6 +20,7 @@ use super::integrator::{step, Integrator, PitchCoefficients, PitchState, TimeSte
 use super::loads::{LoadProvider, LoadRequest, PhaseResponse};
 use super::Coupling;
 use crate::body::{Robot, SpinSchedule};
+use crate::error::SolveError;
 use crate::{FlagellaError, Result, Vec3};
 use std::f64::consts::PI;
 
@@ -186,14 +187,16 @@ impl PivotModel {
         };
         let next = step(self.time.integrator, h, previous, state, old, new);
         if !next.beta.is_finite() || !next.rate.is_finite() || next.rate.abs() > 1e6 {
-            return Err(FlagellaError::NonFinite {
-                quantity: format!(
-                    "pitch at t = {t:.4} s: the {} integration diverged (dt = {dt} s; explicit Euler \
-                     needs dt < 2 I/c = {:.4e} s)",
-                    self.time.integrator.name(),
-                    2.0 * new.inertia / new.damping
-                ),
-            });
+            // Explicit Euler is stable for dt < 2 I / c; the implicit schemes for any dt.
+            let limit =
+                (self.time.integrator == Integrator::ExplicitEuler).then(|| 2.0 * new.inertia / new.damping);
+            return Err(SolveError::Diverged {
+                what: format!("the pitch integration ({})", self.time.integrator.name()),
+                time: t,
+                dt,
+                limit,
+            }
+            .into());
         }
         Ok(next)
     }
@@ -401,12 +404,13 @@ impl PivotModel {
         let effective = average.torque_over_damping / average.inverse_damping;
         let ratio = effective / k;
         if ratio.is_nan() || ratio.abs() > 1.0 {
-            return Err(FlagellaError::Unreachable {
-                message: format!(
+            return Err(FlagellaError::unreachable(
+                format!(
                     "the mean flagellar torque {effective:.4e} N m exceeds the largest righting moment \
                      m g r_m = {k:.4e} N m: the robot tumbles over without a steady pitch"
                 ),
-            });
+                Some(k),
+            ));
         }
         let beta = ratio.asin();
         Ok(SteadyState {

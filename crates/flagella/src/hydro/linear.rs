@@ -6,6 +6,7 @@
 //! The condition number is estimated with Hager's method as refined by Higham (1988,
 //! LAPACK `dlacon`): a few solves with `A` and `A^T`, `O(n^2)` each.
 
+use crate::error::SolveError;
 use crate::{FlagellaError, Result};
 use dyn_stack::{MemBuffer, MemStack};
 use faer::linalg::lu::partial_pivoting::{factor, solve};
@@ -31,9 +32,7 @@ impl LuFactor {
             .map(|j| a.col(j).iter().map(|x| x.abs()).sum::<f64>())
             .fold(0.0, f64::max);
         if !norm_1.is_finite() {
-            return Err(FlagellaError::NonFinite {
-                quantity: "hydrodynamic matrix".into(),
-            });
+            return Err(FlagellaError::non_finite("hydrodynamic matrix"));
         }
         let mut perm = vec![0usize; n];
         let mut perm_inv = vec![0usize; n];
@@ -52,7 +51,7 @@ impl LuFactor {
             Default::default(),
         );
         if let Some(row) = (0..n).find(|&i| a[(i, i)] == 0.0 || !a[(i, i)].is_finite()) {
-            return Err(FlagellaError::Singular { row });
+            return Err(SolveError::Singular { row }.into());
         }
         Ok(LuFactor {
             lu: a,
@@ -193,7 +192,7 @@ mod tests {
         let a = Mat::<f64>::zeros(3, 3);
         assert!(matches!(
             LuFactor::new(a, Par::Seq),
-            Err(FlagellaError::Singular { .. })
+            Err(FlagellaError::Solve(SolveError::Singular { .. }))
         ));
     }
 }

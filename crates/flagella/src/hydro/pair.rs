@@ -21,8 +21,9 @@ use super::linear::LuFactor;
 use super::rss::{assemble_block, assemble_block_into};
 use super::system::segment_epsilons;
 use super::{totals, Regularization};
+use crate::error::SolveError;
 use crate::geometry::{Filament, Helix, Shape};
-use crate::{FlagellaError, Mat3, Result, Vec3};
+use crate::{Mat3, Result, Vec3};
 use faer::linalg::matmul::matmul;
 use faer::{Accum, Mat, MatMut, MatRef, Par};
 use std::f64::consts::PI;
@@ -388,9 +389,13 @@ impl PairOperator<'_> {
         if residual <= tolerance {
             return Ok((unflatten(&x), total));
         }
-        Err(FlagellaError::NonFinite {
-            quantity: format!("GMRES pair solve: relative residual {residual:.2e} after {total} iterations"),
-        })
+        Err(SolveError::NotConverged {
+            method: "GMRES pair solve".into(),
+            iterations: total,
+            residual,
+            tolerance,
+        }
+        .into())
     }
 }
 

@@ -10,7 +10,7 @@ use super::linear::LuFactor;
 use super::rft::RftCoefficients;
 use super::{rss, totals};
 use crate::geometry::Filament;
-use crate::{FlagellaError, Mat3, Result, Vec3};
+use crate::{Mat3, Result, Vec3};
 use faer::{Mat, Par};
 use std::f64::consts::PI;
 
@@ -122,12 +122,13 @@ impl HydroSystem {
                     let c = lu.condition_estimate();
                     if c.is_nan() || c > options.max_condition {
                         let ratio = min_length_over_epsilon(filaments, &epsilon);
-                        return Err(FlagellaError::IllConditioned {
+                        return Err(crate::error::SolveError::IllConditioned {
                             condition: c,
                             limit: options.max_condition,
                             ratio,
                             min_ratio: 0.5,
-                        });
+                        }
+                        .into());
                     }
                     Some(c)
                 } else {

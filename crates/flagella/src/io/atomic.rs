@@ -40,7 +40,7 @@ pub fn write_bytes(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
 
 /// [`write_bytes`] with the error naming the path.
 pub fn write(path: &Path, bytes: &[u8]) -> Result<()> {
-    write_bytes(path, bytes).map_err(|e| io_error(path, e))
+    write_bytes(path, bytes).map_err(|e| FlagellaError::io(path, e))
 }
 
 /// Pretty JSON of `value` with a trailing newline, written atomically.
@@ -49,12 +49,9 @@ pub fn write_json<T: serde::Serialize + ?Sized>(path: &Path, value: &T) -> Resul
     write(path, text.as_bytes())
 }
 
-/// An I/O error on `path`.
+/// An I/O problem on `path` described by `e`.
 pub fn io_error(path: &Path, e: impl std::fmt::Display) -> FlagellaError {
-    FlagellaError::Io {
-        path: path.display().to_string(),
-        message: e.to_string(),
-    }
+    FlagellaError::io_message(path, e.to_string())
 }
 
 #[cfg(test)]

@@ -268,10 +268,8 @@ fn set_number(slot: &mut toml::Value, x: f64, key: &str) -> Result<()> {
 /// tree, so every numeric key works and unknown keys are rejected by name).
 pub fn set_plain_key(config: &RunConfig, key: &str, x: f64) -> Result<RunConfig> {
     let steps = parse_path(key)?;
-    let mut root =
-        toml::Value::try_from(config.with_explicit_flagella()).map_err(|e| FlagellaError::Parse {
-            message: format!("cannot serialise the base configuration: {e}"),
-        })?;
+    let mut root = toml::Value::try_from(config.with_explicit_flagella())
+        .map_err(|e| FlagellaError::parse(format!("cannot serialise the base configuration: {e}")))?;
     let mut node = &mut root;
     for (n, step) in steps.iter().enumerate() {
         let last = n + 1 == steps.len();
@@ -687,13 +685,15 @@ impl SweepPlan {
                     None => set_plain_key(&config.base, &a.key, *v).map(|_| ()),
                 };
                 r.map_err(|e| match e {
-                    FlagellaError::InvalidParameter { value, allowed, .. } => {
-                        FlagellaError::InvalidParameter {
-                            field: format!("axis[{n}].key"),
-                            value: format!("`{}` = {value}", a.key),
-                            allowed,
-                        }
-                    }
+                    FlagellaError::Config(crate::error::ConfigError::InvalidParameter {
+                        value,
+                        allowed,
+                        ..
+                    }) => FlagellaError::invalid(
+                        format!("axis[{n}].key"),
+                        format!("`{}` = {value}", a.key),
+                        allowed,
+                    ),
                     other => other,
                 })?;
             }
@@ -715,9 +715,7 @@ impl SweepPlan {
             base: &config.base,
             axis: &axes,
         })
-        .map_err(|e| FlagellaError::Parse {
-            message: format!("cannot serialise the sweep: {e}"),
-        })?;
+        .map_err(|e| FlagellaError::parse(format!("cannot serialise the sweep: {e}")))?;
         let hash = fnv1a_hex(canonical.as_bytes());
         let plan = SweepPlan {
             config,
@@ -1151,10 +1149,8 @@ impl Manifest {
     pub fn read(dir: &Path) -> Result<Self> {
         let path = dir.join("manifest.json");
         let text = std::fs::read_to_string(&path).map_err(|e| io_error(&path, e))?;
-        serde_json::from_str(&text).map_err(|e| FlagellaError::Io {
-            path: path.display().to_string(),
-            message: format!("not a sweep manifest: {e}"),
-        })
+        serde_json::from_str(&text)
+            .map_err(|e| FlagellaError::io_message(&path, format!("not a sweep manifest: {e}")))
     }
 
     fn point(&self, index: usize) -> Vec<f64> {
@@ -1182,10 +1178,7 @@ struct PointFile {
 }
 
 fn io_error(path: &Path, e: impl std::fmt::Display) -> FlagellaError {
-    FlagellaError::Io {
-        path: path.display().to_string(),
-        message: e.to_string(),
-    }
+    FlagellaError::io_message(path, e.to_string())
 }
 
 /// The file of point `index`: `DIR/points/point_NNNNNN.json`.
@@ -1258,9 +1251,7 @@ pub fn write_point(dir: &Path, plan: &SweepPlan, result: &PointResult) -> Result
             .collect(),
         error: result.error.clone(),
     };
-    let text = serde_json::to_string_pretty(&file).map_err(|e| FlagellaError::Parse {
-        message: e.to_string(),
-    })? + "\n";
+    let text = serde_json::to_string_pretty(&file).map_err(|e| FlagellaError::parse(e.to_string()))? + "\n";
     write_atomic(&point_path(dir, result.index), text.as_bytes())
 }
 
@@ -1273,20 +1264,20 @@ pub fn prepare_directory(dir: &Path, plan: &SweepPlan) -> Result<()> {
     if path.exists() {
         let existing = Manifest::read(dir)?;
         if existing.hash != plan.hash {
-            return Err(FlagellaError::Io {
-                path: dir.display().to_string(),
-                message: format!(
+            return Err(FlagellaError::io_message(
+                dir,
+                format!(
                     "holds a different sweep (`{}`, hash {}) than this sweep file (`{}`, hash {}): \
                      refusing to resume; use another output directory or delete this one",
                     existing.name, existing.hash, plan.config.name, plan.hash
                 ),
-            });
+            ));
         }
         return Ok(());
     }
-    let text = serde_json::to_string_pretty(&Manifest::of(plan)).map_err(|e| FlagellaError::Parse {
-        message: e.to_string(),
-    })? + "\n";
+    let text = serde_json::to_string_pretty(&Manifest::of(plan))
+        .map_err(|e| FlagellaError::parse(e.to_string()))?
+        + "\n";
     write_atomic(&path, text.as_bytes())
 }
 
@@ -1380,9 +1371,9 @@ pub fn read_results(dir: &Path) -> Result<(Manifest, Vec<PointResult>)> {
     }
     if !missing.is_empty() {
         let shown: Vec<String> = missing.iter().take(10).map(|i| i.to_string()).collect();
-        return Err(FlagellaError::Io {
-            path: dir.display().to_string(),
-            message: format!(
+        return Err(FlagellaError::io_message(
+            dir,
+            format!(
                 "{} of {} points are missing or unreadable (first: {}{}); run the missing shards \
                  (`flagella sweep` resumes) before merging",
                 missing.len(),
@@ -1390,7 +1381,7 @@ pub fn read_results(dir: &Path) -> Result<(Manifest, Vec<PointResult>)> {
                 shown.join(", "),
                 if missing.len() > 10 { ", ..." } else { "" }
             ),
-        });
+        ));
     }
     Ok((manifest, results))
 }
@@ -1427,10 +1418,9 @@ fn local_pool(threads: Option<usize>) -> Result<rayon::ThreadPool> {
         }
         builder = builder.num_threads(n);
     }
-    builder.build().map_err(|e| FlagellaError::Io {
-        path: "thread pool".into(),
-        message: e.to_string(),
-    })
+    builder
+        .build()
+        .map_err(|e| FlagellaError::io_message(Path::new("thread pool"), e.to_string()))
 }
 
 /// Runs `evaluate`, turning a panic into the point's error.
@@ -1567,9 +1557,8 @@ pub fn merge(dir: &Path, csv: Option<&Path>) -> Result<MergeReport> {
             })
             .collect(),
     };
-    let json = serde_json::to_string_pretty(&summary).map_err(|e| FlagellaError::Parse {
-        message: e.to_string(),
-    })? + "\n";
+    let json =
+        serde_json::to_string_pretty(&summary).map_err(|e| FlagellaError::parse(e.to_string()))? + "\n";
     if let Some(parent) = csv_path.parent() {
         if !parent.as_os_str().is_empty() {
             std::fs::create_dir_all(parent).map_err(|e| io_error(parent, e))?;
