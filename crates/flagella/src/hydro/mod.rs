@@ -22,6 +22,7 @@ pub mod rss;
 pub mod system;
 pub mod totals;
 
+pub use faer::Par;
 pub use kernel::{segment_kernel, SegmentKernel};
 pub use resistance::{resistance_matrix, ResistanceMatrix};
 pub use rft::RftCoefficients;
