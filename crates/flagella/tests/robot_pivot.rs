@@ -1,7 +1,8 @@
 //! The pivot set-up (1-DOF pitch): the simulated plateau equals the analytic steady state of
 //! the model (`m g r_m sin(beta) = <tau>`); the forces are periodic with the period of the
-//! counter-rotating pair; thrust is linear in omega; the BDF2 integrator converges at second
-//! order as dt shrinks; forward Euler diverges once `dt > 2 I / c` while BDF2 stays stable.
+//! counter-rotating pair; the simulated loads equal direct solves at the phases the run passes
+//! through; the BDF2 integrator converges at second order as dt shrinks; forward Euler rings
+//! inside its limit and diverges once `dt > 2 I / c` while BDF2 stays stable.
 
 use flagella::body::{Robot, SpinSchedule};
 use flagella::dynamics::integrator::Integrator;
@@ -99,23 +100,32 @@ fn forces_are_periodic_with_the_spin_period() {
 }
 
 #[test]
-fn thrust_is_linear_in_omega() {
-    let model = pivot(1.0, Coupling::Paper, Integrator::Bdf2, 0.01, 1.0);
-    let mut provider = loads(&model);
-    let omegas = [2.0 * PI, 10.47, 15.71, 20.94];
-    let thrust: Vec<f64> = omegas
-        .iter()
-        .map(|&w| model.period_average(&mut provider, &[w, -w], 32).unwrap().thrust[0])
-        .collect();
-    // Least-squares slope through the origin; Stokes flow makes the relation exactly linear.
-    let slope = omegas.iter().zip(&thrust).map(|(w, f)| w * f).sum::<f64>()
-        / omegas.iter().map(|w| w * w).sum::<f64>();
-    for (w, f) in omegas.iter().zip(&thrust) {
-        assert!((f - slope * w).abs() < 1e-10 * f.abs());
+fn simulated_loads_equal_direct_solves_at_the_phases_they_pass_through() {
+    // The run (tabulated loads, phases integrated from the rates) against independent direct
+    // solves at the phases the flagella must have reached, phi_j(t) = phi_j(0) - omega_j t
+    // (right-handed), scaled by the rates: this fails if the phase law, the table or the
+    // linear scaling in the rates is wrong.
+    use flagella::dynamics::loads::{phase_response, provider_for};
+    let omega = 2.0 * PI / 0.3;
+    let model = pivot(omega, Coupling::Paper, Integrator::Bdf2, 0.01, 0.6);
+    let mut table = provider_for(loads(&model), &model.spin, 64).unwrap();
+    let run = model.simulate(table.as_mut(), 0, &mut |_, _| {}).unwrap();
+    let request = model.load_request();
+    let rss = HydroModel::Rss(RssOptions::default());
+    let mut worst: f64 = 0.0;
+    for sample in run.samples.iter().step_by(7) {
+        let t = sample.time;
+        let phase = [-omega * t, omega * t];
+        let unit = phase_response(&model.robot, &rss, 1.0, 0.005, &phase, &request).unwrap();
+        for i in 0..2 {
+            let expected = omega * unit.force[i][0] - omega * unit.force[i][1];
+            worst = worst.max((sample.force[i] - expected).norm() / expected.norm());
+        }
     }
-    eprintln!("K_1 = {slope:.4e} N s/rad (paper: 6e-4)");
-    // A right-handed flagellum spun with omega > 0 is pushed towards -z_B.
-    assert!(slope < 0.0);
+    eprintln!("largest relative difference from the direct solves: {worst:.2e}");
+    assert!(worst < 1e-9, "{worst:e}");
+    // A right-handed flagellum spun with omega > 0 is pushed towards -z_B (paper Fig. 4).
+    assert!(run.samples[10].force[0].z < 0.0 && run.samples[10].force[1].z > 0.0);
 }
 
 #[test]
@@ -159,9 +169,39 @@ fn explicit_euler_diverges_beyond_its_limit_and_bdf2_does_not() {
         1e3 * inertia / damping,
         1e3 * limit
     );
-    // At the paper's dt = 10 ms the paper robot is inside the limit but rings...
+    // At the paper's dt = 10 ms the paper robot is inside the limit but rings: the error of
+    // the fast rate mode is amplified by 1 - dt c / I ~ -0.48 per step, so the rate
+    // overshoots and its increments alternate in sign, while BDF2 (L-stable) relaxes
+    // monotonically.
     let mut provider = loads(&base);
-    assert!(base.simulate(&mut provider, 0, &mut |_, _| {}).is_ok());
+    let euler = base.simulate(&mut provider, 0, &mut |_, _| {}).unwrap();
+    let mut smooth = base.clone();
+    smooth.time.integrator = Integrator::Bdf2;
+    let bdf2 = smooth.simulate(&mut provider, 0, &mut |_, _| {}).unwrap();
+    let amplification = 1.0 - base.time.dt * damping / inertia;
+    // The explicit rate's departure from the (accurate) BDF2 rate, step by step.
+    let departure: Vec<f64> = (1..8)
+        .map(|n| euler.samples[n].rate - bdf2.samples[n].rate)
+        .collect();
+    let ratios: Vec<f64> = departure.windows(2).map(|d| d[1] / d[0]).collect();
+    eprintln!("amplification {amplification:.3}; departure ratios {ratios:.3?}");
+    assert!(amplification < -0.3 && amplification > -1.0);
+    // Alternating in sign step after step: ringing (the clean ratio 1 - dt c / I with
+    // constant loads is checked in the integrator's unit tests).
+    assert!(
+        ratios[..4].iter().all(|r| *r < 0.0),
+        "explicit Euler does not ring: {ratios:?}"
+    );
+    // From rest the first explicit step overshoots the quasi-steady rate tau(0) / c by
+    // exactly the factor dt c / I; the first implicit step stays below it.
+    let quasi_steady = euler.samples[0].torque_y / damping;
+    let overshoot = euler.samples[1].rate / quasi_steady;
+    eprintln!(
+        "first step: explicit {:.4e}, BDF2 {:.4e}, quasi-steady {quasi_steady:.4e} rad/s",
+        euler.samples[1].rate, bdf2.samples[1].rate
+    );
+    assert!((overshoot - (1.0 - amplification)).abs() < 1e-9, "{overshoot}");
+    assert!(bdf2.samples[1].rate < quasi_steady);
     // ...and breaks when the parameters move: a 50 % larger fitted C_r at the paper's dt, or
     // a 15 ms step with the paper's robot.
     let mut stiffer = base.clone();

@@ -187,3 +187,65 @@ fn second_order_implicit(h: f64, base_beta: f64, base_rate: f64, new: &PitchCoef
         rate: (beta - base_beta) / h,
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Constant coefficients with no stiffness: `I v' = tau - c v`, exact
+    /// `v = (tau / c) (1 - exp(-c t / I))`.
+    fn relaxation(integrator: Integrator, dt: f64, steps: usize) -> Vec<f64> {
+        let c = PitchCoefficients {
+            inertia: 6.75e-3,
+            damping: 1.0,
+            stiffness: 0.0,
+            torque: 2.0,
+        };
+        let mut previous = None;
+        let mut state = PitchState { beta: 0.0, rate: 0.0 };
+        let mut rates = vec![0.0];
+        for _ in 0..steps {
+            let next = step(integrator, dt, previous, state, &c, &c);
+            previous = Some(state);
+            state = next;
+            rates.push(state.rate);
+        }
+        rates
+    }
+
+    #[test]
+    fn explicit_euler_rings_with_the_predicted_factor() {
+        // The departure from the steady rate tau / c is multiplied by 1 - dt c / I per step.
+        let dt = 0.01;
+        let rates = relaxation(Integrator::ExplicitEuler, dt, 6);
+        let factor = 1.0 - dt * 1.0 / 6.75e-3;
+        for n in 1..6 {
+            let ratio = (rates[n + 1] - 2.0) / (rates[n] - 2.0);
+            assert!((ratio - factor).abs() < 1e-12, "step {n}: {ratio} vs {factor}");
+        }
+        assert!(factor < 0.0, "rings only beyond dt = I / c");
+    }
+
+    #[test]
+    fn implicit_schemes_stay_bounded_and_converge() {
+        // Implicit Euler relaxes monotonically; BDF2's roots are complex for dt c / I > 1/2
+        // (|xi| = sqrt(1 / (3 + 2 dt c / I)) = 0.41 here), a small damped overshoot.
+        let euler = relaxation(Integrator::ImplicitEuler, 0.01, 20);
+        assert!(euler.windows(2).all(|w| w[1] >= w[0] && w[1] <= 2.0), "{euler:?}");
+        let bdf2 = relaxation(Integrator::Bdf2, 0.01, 20);
+        let overshoot = bdf2.iter().fold(0.0f64, |m, v| m.max(v - 2.0)) / 2.0;
+        assert!(overshoot > 0.0 && overshoot < 0.03, "overshoot {overshoot}");
+        assert!((bdf2[20] - 2.0).abs() < 1e-6);
+        // BDF2 is second order: halving dt divides the error at t = 0.02 s by about 4.
+        let exact = 2.0 * (1.0 - (-0.02f64 / 6.75e-3).exp());
+        let error = |dt: f64| {
+            (relaxation(Integrator::Bdf2, dt, (0.02 / dt).round() as usize)
+                .last()
+                .unwrap()
+                - exact)
+                .abs()
+        };
+        let order = (error(0.0005) / error(0.00025)).log2();
+        assert!((order - 2.0).abs() < 0.2, "order {order}");
+    }
+}
