@@ -218,12 +218,12 @@ fn resume_skips_finished_points_and_refuses_another_sweep() {
     // Lose two points (and leave a stale temporary file): only those are recomputed.
     std::fs::remove_file(point_path(&dir, 1)).unwrap();
     std::fs::remove_file(point_path(&dir, 4)).unwrap();
-    std::fs::write(dir.join("points/point_000004.json.tmp.999999"), b"{ half").unwrap();
+    std::fs::write(dir.join("points/.point_000004.json.tmp.999999"), b"{ half").unwrap();
     std::fs::write(point_path(&dir, 5), b"{ truncated").unwrap();
     let report = run_sweep_with(&plan, &dir, &options, &counting, &progress).unwrap();
     assert_eq!((report.computed, report.skipped), (3, 3));
     assert_eq!(calls.load(Ordering::SeqCst), 9);
-    assert!(!dir.join("points/point_000004.json.tmp.999999").exists());
+    assert!(!dir.join("points/.point_000004.json.tmp.999999").exists());
     merge(&dir, None).unwrap();
     assert_eq!(read(dir.join("results.csv")), first);
 

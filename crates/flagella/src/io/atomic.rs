@@ -15,6 +15,17 @@ fn temporary(path: &Path) -> PathBuf {
     path.with_file_name(format!(".{name}.tmp.{}", std::process::id()))
 }
 
+/// If `name` is the file name of a temporary file of [`write_bytes`] (`.<target>.tmp.<pid>`),
+/// the target's file name and the writer's process id, so that the temporary files left by
+/// a writer killed before its rename can be found and removed.
+pub fn temporary_target(name: &str) -> Option<(&str, u32)> {
+    let (target, pid) = name.strip_prefix('.')?.rsplit_once(".tmp.")?;
+    if target.is_empty() || pid.is_empty() || !pid.bytes().all(|b| b.is_ascii_digit()) {
+        return None;
+    }
+    Some((target, pid.parse().ok()?))
+}
+
 /// Writes `bytes` to `path` atomically (temporary file, fsync, rename, then a best-effort
 /// fsync of the directory); the temporary file is removed on failure.
 pub fn write_bytes(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
@@ -78,5 +89,35 @@ mod tests {
         let e = write(&dir.join("missing").join("b.txt"), b"x").unwrap_err();
         assert!(e.to_string().contains("missing"), "{e}");
         std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    #[test]
+    fn temporary_names_are_recognised_with_their_target_and_pid() {
+        let tmp = temporary(Path::new("out/points/point_000004.json"));
+        assert_eq!(
+            tmp,
+            PathBuf::from(format!(
+                "out/points/.point_000004.json.tmp.{}",
+                std::process::id()
+            ))
+        );
+        let name = tmp.file_name().unwrap().to_str().unwrap();
+        assert_eq!(
+            temporary_target(name),
+            Some(("point_000004.json", std::process::id()))
+        );
+        assert_eq!(temporary_target(".a.tmp.b.tmp.42"), Some(("a.tmp.b", 42)));
+        for other in [
+            "point_000004.json",
+            "point_000004.json.tmp.42",
+            ".point_000004.json",
+            ".point_000004.json.tmp.",
+            ".point_000004.json.tmp.+42",
+            ".point_000004.json.tmp.4x",
+            ".point_000004.json.tmp.99999999999",
+            "..tmp.42",
+        ] {
+            assert_eq!(temporary_target(other), None, "{other}");
+        }
     }
 }

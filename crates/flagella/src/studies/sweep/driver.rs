@@ -1,0 +1,175 @@
+//! The parallel driver: the points of one shard evaluated in a local rayon pool (each point
+//! single-threaded, a panic recorded as the point's error), every result written as soon as
+//! it is known and the points already written skipped, so that an interrupted sweep
+//! resumes; and [`evaluate_all`], the same in memory.
+
+use super::evaluate::{evaluate_point, PointResult};
+use super::plan::{Point, SweepPlan};
+use super::shard::Shard;
+use super::store::{prepare_directory, read_point, write_point};
+use crate::io::atomic;
+use crate::{FlagellaError, Result};
+use rayon::prelude::*;
+use std::path::Path;
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+/// Driver options.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct SweepOptions {
+    /// Which points to run.
+    pub shard: Shard,
+    /// Worker threads (a local pool); `None`: rayon's default (the number of CPUs).
+    pub threads: Option<usize>,
+}
+
+/// What a driver call did.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct SweepReport {
+    /// Points of the whole sweep.
+    pub total: usize,
+    /// Points of this shard.
+    pub in_shard: usize,
+    /// Points of this shard found finished and skipped.
+    pub skipped: usize,
+    /// Points computed by this call.
+    pub computed: usize,
+    /// Points of this shard whose result carries an error.
+    pub errors: usize,
+}
+
+/// Runs the points of `options.shard` with [`evaluate_point`]; see [`run_sweep_with`].
+pub fn run_sweep(
+    plan: &SweepPlan,
+    dir: &Path,
+    options: &SweepOptions,
+    progress: &(dyn Fn(usize) + Sync),
+) -> Result<SweepReport> {
+    run_sweep_with(plan, dir, options, &evaluate_point, progress)
+}
+
+/// The parallel driver. Prepares `dir` (creates it with `points/` and the manifest, or checks
+/// that its manifest describes this sweep), skips the points of the shard whose result file
+/// is valid, evaluates the others with `evaluate` in a local rayon
+/// pool of `options.threads` threads (the global pool is never used) and writes every
+/// result atomically as soon as it is known. `progress(n)` is called with the number of the
+/// shard's points finished so far (skipped ones included; first with the skipped count). A
+/// panicking evaluation is recorded as the point's error; an I/O error stops the sweep.
+pub fn run_sweep_with(
+    plan: &SweepPlan,
+    dir: &Path,
+    options: &SweepOptions,
+    evaluate: &(dyn Fn(&SweepPlan, &Point) -> PointResult + Sync),
+    progress: &(dyn Fn(usize) + Sync),
+) -> Result<SweepReport> {
+    let shard = Shard::new(options.shard.index, options.shard.count)?;
+    prepare_directory(dir, plan)?;
+    let mine: Vec<usize> = (0..plan.len()).filter(|i| shard.contains(*i)).collect();
+    let mut todo = Vec::new();
+    let mut errors = 0;
+    for &i in &mine {
+        match read_point(dir, plan.hash(), i) {
+            Some(r) => errors += usize::from(r.error.is_some()),
+            None => todo.push(i),
+        }
+    }
+    // Stale temporary files of this shard's points (a killed writer) are removed.
+    if let Ok(entries) = std::fs::read_dir(dir.join("points")) {
+        for entry in entries.flatten() {
+            let name = entry.file_name().to_string_lossy().into_owned();
+            // `.point_NNNNNN.json.tmp.<pid>`, as `atomic::write` names its temporary files.
+            if let Some((target, pid)) = atomic::temporary_target(&name) {
+                let index = target
+                    .strip_prefix("point_")
+                    .and_then(|t| t.strip_suffix(".json"));
+                if let Some(Ok(i)) = index.map(str::parse::<usize>) {
+                    if shard.contains(i) && pid != std::process::id() {
+                        let _ = std::fs::remove_file(entry.path());
+                    }
+                }
+            }
+        }
+    }
+    let skipped = mine.len() - todo.len();
+    let finished = AtomicUsize::new(skipped);
+    let failed = AtomicUsize::new(0);
+    progress(skipped);
+    let pool = local_pool(options.threads)?;
+    pool.install(|| {
+        todo.par_iter().with_max_len(1).try_for_each(|&i| -> Result<()> {
+            let point = plan.point(i);
+            let result = guarded(plan, &point, evaluate);
+            if result.error.is_some() {
+                failed.fetch_add(1, Ordering::Relaxed);
+            }
+            write_point(dir, plan, &result)?;
+            progress(finished.fetch_add(1, Ordering::SeqCst) + 1);
+            Ok(())
+        })
+    })?;
+    Ok(SweepReport {
+        total: plan.len(),
+        in_shard: mine.len(),
+        skipped,
+        computed: todo.len(),
+        errors: errors + failed.load(Ordering::Relaxed),
+    })
+}
+
+/// Evaluates every point in memory (no files), in a local pool of `threads` threads (`None`:
+/// rayon's default); results in index order. For callers that want the numbers directly
+/// (figures); `progress(n)` as in [`run_sweep_with`].
+pub fn evaluate_all(
+    plan: &SweepPlan,
+    threads: Option<usize>,
+    evaluate: &(dyn Fn(&SweepPlan, &Point) -> PointResult + Sync),
+    progress: &(dyn Fn(usize) + Sync),
+) -> Result<Vec<PointResult>> {
+    let pool = local_pool(threads)?;
+    let finished = AtomicUsize::new(0);
+    Ok(pool.install(|| {
+        (0..plan.len())
+            .into_par_iter()
+            .with_max_len(1)
+            .map(|i| {
+                let r = guarded(plan, &plan.point(i), evaluate);
+                progress(finished.fetch_add(1, Ordering::SeqCst) + 1);
+                r
+            })
+            .collect()
+    }))
+}
+
+fn local_pool(threads: Option<usize>) -> Result<rayon::ThreadPool> {
+    let mut builder = rayon::ThreadPoolBuilder::new();
+    if let Some(n) = threads {
+        if n == 0 {
+            return Err(FlagellaError::invalid("threads", 0, "must be at least 1"));
+        }
+        builder = builder.num_threads(n);
+    }
+    builder.build().map_err(|e| FlagellaError::Io {
+        path: "thread pool".into(),
+        message: e.to_string(),
+    })
+}
+
+/// Runs `evaluate`, turning a panic into the point's error.
+fn guarded(
+    plan: &SweepPlan,
+    point: &Point,
+    evaluate: &(dyn Fn(&SweepPlan, &Point) -> PointResult + Sync),
+) -> PointResult {
+    std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| evaluate(plan, point))).unwrap_or_else(|panic| {
+        let message = panic
+            .downcast_ref::<&str>()
+            .map(|s| s.to_string())
+            .or_else(|| panic.downcast_ref::<String>().cloned())
+            .unwrap_or_else(|| "unknown panic".into());
+        PointResult {
+            index: point.index,
+            coordinates: point.coordinates.clone(),
+            outputs: Vec::new(),
+            error: Some(format!("evaluation panicked: {message}")),
+        }
+    })
+}

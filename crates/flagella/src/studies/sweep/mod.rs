@@ -1,0 +1,43 @@
+//! The sweep engine: a grid over config parameters, evaluated point by point, resumable and
+//! shardable (docs/sweeps.md).
+//!
+//! * [`SweepConfig`]: the sweep file (TOML): a `name`, a [`Quantity`] to evaluate, a `[base]`
+//!   [`RunConfig`](crate::config::RunConfig) and `[[axis]]` tables, each a dotted numeric key
+//!   of the run configuration (`flagella.pitch`, `spin.omega[0]`, ...) or one of the paper's
+//!   normalised ratios ([`NormalisedKey`]) with explicit `values` or `start`/`stop`/`count`.
+//! * [`SweepPlan`]: the validated sweep: the expanded axes, the canonical description and its
+//!   hash, and the points (the Cartesian product of the axes in row-major order: the last
+//!   axis varies fastest).
+//! * [`run_sweep`] / [`run_sweep_with`]: the parallel driver over the points of one
+//!   [`Shard`] (rayon, in a local pool; each point runs single-threaded linear algebra). Every
+//!   result goes atomically to `DIR/points/point_NNNNNN.json`; points whose file exists are
+//!   skipped, so an interrupted sweep resumes without recomputing them.
+//! * [`merge`](fn@merge): checks that every point is present and writes `results.csv` and
+//!   `results.json`, byte-identical for identical inputs whatever the sharding, the thread
+//!   count or the interruptions.
+//!
+//! Numbers in the point files and the manifest are decimal strings in Rust's shortest
+//! round-trip exponent format (`{:e}`), so they are read back exactly.
+//!
+//! One concern per file: `config` (the sweep file), `keys` (plain and normalised axis keys),
+//! `plan` (validation, axes, hash, points), `evaluate` (one point), `shard` (shards and the
+//! SLURM variables), `store` (the directory layout: manifest and point files), `driver`
+//! (the parallel driver) and `merge` (`results.csv`, `results.json`).
+
+mod config;
+mod driver;
+mod evaluate;
+mod keys;
+mod merge;
+mod plan;
+mod shard;
+mod store;
+
+pub use config::{AxisConfig, Quantity, Spacing, SweepConfig};
+pub use driver::{evaluate_all, run_sweep, run_sweep_with, SweepOptions, SweepReport};
+pub use evaluate::{evaluate_point, PointResult};
+pub use keys::{apply_normalised, NormalisedKey};
+pub use merge::{merge, read_results, MergeReport};
+pub use plan::{Axis, Point, SweepPlan};
+pub use shard::{threads_from_env, Shard};
+pub use store::{point_path, read_point, Manifest, ManifestAxis};
