@@ -96,3 +96,70 @@ impl SweepConfig {
         crate::config::from_toml_str(source)
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn defaults_and_names() {
+        let c = SweepConfig::from_toml("name = \"a\"\n[[axis]]\nkey = \"omega\"\nvalues = [1.0]\n").unwrap();
+        assert_eq!(
+            c,
+            SweepConfig {
+                name: "a".into(),
+                quantity: Quantity::Loads,
+                phase_samples: 16,
+                base: RunConfig::default(),
+                axis: vec![AxisConfig {
+                    key: "omega".into(),
+                    values: Some(vec![1.0]),
+                    start: None,
+                    stop: None,
+                    count: None,
+                    spacing: Spacing::Linear,
+                }],
+            }
+        );
+        for (q, name) in [
+            (Quantity::Loads, "loads"),
+            (Quantity::Pivot, "pivot"),
+            (Quantity::Steady, "steady"),
+        ] {
+            assert_eq!(q.name(), name);
+            let c = SweepConfig::from_toml(&format!("name = \"a\"\nquantity = \"{name}\"\n")).unwrap();
+            assert_eq!(c.quantity, q);
+        }
+        let c = SweepConfig::from_toml(
+            "name = \"a\"\n[[axis]]\nkey = \"omega\"\nstart = 1\nstop = 10\ncount = 2\nspacing = \"log\"\n",
+        )
+        .unwrap();
+        assert_eq!(
+            (
+                c.axis[0].start,
+                c.axis[0].stop,
+                c.axis[0].count,
+                c.axis[0].spacing
+            ),
+            (Some(1.0), Some(10.0), Some(2), Spacing::Log)
+        );
+    }
+
+    #[test]
+    fn unknown_words_and_fields_are_refused() {
+        let err = |toml: &str| SweepConfig::from_toml(toml).unwrap_err().to_string();
+        for (toml, word) in [
+            ("name = \"a\"\nquantity = \"free\"\n", "free"),
+            ("name = \"a\"\n[[axis]]\nkey = \"omega\"\nstep = 1.0\n", "step"),
+            (
+                "name = \"a\"\n[[axis]]\nkey = \"omega\"\nvalues = [1.0]\nspacing = \"geometric\"\n",
+                "geometric",
+            ),
+            ("name = \"a\"\n[base.head]\nmas = 1.0\n", "mas"),
+            ("quantity = \"loads\"\n", "name"),
+        ] {
+            let e = err(toml);
+            assert!(e.contains(word), "{toml:?}: {e}");
+        }
+    }
+}

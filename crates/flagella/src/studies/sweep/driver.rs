@@ -173,3 +173,116 @@ fn guarded(
         }
     })
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_panicking_evaluation_becomes_the_points_error() {
+        let plan =
+            SweepPlan::from_toml("name = \"x\"\n[[axis]]\nkey = \"head.mass\"\nvalues = [0.5]\n").unwrap();
+        let point = plan.point(0);
+        let error = |evaluate: &(dyn Fn(&SweepPlan, &Point) -> PointResult + Sync)| {
+            let r = guarded(&plan, &point, evaluate);
+            assert_eq!(
+                (r.index, r.coordinates.as_slice(), r.outputs.len()),
+                (0, &[0.5][..], 0)
+            );
+            r.error
+        };
+        assert_eq!(
+            error(&|_, _| panic!("static text")).as_deref(),
+            Some("evaluation panicked: static text")
+        );
+        assert_eq!(
+            error(&|_, p| panic!("point {}", p.index)).as_deref(),
+            Some("evaluation panicked: point 0")
+        );
+        assert_eq!(
+            error(&|_, _| std::panic::panic_any(42_u8)).as_deref(),
+            Some("evaluation panicked: unknown panic")
+        );
+        let fine = |_: &SweepPlan, p: &Point| PointResult {
+            index: p.index,
+            coordinates: p.coordinates.clone(),
+            outputs: vec![("x".into(), 1.0)],
+            error: None,
+        };
+        assert_eq!(guarded(&plan, &point, &fine), fine(&plan, &point));
+    }
+
+    #[test]
+    fn the_local_pool_has_the_requested_threads() {
+        assert_eq!(local_pool(Some(3)).unwrap().current_num_threads(), 3);
+        assert_eq!(
+            local_pool(Some(0)).unwrap_err(),
+            FlagellaError::invalid("threads", 0, "must be at least 1")
+        );
+    }
+
+    #[test]
+    fn stale_temporaries_of_the_shard_are_removed_and_nothing_else() {
+        let dir = std::env::temp_dir().join(format!("flagella-sweep-driver-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        let plan = SweepPlan::from_toml(
+            "name = \"x\"\n[[axis]]\nkey = \"head.mass\"\nvalues = [0.1, 0.2, 0.3, 0.4]\n",
+        )
+        .unwrap();
+        let me = std::process::id();
+        let files = [
+            ".point_000000.json.tmp.1".to_string(),  // shard 0/2: removed
+            ".point_000002.json.tmp.77".to_string(), // shard 0/2: removed
+            ".point_000001.json.tmp.1".to_string(),  // shard 1/2: kept
+            format!(".point_000002.json.tmp.{me}"),  // this process: kept
+            "point_000002.json.tmp.1".to_string(),   // the naming before `atomic::write`: kept
+            ".point_000000.json.tmp.x".to_string(),  // no pid: kept
+            ".results.csv.tmp.1".to_string(),        // not a point: kept
+            "notes.txt".to_string(),
+        ];
+        // Point 2 is finished (skipped: its temporary of this process stays).
+        prepare_directory(&dir, &plan).unwrap();
+        let done = PointResult {
+            index: 2,
+            coordinates: vec![0.3],
+            outputs: vec![("y".into(), 2.0)],
+            error: None,
+        };
+        write_point(&dir, &plan, &done).unwrap();
+        for f in &files {
+            std::fs::write(dir.join("points").join(f), b"x").unwrap();
+        }
+        let options = SweepOptions {
+            shard: Shard::new(0, 2).unwrap(),
+            threads: Some(1),
+        };
+        let skip = |plan: &SweepPlan, p: &Point| PointResult {
+            index: p.index,
+            coordinates: p.coordinates.clone(),
+            outputs: Vec::new(),
+            error: Some(format!("not evaluated ({} points)", plan.len())),
+        };
+        let report = run_sweep_with(&plan, &dir, &options, &skip, &|_| {}).unwrap();
+        assert_eq!(
+            report,
+            SweepReport {
+                total: 4,
+                in_shard: 2,
+                skipped: 1,
+                computed: 1,
+                errors: 1
+            }
+        );
+        let mut left: Vec<String> = std::fs::read_dir(dir.join("points"))
+            .unwrap()
+            .flatten()
+            .map(|e| e.file_name().to_string_lossy().into_owned())
+            .collect();
+        left.sort();
+        let mut expected: Vec<String> = files[2..].to_vec();
+        expected.extend(["point_000000.json".to_string(), "point_000002.json".to_string()]);
+        expected.sort();
+        assert_eq!(left, expected);
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+}

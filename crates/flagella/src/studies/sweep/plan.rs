@@ -353,3 +353,187 @@ impl SweepPlan {
         Ok(config)
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn axis(values: Option<Vec<f64>>, range: Option<(f64, f64, usize)>, spacing: Spacing) -> AxisConfig {
+        AxisConfig {
+            key: "head.mass".into(),
+            values,
+            start: range.map(|r| r.0),
+            stop: range.map(|r| r.1),
+            count: range.map(|r| r.2),
+            spacing,
+        }
+    }
+
+    #[test]
+    fn generated_axes_hit_their_endpoints_exactly() {
+        let linear = |a, b, n| generate(&axis(None, Some((a, b, n)), Spacing::Linear), 0).unwrap();
+        assert_eq!(linear(0.0, 1.0, 5), [0.0, 0.25, 0.5, 0.75, 1.0]);
+        assert_eq!(linear(2.0, -2.0, 3), [2.0, 0.0, -2.0]);
+        assert_eq!(linear(0.1, 0.7, 2), [0.1, 0.7]);
+        // One value: the start (the stop is not used).
+        assert_eq!(linear(0.3, 0.9, 1), [0.3]);
+        let log = generate(&axis(None, Some((1.0, 100.0, 3)), Spacing::Log), 0).unwrap();
+        assert_eq!((log.len(), log[0], log[2]), (3, 1.0, 100.0));
+        assert!((log[1] - 10.0).abs() < 1e-13, "{log:?}");
+        let log = generate(&axis(None, Some((0.02, 0.2, 4)), Spacing::Log), 0).unwrap();
+        assert_eq!((log[0], log[3]), (0.02, 0.2));
+        for (x, e) in log
+            .iter()
+            .zip([0.02, 0.02 * 10f64.powf(1.0 / 3.0), 0.02 * 10f64.powf(2.0 / 3.0)])
+        {
+            assert!((x / e - 1.0).abs() < 1e-14, "{log:?}");
+        }
+        // Explicit values are kept as given, in order (the spacing does not apply to them).
+        let values = generate(&axis(Some(vec![3.0, 1.0, 2.0]), None, Spacing::Log), 0).unwrap();
+        assert_eq!(values, [3.0, 1.0, 2.0]);
+    }
+
+    #[test]
+    fn malformed_axes_are_refused_by_field() {
+        let err = |a: AxisConfig, n: usize| generate(&a, n).unwrap_err();
+        let either = "give either `values = [...]` or all of `start`, `stop` and `count`";
+        assert_eq!(
+            err(axis(Some(vec![]), None, Spacing::Linear), 0),
+            FlagellaError::invalid("axis[0].values", "[]", "give at least one value")
+        );
+        let mut mixed = axis(Some(vec![1.0]), Some((0.0, 1.0, 2)), Spacing::Linear);
+        assert_eq!(
+            err(mixed.clone(), 3),
+            FlagellaError::invalid("axis[3].values", "axis `head.mass`", either)
+        );
+        mixed.values = None;
+        mixed.count = None;
+        assert_eq!(
+            err(mixed, 1),
+            FlagellaError::invalid("axis[1].values", "axis `head.mass`", either)
+        );
+        assert_eq!(
+            err(axis(None, Some((0.0, 1.0, 0)), Spacing::Linear), 2),
+            FlagellaError::invalid("axis[2].count", 0, "must be at least 1")
+        );
+        assert_eq!(
+            err(axis(None, Some((f64::NAN, 1.0, 2)), Spacing::Linear), 0),
+            FlagellaError::invalid("axis[0].start", f64::NAN, "must be a finite number")
+        );
+        assert_eq!(
+            err(axis(None, Some((0.0, f64::INFINITY, 2)), Spacing::Linear), 0),
+            FlagellaError::invalid("axis[0].stop", f64::INFINITY, "must be a finite number")
+        );
+        assert_eq!(
+            err(axis(Some(vec![1.0, f64::NEG_INFINITY]), None, Spacing::Linear), 4),
+            FlagellaError::invalid("axis[4].values[1]", f64::NEG_INFINITY, "must be a finite number")
+        );
+        let log = "log spacing needs start > 0 and stop > 0";
+        assert_eq!(
+            err(axis(None, Some((0.0, 1.0, 2)), Spacing::Log), 0),
+            FlagellaError::invalid("axis[0].start", 0.0, log)
+        );
+        // A bad stop is reported under `start` (with the start's value).
+        assert_eq!(
+            err(axis(None, Some((1.0, -1.0, 2)), Spacing::Log), 0),
+            FlagellaError::invalid("axis[0].start", 1.0, log)
+        );
+    }
+
+    #[test]
+    fn fnv1a_matches_the_reference_vectors() {
+        assert_eq!(fnv1a_hex(b""), "cbf29ce484222325");
+        assert_eq!(fnv1a_hex(b"a"), "af63dc4c8601ec8c");
+        assert_eq!(fnv1a_hex(b"foobar"), "85944171f73967e8");
+    }
+
+    #[test]
+    fn equivalent_axes_give_the_same_canonical_description_and_hash() {
+        let explicit = SweepPlan::from_toml(
+            "name = \"same\"\n[[axis]]\nkey = \"head.mass\"\nvalues = [0.25, 0.5, 0.75]\n",
+        )
+        .unwrap();
+        let generated = SweepPlan::from_toml(
+            "name = \"same\"\n[[axis]]\nkey = \"head.mass\"\nstart = 0.25\nstop = 0.75\ncount = 3\n",
+        )
+        .unwrap();
+        assert_eq!(explicit.canonical(), generated.canonical());
+        assert_eq!(explicit.hash(), generated.hash());
+        assert_eq!(explicit.hash(), fnv1a_hex(explicit.canonical().as_bytes()));
+        assert!(
+            explicit
+                .canonical()
+                .starts_with("format = 1\nname = \"same\"\nquantity = \"loads\"\nphase_samples = 16\n"),
+            "{}",
+            explicit.canonical()
+        );
+        let renamed = SweepPlan::from_toml(
+            "name = \"other\"\n[[axis]]\nkey = \"head.mass\"\nvalues = [0.25, 0.5, 0.75]\n",
+        )
+        .unwrap();
+        assert_ne!(renamed.hash(), explicit.hash());
+    }
+
+    #[test]
+    fn names_sizes_and_duplicate_keys_are_checked() {
+        let name = "letters, digits, `_`, `-` and `.` (not first) only: it names the output directory";
+        for bad in ["", ".hidden", "a/b", "a b", "dé"] {
+            assert_eq!(
+                SweepPlan::from_toml(&format!("name = \"{bad}\"\n")).unwrap_err(),
+                FlagellaError::invalid("name", format!("\"{bad}\""), name),
+                "{bad:?}"
+            );
+        }
+        let plan = SweepPlan::from_toml("name = \"run-1.v2_x\"\n").unwrap();
+        assert_eq!((plan.len(), plan.is_empty()), (1, false));
+        assert_eq!(
+            plan.point(0),
+            Point {
+                index: 0,
+                coordinates: vec![]
+            }
+        );
+        assert_eq!(
+            plan.config_at(&plan.point(0)).unwrap(),
+            RunConfig::default().with_explicit_flagella()
+        );
+
+        let twice = "name = \"x\"\n[[axis]]\nkey = \"omega\"\nvalues = [1.0]\n\
+                     [[axis]]\nkey = \"spin.omega_magnitude\"\nvalues = [2.0]\n";
+        assert_eq!(
+            SweepPlan::from_toml(twice).unwrap_err(),
+            FlagellaError::invalid(
+                "axis[1].key",
+                "\"spin.omega_magnitude\"",
+                "each key may be swept by one axis only"
+            )
+        );
+        for samples in [0, 4097] {
+            assert_eq!(
+                SweepPlan::from_toml(&format!("name = \"x\"\nphase_samples = {samples}\n")).unwrap_err(),
+                FlagellaError::invalid("phase_samples", samples, "must be in 1..=4096")
+            );
+        }
+        // 4000 x 2600 = 10 400 000 points > MAX_POINTS.
+        let big = "name = \"x\"\n[[axis]]\nkey = \"omega\"\nstart = 1.0\nstop = 2.0\ncount = 4000\n\
+                   [[axis]]\nkey = \"d_over_R\"\nstart = 3.0\nstop = 4.0\ncount = 2600\n";
+        assert_eq!(
+            SweepPlan::from_toml(big).unwrap_err(),
+            FlagellaError::invalid("axis", "grid", format!("more than {MAX_POINTS} points"))
+        );
+        let fits = big.replace("2600", "2500");
+        assert_eq!(SweepPlan::from_toml(&fits).unwrap().len(), MAX_POINTS);
+    }
+
+    #[test]
+    #[should_panic(expected = "point index 6 out of range 0..6")]
+    fn points_past_the_end_panic() {
+        let plan = SweepPlan::from_toml(
+            "name = \"x\"\n[[axis]]\nkey = \"head.mass\"\nvalues = [0.1, 0.2]\n\
+             [[axis]]\nkey = \"flagella.pitch\"\nvalues = [0.02, 0.03, 0.04]\n",
+        )
+        .unwrap();
+        assert_eq!(plan.point(5).coordinates, [0.2, 0.04]);
+        plan.point(6);
+    }
+}

@@ -133,3 +133,158 @@ pub fn threads_from_env() -> Result<Option<usize>> {
         _ => Ok(None),
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn vars(pairs: &[(&str, &str)]) -> impl Fn(&str) -> Option<String> {
+        let pairs: Vec<(String, String)> = pairs
+            .iter()
+            .map(|(k, v)| (k.to_string(), v.to_string()))
+            .collect();
+        move |name| pairs.iter().find(|(k, _)| k == name).map(|(_, v)| v.clone())
+    }
+
+    const ID: &str = "SLURM_ARRAY_TASK_ID";
+    const COUNT: &str = "SLURM_ARRAY_TASK_COUNT";
+    const MIN: &str = "SLURM_ARRAY_TASK_MIN";
+    const MAX: &str = "SLURM_ARRAY_TASK_MAX";
+
+    #[test]
+    fn parse_accepts_i_over_k_with_spaces_and_refuses_the_rest() {
+        assert_eq!(Shard::parse("0/1").unwrap(), Shard::ALL);
+        assert_eq!(Shard::parse(" 2 / 5 ").unwrap(), Shard { index: 2, count: 5 });
+        assert_eq!(Shard::parse("7/8").unwrap(), Shard { index: 7, count: 8 });
+        let syntax = |text: &str| {
+            FlagellaError::invalid(
+                "shard",
+                format!("\"{text}\""),
+                "I/K with 0 <= I < K (0-based), e.g. 3/8",
+            )
+        };
+        for text in ["", "3", "3/", "/8", "a/8", "3/b", "-1/8", "1/2/3", "3.0/8", "3 8"] {
+            assert_eq!(Shard::parse(text).unwrap_err(), syntax(text), "{text:?}");
+        }
+        // Well-formed but out of range: the range message, with the numbers as read.
+        let range = |text: &str| FlagellaError::invalid("shard", text, "I/K with 0 <= I < K (0-based)");
+        assert_eq!(Shard::parse("8/8").unwrap_err(), range("8/8"));
+        assert_eq!(Shard::parse("0/0").unwrap_err(), range("0/0"));
+        assert_eq!(Shard::parse(" 09 / 4").unwrap_err(), range("9/4"));
+    }
+
+    #[test]
+    fn shards_partition_the_points_and_display_as_i_over_k() {
+        let shards: Vec<Shard> = (0..3).map(|i| Shard::new(i, 3).unwrap()).collect();
+        for index in 0..10 {
+            let owners: Vec<usize> = shards
+                .iter()
+                .filter(|s| s.contains(index))
+                .map(|s| s.index)
+                .collect();
+            assert_eq!(owners, vec![index % 3]);
+        }
+        assert!((0..10).all(|i| Shard::ALL.contains(i)));
+        assert_eq!(Shard::default(), Shard::ALL);
+        assert_eq!(shards[2].to_string(), "2/3");
+        assert_eq!(Shard::parse(&shards[1].to_string()).unwrap(), shards[1]);
+    }
+
+    #[test]
+    fn slurm_id_with_count() {
+        assert_eq!(Shard::from_vars(&vars(&[])).unwrap(), None);
+        // Empty or blank variables count as unset.
+        assert_eq!(Shard::from_vars(&vars(&[(ID, " "), (COUNT, "4")])).unwrap(), None);
+        assert_eq!(
+            Shard::from_vars(&vars(&[(ID, "0"), (COUNT, "1")])).unwrap(),
+            Some(Shard::ALL)
+        );
+        assert_eq!(
+            Shard::from_vars(&vars(&[(ID, " 3 "), (COUNT, "4\n")])).unwrap(),
+            Some(Shard { index: 3, count: 4 })
+        );
+        assert_eq!(
+            Shard::from_vars(&vars(&[(ID, "4"), (COUNT, "4")])).unwrap_err(),
+            FlagellaError::invalid("shard", "4/4", "I/K with 0 <= I < K (0-based)")
+        );
+        assert_eq!(
+            Shard::from_vars(&vars(&[(ID, "2"), (COUNT, "")])).unwrap_err(),
+            FlagellaError::invalid(
+                ID,
+                2,
+                "set without SLURM_ARRAY_TASK_COUNT or SLURM_ARRAY_TASK_MIN/MAX: give --shard I/K",
+            )
+        );
+        assert_eq!(
+            Shard::from_vars(&vars(&[(ID, "x"), (COUNT, "4")])).unwrap_err(),
+            FlagellaError::invalid(ID, "\"x\"", "a non-negative integer")
+        );
+        assert_eq!(
+            Shard::from_vars(&vars(&[(ID, "1"), (COUNT, "-4")])).unwrap_err(),
+            FlagellaError::invalid(COUNT, "\"-4\"", "a non-negative integer")
+        );
+    }
+
+    #[test]
+    fn slurm_id_with_min_and_max() {
+        // K = MAX - MIN + 1, I = ID - MIN; a consistent COUNT is accepted.
+        assert_eq!(
+            Shard::from_vars(&vars(&[(ID, "10"), (MIN, "10"), (MAX, "13")])).unwrap(),
+            Some(Shard { index: 0, count: 4 })
+        );
+        assert_eq!(
+            Shard::from_vars(&vars(&[(ID, "13"), (MIN, "10"), (MAX, "13"), (COUNT, "4")])).unwrap(),
+            Some(Shard { index: 3, count: 4 })
+        );
+        assert_eq!(
+            Shard::from_vars(&vars(&[(ID, "7"), (MIN, "7"), (MAX, "7")])).unwrap(),
+            Some(Shard::ALL)
+        );
+        // A COUNT that disagrees: the array has gaps (e.g. --array=1,3,5).
+        assert_eq!(
+            Shard::from_vars(&vars(&[(ID, "3"), (MIN, "1"), (MAX, "5"), (COUNT, "3")])).unwrap_err(),
+            FlagellaError::invalid(
+                COUNT,
+                3,
+                "the array 1..=5 is not contiguous: give --shard I/K explicitly \
+                 (shards need ids 0..K or MIN..=MAX without gaps)",
+            )
+        );
+        let outside = |id: usize, min: usize, max: usize| {
+            FlagellaError::invalid(
+                ID,
+                id,
+                format!("must lie in SLURM_ARRAY_TASK_MIN..=MAX = {min}..={max}"),
+            )
+        };
+        assert_eq!(
+            Shard::from_vars(&vars(&[(ID, "9"), (MIN, "10"), (MAX, "13")])).unwrap_err(),
+            outside(9, 10, 13)
+        );
+        assert_eq!(
+            Shard::from_vars(&vars(&[(ID, "14"), (MIN, "10"), (MAX, "13")])).unwrap_err(),
+            outside(14, 10, 13)
+        );
+        assert_eq!(
+            Shard::from_vars(&vars(&[(ID, "5"), (MIN, "6"), (MAX, "4")])).unwrap_err(),
+            outside(5, 6, 4)
+        );
+        // MIN or MAX alone is ignored: COUNT decides.
+        assert_eq!(
+            Shard::from_vars(&vars(&[(ID, "2"), (MIN, "1"), (COUNT, "3")])).unwrap(),
+            Some(Shard { index: 2, count: 3 })
+        );
+        assert_eq!(
+            Shard::from_vars(&vars(&[(ID, "2"), (MAX, "9")])).unwrap_err(),
+            FlagellaError::invalid(
+                ID,
+                2,
+                "set without SLURM_ARRAY_TASK_COUNT or SLURM_ARRAY_TASK_MIN/MAX: give --shard I/K",
+            )
+        );
+        assert_eq!(
+            Shard::from_vars(&vars(&[(ID, "2"), (MIN, "0"), (MAX, "z")])).unwrap_err(),
+            FlagellaError::invalid(MAX, "\"z\"", "a non-negative integer")
+        );
+    }
+}

@@ -191,3 +191,158 @@ pub(crate) fn prepare_directory(dir: &Path, plan: &SweepPlan) -> Result<()> {
     })? + "\n";
     atomic::write(&path, text.as_bytes())
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn fresh(name: &str) -> PathBuf {
+        let dir = std::env::temp_dir().join(format!("flagella-sweep-store-{name}-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        dir
+    }
+
+    fn plan(values: &str) -> SweepPlan {
+        SweepPlan::from_toml(&format!(
+            "name = \"golden\"\n[[axis]]\nkey = \"head.mass\"\nvalues = [{values}]\n"
+        ))
+        .unwrap()
+    }
+
+    fn names(dir: &Path) -> Vec<String> {
+        let mut names: Vec<String> = std::fs::read_dir(dir)
+            .unwrap()
+            .flatten()
+            .map(|e| e.file_name().to_string_lossy().into_owned())
+            .collect();
+        names.sort();
+        names
+    }
+
+    #[test]
+    fn numbers_are_written_in_shortest_exponent_form_and_read_back_exactly() {
+        let cases = [
+            (0.0, "0e0"),
+            (-0.0, "-0e0"),
+            (1.0, "1e0"),
+            (0.25, "2.5e-1"),
+            (1234.5, "1.2345e3"),
+            (-1.5e-300, "-1.5e-300"),
+            (0.1, "1e-1"),
+            (1.0 / 3.0, "3.333333333333333e-1"),
+            (f64::MAX, "1.7976931348623157e308"),
+            (5e-324, "5e-324"),
+            (f64::INFINITY, "inf"),
+            (f64::NEG_INFINITY, "-inf"),
+            (f64::NAN, "NaN"),
+        ];
+        for (v, text) in cases {
+            assert_eq!(format_number(v), text);
+            let back = parse_number(text).unwrap();
+            assert!(
+                back.to_bits() == v.to_bits() || (v.is_nan() && back.is_nan()),
+                "{text}"
+            );
+        }
+        assert_eq!(parse_number("1e"), None);
+        assert_eq!(parse_number(""), None);
+    }
+
+    #[test]
+    fn point_files_have_a_fixed_layout_and_round_trip() {
+        let dir = fresh("point");
+        let plan = plan("0.25, 1.0");
+        prepare_directory(&dir, &plan).unwrap();
+        let result = PointResult {
+            index: 1,
+            coordinates: vec![1.0],
+            outputs: vec![("thrust_1_N".into(), 1.5e-3), ("condition".into(), f64::INFINITY)],
+            error: Some("partial".into()),
+        };
+        write_point(&dir, &plan, &result).unwrap();
+        assert_eq!(point_path(&dir, 1), dir.join("points").join("point_000001.json"));
+        let text = std::fs::read_to_string(point_path(&dir, 1)).unwrap();
+        let expected = format!(
+            "{{\n  \"format\": 1,\n  \"hash\": \"{}\",\n  \"index\": 1,\n  \"coordinates\": [\n    [\n      \
+             \"head.mass\",\n      \"1e0\"\n    ]\n  ],\n  \"outputs\": [\n    [\n      \"thrust_1_N\",\n      \
+             \"1.5e-3\"\n    ],\n    [\n      \"condition\",\n      \"inf\"\n    ]\n  ],\n  \
+             \"error\": \"partial\"\n}}\n",
+            plan.hash()
+        );
+        assert_eq!(text, expected);
+        assert_eq!(names(&dir.join("points")), ["point_000001.json"]);
+        assert_eq!(read_point(&dir, plan.hash(), 1), Some(result));
+
+        // Missing, another sweep's, misplaced, truncated or unparseable files are not results.
+        assert_eq!(read_point(&dir, plan.hash(), 0), None);
+        assert_eq!(read_point(&dir, "0123456789abcdef", 1), None);
+        std::fs::copy(point_path(&dir, 1), point_path(&dir, 0)).unwrap();
+        assert_eq!(read_point(&dir, plan.hash(), 0), None);
+        std::fs::write(point_path(&dir, 0), &text[..text.len() / 2]).unwrap();
+        assert_eq!(read_point(&dir, plan.hash(), 0), None);
+        let mut other = text.replace("\"index\": 1", "\"index\": 0");
+        assert!(read_point_text(&dir, plan.hash(), &other).is_some());
+        other = other.replace("\"1.5e-3\"", "\"1.5e-3x\"");
+        assert!(read_point_text(&dir, plan.hash(), &other).is_none());
+        let version = text
+            .replace("\"index\": 1", "\"index\": 0")
+            .replace("\"format\": 1", "\"format\": 2");
+        assert!(read_point_text(&dir, plan.hash(), &version).is_none());
+        let extra = text
+            .replace("\"index\": 1", "\"index\": 0")
+            .replace("\"error\"", "\"extra\": 1,\n  \"error\"");
+        assert!(read_point_text(&dir, plan.hash(), &extra).is_none());
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    /// `text` as the file of point 0, read back.
+    fn read_point_text(dir: &Path, hash: &str, text: &str) -> Option<PointResult> {
+        std::fs::write(point_path(dir, 0), text).unwrap();
+        read_point(dir, hash, 0)
+    }
+
+    #[test]
+    fn the_manifest_has_a_fixed_layout_and_guards_the_directory() {
+        let dir = fresh("manifest");
+        let plan = plan("0.25, 1.0");
+        prepare_directory(&dir, &plan).unwrap();
+        assert_eq!(names(&dir), ["manifest.json", "points"]);
+        let text = std::fs::read_to_string(dir.join("manifest.json")).unwrap();
+        let expected = format!(
+            "{{\n  \"format\": 1,\n  \"name\": \"golden\",\n  \"quantity\": \"loads\",\n  \"hash\": \"{}\",\n  \
+             \"points\": 2,\n  \"axes\": [\n    {{\n      \"key\": \"head.mass\",\n      \"values\": [\n        \
+             \"2.5e-1\",\n        \"1e0\"\n      ]\n    }}\n  ],\n  \"canonical\": {}\n}}\n",
+            plan.hash(),
+            serde_json::to_string(plan.canonical()).unwrap()
+        );
+        assert_eq!(text, expected);
+        let manifest = Manifest::read(&dir).unwrap();
+        assert_eq!(manifest, Manifest::of(&plan));
+        assert_eq!(manifest.point(0), [0.25]);
+        assert_eq!(manifest.point(1), [1.0]);
+
+        // The same sweep again: accepted, the manifest untouched.
+        prepare_directory(&dir, &plan).unwrap();
+        assert_eq!(std::fs::read_to_string(dir.join("manifest.json")).unwrap(), text);
+        // Another sweep: refused, naming both hashes.
+        let other =
+            SweepPlan::from_toml("name = \"other\"\n[[axis]]\nkey = \"head.mass\"\nvalues = [0.25, 1.0]\n")
+                .unwrap();
+        assert_eq!(
+            prepare_directory(&dir, &other).unwrap_err(),
+            FlagellaError::Io {
+                path: dir.display().to_string(),
+                message: format!(
+                    "holds a different sweep (`golden`, hash {}) than this sweep file (`other`, hash {}): \
+                     refusing to resume; use another output directory or delete this one",
+                    plan.hash(),
+                    other.hash()
+                ),
+            }
+        );
+        std::fs::write(dir.join("manifest.json"), "{}").unwrap();
+        let e = prepare_directory(&dir, &plan).unwrap_err().to_string();
+        assert!(e.contains("not a sweep manifest"), "{e}");
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+}
