@@ -240,14 +240,40 @@ mod tests {
              2,3e0,-2e0,5e-1,7e0,\n"
         );
         let json = std::fs::read_to_string(&report.json).unwrap();
-        let expected = format!(
-            "{{\n  \"format\": 1,\n  \"name\": \"golden\",\n  \"quantity\": \"loads\",\n  \"hash\": \"{}\",\n  \
-             \"points\": 3,\n  \"errors\": 1,\n  \"axes\": [\n    {{\n      \"key\": \"head.mass\",\n      \
-             \"values\": [\n        0.25,\n        1.0,\n        3.0\n      ]\n    }}\n  ],\n  \"columns\": [\n    \
-             \"index\",\n    \"head.mass\",\n    \"a_N\",\n    \"b\",\n    \"late\",\n    \"error\"\n  ],\n  \
-             \"failed\": [\n    {{\n      \"index\": 1,\n      \"error\": \"bad, \\\"very\\\" bad\"\n    }}\n  ]\n}}\n",
-            plan.hash()
-        );
+        let expected = r#"{
+  "format": 1,
+  "name": "golden",
+  "quantity": "loads",
+  "hash": "HASH",
+  "points": 3,
+  "errors": 1,
+  "axes": [
+    {
+      "key": "head.mass",
+      "values": [
+        0.25,
+        1.0,
+        3.0
+      ]
+    }
+  ],
+  "columns": [
+    "index",
+    "head.mass",
+    "a_N",
+    "b",
+    "late",
+    "error"
+  ],
+  "failed": [
+    {
+      "index": 1,
+      "error": "bad, \"very\" bad"
+    }
+  ]
+}
+"#
+        .replace("HASH", plan.hash());
         assert_eq!(json, expected);
 
         // Elsewhere: the parent is created, the JSON goes next to the CSV, same bytes.

@@ -19,11 +19,13 @@
 //! Numbers in the point files and the manifest are decimal strings in Rust's shortest
 //! round-trip exponent format (`{:e}`), so they are read back exactly.
 //!
-//! One concern per file: `config` (the sweep file), `keys` (plain and normalised axis keys),
-//! `plan` (validation, axes, hash, points), `evaluate` (one point), `shard` (shards and the
-//! SLURM variables), `store` (the directory layout: manifest and point files), `driver`
-//! (the parallel driver) and `merge` (`results.csv`, `results.json`).
+//! One concern per file: `config` (the sweep file), `axes` (an axis table expanded into its
+//! values), `keys` (plain and normalised axis keys), `plan` (validation, hash, points),
+//! `evaluate` (one point), `shard` (shards and the SLURM variables), `store` (the directory
+//! layout: manifest and point files), `driver` (the parallel driver) and `merge`
+//! (`results.csv`, `results.json`).
 
+mod axes;
 mod config;
 mod driver;
 mod evaluate;
@@ -33,11 +35,12 @@ mod plan;
 mod shard;
 mod store;
 
+pub use axes::Axis;
 pub use config::{AxisConfig, Quantity, Spacing, SweepConfig};
 pub use driver::{evaluate_all, run_sweep, run_sweep_with, SweepOptions, SweepReport};
 pub use evaluate::{evaluate_point, PointResult};
 pub use keys::{apply_normalised, NormalisedKey};
 pub use merge::{merge, read_results, MergeReport};
-pub use plan::{Axis, Point, SweepPlan};
+pub use plan::{Point, SweepPlan};
 pub use shard::{threads_from_env, Shard};
 pub use store::{point_path, read_point, Manifest, ManifestAxis};

@@ -262,13 +262,30 @@ mod tests {
         write_point(&dir, &plan, &result).unwrap();
         assert_eq!(point_path(&dir, 1), dir.join("points").join("point_000001.json"));
         let text = std::fs::read_to_string(point_path(&dir, 1)).unwrap();
-        let expected = format!(
-            "{{\n  \"format\": 1,\n  \"hash\": \"{}\",\n  \"index\": 1,\n  \"coordinates\": [\n    [\n      \
-             \"head.mass\",\n      \"1e0\"\n    ]\n  ],\n  \"outputs\": [\n    [\n      \"thrust_1_N\",\n      \
-             \"1.5e-3\"\n    ],\n    [\n      \"condition\",\n      \"inf\"\n    ]\n  ],\n  \
-             \"error\": \"partial\"\n}}\n",
-            plan.hash()
-        );
+        let expected = r#"{
+  "format": 1,
+  "hash": "HASH",
+  "index": 1,
+  "coordinates": [
+    [
+      "head.mass",
+      "1e0"
+    ]
+  ],
+  "outputs": [
+    [
+      "thrust_1_N",
+      "1.5e-3"
+    ],
+    [
+      "condition",
+      "inf"
+    ]
+  ],
+  "error": "partial"
+}
+"#
+        .replace("HASH", plan.hash());
         assert_eq!(text, expected);
         assert_eq!(names(&dir.join("points")), ["point_000001.json"]);
         assert_eq!(read_point(&dir, plan.hash(), 1), Some(result));
@@ -308,13 +325,26 @@ mod tests {
         prepare_directory(&dir, &plan).unwrap();
         assert_eq!(names(&dir), ["manifest.json", "points"]);
         let text = std::fs::read_to_string(dir.join("manifest.json")).unwrap();
-        let expected = format!(
-            "{{\n  \"format\": 1,\n  \"name\": \"golden\",\n  \"quantity\": \"loads\",\n  \"hash\": \"{}\",\n  \
-             \"points\": 2,\n  \"axes\": [\n    {{\n      \"key\": \"head.mass\",\n      \"values\": [\n        \
-             \"2.5e-1\",\n        \"1e0\"\n      ]\n    }}\n  ],\n  \"canonical\": {}\n}}\n",
-            plan.hash(),
-            serde_json::to_string(plan.canonical()).unwrap()
-        );
+        let expected = r#"{
+  "format": 1,
+  "name": "golden",
+  "quantity": "loads",
+  "hash": "HASH",
+  "points": 2,
+  "axes": [
+    {
+      "key": "head.mass",
+      "values": [
+        "2.5e-1",
+        "1e0"
+      ]
+    }
+  ],
+  "canonical": CANONICAL
+}
+"#
+        .replace("HASH", plan.hash())
+        .replace("CANONICAL", &serde_json::to_string(plan.canonical()).unwrap());
         assert_eq!(text, expected);
         let manifest = Manifest::read(&dir).unwrap();
         assert_eq!(manifest, Manifest::of(&plan));
