@@ -147,6 +147,19 @@ pub struct IoError {
     pub source: Option<Arc<std::io::Error>>,
 }
 
+impl PartialEq for FlagellaError {
+    fn eq(&self, other: &Self) -> bool {
+        match (self, other) {
+            (FlagellaError::Config(a), FlagellaError::Config(b)) => a == b,
+            (FlagellaError::Solve(a), FlagellaError::Solve(b)) => a == b,
+            (FlagellaError::Control(a), FlagellaError::Control(b)) => a == b,
+            // The underlying OS error is compared by its text.
+            (FlagellaError::Io(a), FlagellaError::Io(b)) => a.path == b.path && a.message == b.message,
+            _ => false,
+        }
+    }
+}
+
 impl FlagellaError {
     /// An invalid parameter `field` with `value` and the rule it breaks.
     pub fn invalid(field: impl Into<String>, value: impl ToString, allowed: impl Into<String>) -> Self {

@@ -195,3 +195,66 @@ fn worst_difference(a: &serde_json::Value, b: &serde_json::Value) -> f64 {
         }
     }
 }
+
+#[test]
+fn sweeps_address_flagellum_tables_by_index() {
+    use flagella::studies::sweep::SweepPlan;
+    let plan = SweepPlan::from_toml(
+        r#"
+name = "tables"
+quantity = "loads"
+phase_samples = 8
+[base.time]
+duration = 1.0
+[[base.flagellum]]
+position = [0.011, 0.0, 0.0215]
+omega = 20.94
+[[base.flagellum]]
+position = [-0.011, 0.0, 0.0215]
+omega = -20.94
+[[axis]]
+key = "flagellum[1].pitch"
+values = [0.03, 0.035]
+[[axis]]
+key = "R_over_lambda"
+values = [0.2]
+"#,
+    );
+    // The normalised axis sets the pitch of every flagellum: a clash with the plain key.
+    let err = plan.unwrap_err().to_string();
+    assert!(
+        err.contains("normalised") || err.contains("flagellum[1].pitch"),
+        "{err}"
+    );
+    let plan = SweepPlan::from_toml(
+        r#"
+name = "tables"
+[[base.flagellum]]
+position = [0.011, 0.0, 0.0215]
+omega = 20.94
+[[base.flagellum]]
+position = [-0.011, 0.0, 0.0215]
+omega = -20.94
+[[axis]]
+key = "flagellum[1].pitch"
+values = [0.03, 0.035]
+[[axis]]
+key = "omega"
+values = [10.0]
+"#,
+    )
+    .unwrap();
+    let c = plan.config_at(&plan.point(1)).unwrap();
+    assert_eq!(c.flagellum[1].pitch, 0.035);
+    assert_eq!(c.flagellum[0].pitch, FlagellumDesign::paper().pitch);
+    assert_eq!(
+        (c.flagellum[0].omega, c.flagellum[1].omega),
+        (Some(10.0), Some(-10.0))
+    );
+    let missing = SweepPlan::from_toml(
+        "name = \"x\"\n[[base.flagellum]]\nposition = [0.0, 0.0, 0.0215]\n[[axis]]\nkey = \"flagellum[3].pitch\"\nvalues = [0.03]\n",
+    )
+    .unwrap_err()
+    .to_string();
+    assert!(missing.contains("out of range"), "{missing}");
+}

@@ -1,0 +1,381 @@
+//! The validated sweep, [`SweepPlan`]: the checks of the name, the keys and the conflicts
+//! between axes, the expanded axes, the canonical description and its hash, and the points
+//! (the Cartesian product of the axes in row-major order: the last axis varies fastest)
+//! with their run configurations.
+
+use super::axes::{generate, Axis};
+use super::config::{Quantity, SweepConfig};
+use super::keys::{apply_normalised, overwritten, parse_path, set_plain_key, NormalisedKey};
+use super::store::FORMAT_VERSION;
+use crate::config::{RunConfig, SetupName};
+use crate::{FlagellaError, Result};
+use serde::Serialize;
+
+/// Largest number of points of one sweep.
+pub(crate) const MAX_POINTS: usize = 10_000_000;
+
+/// One grid point: its index in row-major order and its value on every axis.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Point {
+    /// Index in `0..plan.len()`.
+    pub index: usize,
+    /// One value per axis.
+    pub coordinates: Vec<f64>,
+}
+
+/// The canonical description hashed into the manifest.
+#[derive(Serialize)]
+struct Canonical<'a> {
+    format: u32,
+    name: &'a str,
+    quantity: Quantity,
+    phase_samples: usize,
+    base: &'a RunConfig,
+    axis: &'a [Axis],
+}
+
+/// 64-bit FNV-1a of `bytes`, as 16 hex digits.
+pub(crate) fn fnv1a_hex(bytes: &[u8]) -> String {
+    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+    for b in bytes {
+        h ^= *b as u64;
+        h = h.wrapping_mul(0x0100_0000_01b3);
+    }
+    format!("{h:016x}")
+}
+
+/// A validated sweep.
+#[derive(Debug, Clone)]
+pub struct SweepPlan {
+    /// The sweep file.
+    pub config: SweepConfig,
+    /// The expanded axes, outermost first.
+    pub axes: Vec<Axis>,
+    canonical: String,
+    hash: String,
+    len: usize,
+}
+
+impl SweepPlan {
+    /// Parses and validates a sweep file.
+    pub fn from_toml(source: &str) -> Result<Self> {
+        SweepPlan::new(SweepConfig::from_toml(source)?)
+    }
+
+    /// Validates a sweep: the name, the axes (every value of every axis is applied to the
+    /// base, so unknown keys and non-numeric keys are found before anything runs), conflicts
+    /// between axes, and the size. Range errors of the resulting run configurations are not
+    /// fatal: they are recorded in the point's result.
+    pub fn new(config: SweepConfig) -> Result<Self> {
+        if config.name.is_empty()
+            || !config
+                .name
+                .chars()
+                .all(|c| c.is_ascii_alphanumeric() || c == '_' || c == '-' || c == '.')
+            || config.name.starts_with('.')
+        {
+            return Err(FlagellaError::invalid(
+                "name",
+                format!("\"{}\"", config.name),
+                "letters, digits, `_`, `-` and `.` (not first) only: it names the output directory",
+            ));
+        }
+        if config.phase_samples == 0 || config.phase_samples > 4096 {
+            return Err(FlagellaError::invalid(
+                "phase_samples",
+                config.phase_samples,
+                "must be in 1..=4096",
+            ));
+        }
+        if config.base.setup != SetupName::Pivot {
+            return Err(FlagellaError::invalid(
+                "base.setup",
+                config.base.setup.name(),
+                "sweeps evaluate the pivot set-up (loads about the pivot, steady pitch)",
+            ));
+        }
+        let mut axes = Vec::with_capacity(config.axis.len());
+        let mut normalised = Vec::new();
+        let mut seen: Vec<String> = Vec::new();
+        for (n, a) in config.axis.iter().enumerate() {
+            let values = generate(a, n)?;
+            let canonical_key = match NormalisedKey::parse(&a.key) {
+                Some(k) => {
+                    normalised.push(k);
+                    k.name().to_string()
+                }
+                None => {
+                    parse_path(&a.key).map_err(|_| {
+                        FlagellaError::invalid(
+                            format!("axis[{n}].key"),
+                            format!("\"{}\"", a.key),
+                            "a dotted numeric key of the run configuration (e.g. `flagella.pitch`, \
+                             `spin.omega[0]`) or one of lambda_over_l, R_over_lambda, d_over_R, l_over_R, omega",
+                        )
+                    })?;
+                    a.key.clone()
+                }
+            };
+            if seen.contains(&canonical_key) {
+                return Err(FlagellaError::invalid(
+                    format!("axis[{n}].key"),
+                    format!("\"{}\"", a.key),
+                    "each key may be swept by one axis only",
+                ));
+            }
+            seen.push(canonical_key);
+            axes.push(Axis {
+                key: a.key.clone(),
+                values,
+            });
+        }
+        let clobbered = overwritten(&normalised);
+        for (n, a) in axes.iter().enumerate() {
+            if NormalisedKey::parse(&a.key).is_some() {
+                continue;
+            }
+            let pattern = super::keys::index_pattern(&a.key);
+            if let Some(c) = clobbered
+                .iter()
+                .find(|c| pattern == **c || pattern.starts_with(&format!("{c}[")))
+            {
+                return Err(FlagellaError::invalid(
+                    format!("axis[{n}].key"),
+                    format!("\"{}\"", a.key),
+                    format!("`{c}` is set by the normalised axes; sweep one or the other"),
+                ));
+            }
+        }
+        {
+            let mut with_ratios = normalised.clone();
+            with_ratios.sort();
+            let ratios = [
+                NormalisedKey::LambdaOverL,
+                NormalisedKey::ROverLambda,
+                NormalisedKey::LOverR,
+            ];
+            if ratios.iter().all(|k| with_ratios.contains(k)) {
+                return Err(FlagellaError::invalid(
+                    "axis",
+                    "lambda_over_l, R_over_lambda and l_over_R",
+                    "at most two of lambda_over_l, R_over_lambda, l_over_R (R is fixed)",
+                ));
+            }
+        }
+        // Each value of each axis on its own, then the first point as a whole.
+        for (n, a) in axes.iter().enumerate() {
+            for v in &a.values {
+                let r = match NormalisedKey::parse(&a.key) {
+                    Some(k) => {
+                        let mut c = config.base.clone();
+                        apply_normalised(&mut c, &[(k, *v)])
+                    }
+                    None => set_plain_key(&config.base, &a.key, *v).map(|_| ()),
+                };
+                r.map_err(|e| match e {
+                    FlagellaError::Config(crate::error::ConfigError::InvalidParameter {
+                        value,
+                        allowed,
+                        ..
+                    }) => FlagellaError::invalid(
+                        format!("axis[{n}].key"),
+                        format!("`{}` = {value}", a.key),
+                        allowed,
+                    ),
+                    other => other,
+                })?;
+            }
+        }
+        let mut len: usize = 1;
+        for a in &axes {
+            len = len
+                .checked_mul(a.values.len())
+                .filter(|l| *l <= MAX_POINTS)
+                .ok_or_else(|| {
+                    FlagellaError::invalid("axis", "grid", format!("more than {MAX_POINTS} points"))
+                })?;
+        }
+        let canonical = toml::to_string(&Canonical {
+            format: FORMAT_VERSION,
+            name: &config.name,
+            quantity: config.quantity,
+            phase_samples: config.phase_samples,
+            base: &config.base,
+            axis: &axes,
+        })
+        .map_err(|e| FlagellaError::parse(format!("cannot serialise the sweep: {e}")))?;
+        let hash = fnv1a_hex(canonical.as_bytes());
+        let plan = SweepPlan {
+            config,
+            axes,
+            canonical,
+            hash,
+            len,
+        };
+        plan.config_at(&plan.point(0))?;
+        Ok(plan)
+    }
+
+    /// Number of points.
+    pub fn len(&self) -> usize {
+        self.len
+    }
+
+    /// Whether the grid is empty (never: a sweep without axes has the base as its one point).
+    pub fn is_empty(&self) -> bool {
+        self.len == 0
+    }
+
+    /// The canonical description (TOML, defaults expanded, axes as explicit values).
+    pub fn canonical(&self) -> &str {
+        &self.canonical
+    }
+
+    /// FNV-1a hash of [`canonical`](Self::canonical).
+    pub fn hash(&self) -> &str {
+        &self.hash
+    }
+
+    /// The axis keys as written.
+    pub fn axis_keys(&self) -> Vec<&str> {
+        self.axes.iter().map(|a| a.key.as_str()).collect()
+    }
+
+    /// Point `index` (row-major: the last axis varies fastest).
+    pub fn point(&self, index: usize) -> Point {
+        assert!(
+            index < self.len,
+            "point index {index} out of range 0..{}",
+            self.len
+        );
+        let mut rest = index;
+        let mut coordinates = vec![0.0; self.axes.len()];
+        for (a, axis) in self.axes.iter().enumerate().rev() {
+            let n = axis.values.len();
+            coordinates[a] = axis.values[rest % n];
+            rest /= n;
+        }
+        Point { index, coordinates }
+    }
+
+    /// All points in index order.
+    pub fn points(&self) -> impl Iterator<Item = Point> + '_ {
+        (0..self.len).map(|i| self.point(i))
+    }
+
+    /// The run configuration of a point: plain keys in axis order, then the normalised keys.
+    pub fn config_at(&self, point: &Point) -> Result<RunConfig> {
+        let mut config = self.config.base.clone();
+        let mut normalised = Vec::new();
+        for (axis, x) in self.axes.iter().zip(&point.coordinates) {
+            match NormalisedKey::parse(&axis.key) {
+                Some(k) => normalised.push((k, *x)),
+                None => config = set_plain_key(&config, &axis.key, *x)?,
+            }
+        }
+        apply_normalised(&mut config, &normalised)?;
+        Ok(config)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn fnv1a_matches_the_reference_vectors() {
+        assert_eq!(fnv1a_hex(b""), "cbf29ce484222325");
+        assert_eq!(fnv1a_hex(b"a"), "af63dc4c8601ec8c");
+        assert_eq!(fnv1a_hex(b"foobar"), "85944171f73967e8");
+    }
+
+    #[test]
+    fn equivalent_axes_give_the_same_canonical_description_and_hash() {
+        let explicit = SweepPlan::from_toml(
+            "name = \"same\"\n[[axis]]\nkey = \"head.mass\"\nvalues = [0.25, 0.5, 0.75]\n",
+        )
+        .unwrap();
+        let generated = SweepPlan::from_toml(
+            "name = \"same\"\n[[axis]]\nkey = \"head.mass\"\nstart = 0.25\nstop = 0.75\ncount = 3\n",
+        )
+        .unwrap();
+        assert_eq!(explicit.canonical(), generated.canonical());
+        assert_eq!(explicit.hash(), generated.hash());
+        assert_eq!(explicit.hash(), fnv1a_hex(explicit.canonical().as_bytes()));
+        assert!(
+            explicit
+                .canonical()
+                .starts_with("format = 1\nname = \"same\"\nquantity = \"loads\"\nphase_samples = 16\n"),
+            "{}",
+            explicit.canonical()
+        );
+        let renamed = SweepPlan::from_toml(
+            "name = \"other\"\n[[axis]]\nkey = \"head.mass\"\nvalues = [0.25, 0.5, 0.75]\n",
+        )
+        .unwrap();
+        assert_ne!(renamed.hash(), explicit.hash());
+    }
+
+    #[test]
+    fn names_sizes_and_duplicate_keys_are_checked() {
+        let name = "letters, digits, `_`, `-` and `.` (not first) only: it names the output directory";
+        for bad in ["", ".hidden", "a/b", "a b", "dé"] {
+            assert_eq!(
+                SweepPlan::from_toml(&format!("name = \"{bad}\"\n")).unwrap_err(),
+                FlagellaError::invalid("name", format!("\"{bad}\""), name),
+                "{bad:?}"
+            );
+        }
+        let plan = SweepPlan::from_toml("name = \"run-1.v2_x\"\n").unwrap();
+        assert_eq!((plan.len(), plan.is_empty()), (1, false));
+        assert_eq!(
+            plan.point(0),
+            Point {
+                index: 0,
+                coordinates: vec![]
+            }
+        );
+        assert_eq!(
+            plan.config_at(&plan.point(0)).unwrap(),
+            RunConfig::default().with_explicit_flagella()
+        );
+
+        let twice = "name = \"x\"\n[[axis]]\nkey = \"omega\"\nvalues = [1.0]\n\
+                     [[axis]]\nkey = \"spin.omega_magnitude\"\nvalues = [2.0]\n";
+        assert_eq!(
+            SweepPlan::from_toml(twice).unwrap_err(),
+            FlagellaError::invalid(
+                "axis[1].key",
+                "\"spin.omega_magnitude\"",
+                "each key may be swept by one axis only"
+            )
+        );
+        for samples in [0, 4097] {
+            assert_eq!(
+                SweepPlan::from_toml(&format!("name = \"x\"\nphase_samples = {samples}\n")).unwrap_err(),
+                FlagellaError::invalid("phase_samples", samples, "must be in 1..=4096")
+            );
+        }
+        // 4000 x 2600 = 10 400 000 points > MAX_POINTS.
+        let big = "name = \"x\"\n[[axis]]\nkey = \"omega\"\nstart = 1.0\nstop = 2.0\ncount = 4000\n\
+                   [[axis]]\nkey = \"d_over_R\"\nstart = 3.0\nstop = 4.0\ncount = 2600\n";
+        assert_eq!(
+            SweepPlan::from_toml(big).unwrap_err(),
+            FlagellaError::invalid("axis", "grid", format!("more than {MAX_POINTS} points"))
+        );
+        let fits = big.replace("2600", "2500");
+        assert_eq!(SweepPlan::from_toml(&fits).unwrap().len(), MAX_POINTS);
+    }
+
+    #[test]
+    #[should_panic(expected = "point index 6 out of range 0..6")]
+    fn points_past_the_end_panic() {
+        let plan = SweepPlan::from_toml(
+            "name = \"x\"\n[[axis]]\nkey = \"head.mass\"\nvalues = [0.1, 0.2]\n\
+             [[axis]]\nkey = \"flagella.pitch\"\nvalues = [0.02, 0.03, 0.04]\n",
+        )
+        .unwrap();
+        assert_eq!(plan.point(5).coordinates, [0.2, 0.04]);
+        plan.point(6);
+    }
+}
