@@ -208,64 +208,48 @@ impl FilamentConfig {
             }
         };
         require_finite(&format!("{field}.phase"), self.phase)?;
+        // Which shapes each optional key belongs to; any other shape rejects it by name.
+        use ShapeName::{Helix as H, Rod as R, Spheroid as S};
+        let keys: [(&str, bool, &[ShapeName]); 10] = [
+            ("helix_radius", self.helix_radius.is_some(), &[H]),
+            ("pitch", self.pitch.is_some(), &[H]),
+            ("axial_length", self.axial_length.is_some(), &[H]),
+            ("handedness", self.handedness.is_some(), &[H]),
+            ("shaft_length", self.shaft_length.is_some(), &[H]),
+            ("filament_radius", self.filament_radius.is_some(), &[H, R]),
+            ("length", self.length.is_some(), &[R]),
+            ("semi_major", self.semi_major.is_some(), &[S]),
+            ("semi_minor", self.semi_minor.is_some(), &[S]),
+            ("spacing", self.spacing.is_some(), &[S]),
+        ];
+        for (key, present, shapes) in keys {
+            reject(key, present && !shapes.contains(&self.shape))?;
+        }
         match self.shape {
-            ShapeName::Helix => {
-                reject("length", self.length.is_some())?;
-                reject("semi_major", self.semi_major.is_some())?;
-                reject("semi_minor", self.semi_minor.is_some())?;
-                reject("spacing", self.spacing.is_some())?;
-                Ok(Shape::Helix(Helix {
-                    helix_radius: require("helix_radius", self.helix_radius)?,
-                    pitch: require("pitch", self.pitch)?,
-                    axial_length: require("axial_length", self.axial_length)?,
-                    filament_radius: require("filament_radius", self.filament_radius)?,
-                    handedness: self.handedness.unwrap_or_default(),
-                    origin: v(&self.origin),
-                    axis: v(&self.axis),
-                    phase: self.phase,
-                    shaft_length: self.shaft_length.unwrap_or(0.0),
-                }))
-            }
-            ShapeName::Rod => {
-                for (key, present) in [
-                    ("helix_radius", self.helix_radius.is_some()),
-                    ("pitch", self.pitch.is_some()),
-                    ("axial_length", self.axial_length.is_some()),
-                    ("handedness", self.handedness.is_some()),
-                    ("shaft_length", self.shaft_length.is_some()),
-                    ("semi_major", self.semi_major.is_some()),
-                    ("semi_minor", self.semi_minor.is_some()),
-                    ("spacing", self.spacing.is_some()),
-                ] {
-                    reject(key, present)?;
-                }
-                Ok(Shape::Rod(Rod {
-                    length: require("length", self.length)?,
-                    filament_radius: require("filament_radius", self.filament_radius)?,
-                    origin: v(&self.origin),
-                    axis: v(&self.axis),
-                }))
-            }
-            ShapeName::Spheroid => {
-                for (key, present) in [
-                    ("helix_radius", self.helix_radius.is_some()),
-                    ("pitch", self.pitch.is_some()),
-                    ("axial_length", self.axial_length.is_some()),
-                    ("handedness", self.handedness.is_some()),
-                    ("shaft_length", self.shaft_length.is_some()),
-                    ("length", self.length.is_some()),
-                    ("filament_radius", self.filament_radius.is_some()),
-                ] {
-                    reject(key, present)?;
-                }
-                Ok(Shape::Spheroid(Spheroid {
-                    semi_major: require("semi_major", self.semi_major)?,
-                    semi_minor: require("semi_minor", self.semi_minor)?,
-                    origin: v(&self.origin),
-                    axis: v(&self.axis),
-                    spacing: self.spacing.unwrap_or_default(),
-                }))
-            }
+            ShapeName::Helix => Ok(Shape::Helix(Helix {
+                helix_radius: require("helix_radius", self.helix_radius)?,
+                pitch: require("pitch", self.pitch)?,
+                axial_length: require("axial_length", self.axial_length)?,
+                filament_radius: require("filament_radius", self.filament_radius)?,
+                handedness: self.handedness.unwrap_or_default(),
+                origin: v(&self.origin),
+                axis: v(&self.axis),
+                phase: self.phase,
+                shaft_length: self.shaft_length.unwrap_or(0.0),
+            })),
+            ShapeName::Rod => Ok(Shape::Rod(Rod {
+                length: require("length", self.length)?,
+                filament_radius: require("filament_radius", self.filament_radius)?,
+                origin: v(&self.origin),
+                axis: v(&self.axis),
+            })),
+            ShapeName::Spheroid => Ok(Shape::Spheroid(Spheroid {
+                semi_major: require("semi_major", self.semi_major)?,
+                semi_minor: require("semi_minor", self.semi_minor)?,
+                origin: v(&self.origin),
+                axis: v(&self.axis),
+                spacing: self.spacing.unwrap_or_default(),
+            })),
         }
     }
 }

@@ -362,42 +362,4 @@ impl RunProblem {
             frame_every: self.vtk_every,
         }
     }
-
-    /// The pivot model of this run with the given set-up and spin schedule.
-    pub fn pivot_model(&self, setup: &PivotSetup, spin: SpinSchedule) -> crate::dynamics::pivot::PivotModel {
-        crate::dynamics::pivot::PivotModel {
-            robot: self.robot.clone(),
-            coupling: self.coupling,
-            viscosity: self.viscosity,
-            setup: setup.clone(),
-            spin,
-            time: self.time,
-        }
-    }
-
-    /// The free-swimming model of this run with the given set-up and spin schedule.
-    pub fn free_model(&self, setup: &FreeSetup, spin: SpinSchedule) -> crate::dynamics::free::FreeModel {
-        crate::dynamics::free::FreeModel {
-            robot: self.robot.clone(),
-            coupling: self.coupling,
-            viscosity: self.viscosity,
-            setup: setup.clone(),
-            spin,
-            time: self.time,
-        }
-    }
-
-    /// The direct (solve at every call) load provider of this run's robot and model.
-    pub fn direct_loads(
-        &self,
-        request: crate::dynamics::loads::LoadRequest,
-    ) -> crate::dynamics::loads::DirectLoads {
-        crate::dynamics::loads::DirectLoads::new(
-            self.robot.clone(),
-            self.model,
-            self.viscosity,
-            self.segment_length,
-            request,
-        )
-    }
 }

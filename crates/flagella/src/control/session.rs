@@ -303,8 +303,7 @@ pub fn pivot_table(run: &ClosedLoopRun) -> Table {
 pub fn free_table(run: &FreeControlRun) -> Table {
     let n = run.samples.first().map_or(0, |s| s.omega.len());
     let mut header: Vec<String> = vec!["time_s".into()];
-    header.extend(vector_columns("position_", "m"));
-    header.extend(["q_w", "q_x", "q_y", "q_z"].iter().map(|s| s.to_string()));
+    header.extend(crate::io::timeseries::pose_columns());
     header.extend(vector_columns("axis_", "1"));
     header.extend([
         "angle_to_target_rad".to_string(),
@@ -316,10 +315,8 @@ pub fn free_table(run: &FreeControlRun) -> Table {
     header.extend(vector_columns("torque_", "N_m"));
     let mut table = Table::new(header);
     for s in &run.samples {
-        let q = s.state.orientation.quaternion();
         let mut row = vec![s.time];
-        row.extend(s.state.position.iter());
-        row.extend([q.w, q.i, q.j, q.k]);
+        row.extend(crate::io::timeseries::pose_values(&s.state));
         row.extend(s.state.axis().iter());
         row.extend([s.angle_to_target, s.roll_error, f64::from(s.phase)]);
         row.extend(&s.omega_cmd);

@@ -5,7 +5,7 @@ use super::frame::Frame;
 use super::integrator::TimeStepping;
 use super::loads::{LoadProvider, LoadRequest, PhaseResponse};
 use crate::body::{Robot, SpinSchedule};
-use crate::{FlagellaError, Result, Vec3};
+use crate::{Result, Vec3};
 
 /// One recorded time level.
 #[derive(Debug, Clone, PartialEq)]
@@ -57,16 +57,7 @@ impl ClampedModel {
         frame_every: usize,
         progress: &mut dyn FnMut(usize, usize),
     ) -> Result<ClampedRun> {
-        self.time.validate()?;
-        self.spin.validate()?;
-        self.robot.validate()?;
-        if self.spin.len() != self.robot.count() {
-            return Err(FlagellaError::invalid(
-                "flagellum",
-                format!("{} motors for {} flagella", self.spin.len(), self.robot.count()),
-                "one motor per flagellum",
-            ));
-        }
+        super::validate_parts(&self.time, &self.spin, &self.robot)?;
         let steps = self.time.steps();
         let frame = |t: f64, response: &PhaseResponse, omega: &[f64]| Frame {
             time: t,

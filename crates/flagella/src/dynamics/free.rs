@@ -142,16 +142,7 @@ impl FreeModel {
 
     /// Checks the model's parts (fields as in the run configuration).
     pub fn validate(&self) -> Result<()> {
-        self.time.validate()?;
-        self.spin.validate()?;
-        self.robot.validate()?;
-        if self.spin.len() != self.robot.count() {
-            return Err(FlagellaError::invalid(
-                "flagellum",
-                format!("{} motors for {} flagella", self.spin.len(), self.robot.count()),
-                "one motor per flagellum",
-            ));
-        }
+        super::validate_parts(&self.time, &self.spin, &self.robot)?;
         crate::geometry::finite_point("free.position", &self.setup.position)
     }
 

@@ -25,7 +25,29 @@ pub mod pivot;
 pub mod simulation;
 pub mod summary;
 
+use crate::body::{Robot, SpinSchedule};
+use crate::{FlagellaError, Result};
 use serde::{Deserialize, Serialize};
+
+/// The checks every set-up makes of its parts: the time stepping, the motors, the robot,
+/// and one motor per flagellum.
+pub(crate) fn validate_parts(
+    time: &integrator::TimeStepping,
+    spin: &SpinSchedule,
+    robot: &Robot,
+) -> Result<()> {
+    time.validate()?;
+    spin.validate()?;
+    robot.validate()?;
+    if spin.len() != robot.count() {
+        return Err(FlagellaError::invalid(
+            "flagellum",
+            format!("{} motors for {} flagella", spin.len(), robot.count()),
+            "one motor per flagellum",
+        ));
+    }
+    Ok(())
+}
 
 /// How the flagella's hydrodynamics enter the body's equations (docs/model.md section 3).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]

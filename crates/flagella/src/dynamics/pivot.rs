@@ -215,16 +215,7 @@ impl PivotModel {
 
     /// Checks the model's parts (fields as in the run configuration).
     pub fn validate(&self) -> Result<()> {
-        self.time.validate()?;
-        self.spin.validate()?;
-        self.robot.validate()?;
-        if self.spin.len() != self.robot.count() {
-            return Err(FlagellaError::invalid(
-                "flagellum",
-                format!("{} motors for {} flagella", self.spin.len(), self.robot.count()),
-                "one motor per flagellum",
-            ));
-        }
+        super::validate_parts(&self.time, &self.spin, &self.robot)?;
         let p = self.setup.pivot;
         crate::geometry::finite_point("pivot.point", &p)?;
         crate::error::require_finite("pivot.initial_pitch", self.setup.initial_pitch)?;

@@ -31,6 +31,21 @@ fn push_loads(row: &mut Vec<f64>, force: &[Vec3], torque: &[Vec3]) {
     }
 }
 
+/// `position_x_m, .., q_w, q_x, q_y, q_z`: the pose of a free body.
+pub fn pose_columns() -> Vec<String> {
+    let mut header = vector_columns("position_", "m");
+    header.extend(["q_w", "q_x", "q_y", "q_z"].iter().map(|s| s.to_string()));
+    header
+}
+
+/// The values of [`pose_columns`] for `state`.
+pub fn pose_values(state: &crate::dynamics::free::FreeState) -> Vec<f64> {
+    let q = state.orientation.quaternion();
+    let mut row: Vec<f64> = state.position.iter().copied().collect();
+    row.extend([q.w, q.i, q.j, q.k]);
+    row
+}
+
 /// The number of flagella of the first sample's rates.
 fn count(first: Option<usize>) -> usize {
     first.unwrap_or(0)
@@ -66,8 +81,7 @@ pub fn pivot(run: &PivotRun) -> Table {
 pub fn free(run: &FreeRun) -> Table {
     let n = count(run.samples.first().map(|s| s.omega.len()));
     let mut header: Vec<String> = vec!["time_s".into()];
-    header.extend(vector_columns("position_", "m"));
-    header.extend(["q_w", "q_x", "q_y", "q_z"].iter().map(|s| s.to_string()));
+    header.extend(pose_columns());
     header.extend(vector_columns("velocity_body_", "m_s"));
     header.extend(vector_columns("angular_velocity_body_", "rad_s"));
     header.extend(vector_columns("axis_", "1"));
@@ -77,10 +91,8 @@ pub fn free(run: &FreeRun) -> Table {
     header.extend(vector_columns("torque_", "N_m"));
     let mut table = Table::new(header);
     for s in &run.samples {
-        let q = s.state.orientation.quaternion();
         let mut row = vec![s.time];
-        row.extend(s.state.position.iter());
-        row.extend([q.w, q.i, q.j, q.k]);
+        row.extend(pose_values(&s.state));
         row.extend(s.state.velocity.iter());
         row.extend(s.state.angular_velocity.iter());
         row.extend(s.state.axis().iter());

@@ -46,8 +46,13 @@ impl DirectLoads {
 
     /// The response at `phase` with the condition number estimated (whatever the request).
     pub fn checked_response(&self, phase: &[f64]) -> Result<PhaseResponse> {
+        self.solve(phase, true)
+    }
+
+    /// A fresh solve at `phase`, estimating the condition number if `check`.
+    fn solve(&self, phase: &[f64], check: bool) -> Result<PhaseResponse> {
         let request = LoadRequest {
-            check_condition: true,
+            check_condition: check,
             ..self.request
         };
         phase_response(
@@ -68,18 +73,7 @@ impl LoadProvider for DirectLoads {
                 return Ok(r.clone());
             }
         }
-        let request = LoadRequest {
-            check_condition: !self.checked,
-            ..self.request
-        };
-        let r = phase_response(
-            &self.robot,
-            &self.model,
-            self.viscosity,
-            self.segment_length,
-            phase,
-            &request,
-        )?;
+        let r = self.solve(phase, !self.checked)?;
         self.checked = true;
         self.last = Some((phase.to_vec(), r.clone()));
         Ok(r)

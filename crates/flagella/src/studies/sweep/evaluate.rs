@@ -73,9 +73,10 @@ pub(crate) fn evaluate_config(
             ))
         }
     };
-    let model = problem.pivot_model(&setup, problem.spin.clone());
+    let simulation = problem.simulation();
+    let model = simulation.pivot_model(&setup);
     let mut loads = Recording {
-        inner: problem.direct_loads(model.load_request()),
+        inner: simulation.direct_loads(model.load_request()),
         condition: None,
     };
     let omega = problem.spin.omega(problem.time.duration);
