@@ -5,6 +5,7 @@ mod commands;
 mod diagnostics;
 mod output;
 mod progress;
+mod stdout;
 
 use clap::{Parser, Subcommand};
 use std::path::PathBuf;
@@ -82,7 +83,7 @@ enum Command {
     Merge {
         /// Sweep output directory.
         dir: PathBuf,
-        /// CSV file to write (the JSON summary goes next to it); default DIR/results.csv.
+        /// Directory to write results.csv and results.json into; default DIR.
         #[arg(long)]
         out: Option<PathBuf>,
     },

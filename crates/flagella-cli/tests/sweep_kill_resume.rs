@@ -162,16 +162,26 @@ fn sharded_binary_runs_merged_equal_the_single_run() {
         "{stderr}"
     );
     assert!(stderr.contains("0 computed"), "{stderr}");
-    let merged = base.join("merged/all.csv");
+    let merged = base.join("merged");
     run_ok(&["merge", s(&sharded), "--out", s(&merged)]);
     assert_eq!(
-        std::fs::read(&merged).unwrap(),
+        std::fs::read(merged.join("results.csv")).unwrap(),
         std::fs::read(single.join("results.csv")).unwrap()
     );
     assert_eq!(
-        std::fs::read(merged.with_extension("json")).unwrap(),
+        std::fs::read(merged.join("results.json")).unwrap(),
         std::fs::read(single.join("results.json")).unwrap()
     );
+    // --out is a directory: a merge never writes over the sweep's own files.
+    let manifest = std::fs::read(sharded.join("manifest.json")).unwrap();
+    for target in [sharded.join("manifest.json"), sharded.join("points")] {
+        let out = flagella(&["merge", s(&sharded), "--out", s(&target)])
+            .output()
+            .unwrap();
+        assert!(!out.status.success(), "merge into {} succeeded", target.display());
+    }
+    assert_eq!(std::fs::read(sharded.join("manifest.json")).unwrap(), manifest);
+    run_ok(&["merge", s(&sharded)]);
 
     // Another sweep into the same directory is refused.
     let other = base.join("other.toml");

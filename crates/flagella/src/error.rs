@@ -147,6 +147,41 @@ pub struct IoError {
     pub source: Option<Arc<std::io::Error>>,
 }
 
+/// A value as an error message shows it: numbers in plain decimal when moderate, in
+/// exponent form when very large or small (`1e300`, not 301 digits).
+pub trait ErrorValue {
+    /// The text.
+    fn error_text(&self) -> String;
+}
+
+impl ErrorValue for f64 {
+    fn error_text(&self) -> String {
+        let a = self.abs();
+        if a == 0.0 || !a.is_finite() || (1e-4..1e15).contains(&a) {
+            self.to_string()
+        } else {
+            format!("{self:e}")
+        }
+    }
+}
+
+impl ErrorValue for &f64 {
+    fn error_text(&self) -> String {
+        (**self).error_text()
+    }
+}
+
+macro_rules! plain_error_value {
+    ($($t:ty),*) => {$(
+        impl ErrorValue for $t {
+            fn error_text(&self) -> String {
+                self.to_string()
+            }
+        }
+    )*};
+}
+plain_error_value!(usize, u64, u32, i64, i32, &str, String, &String);
+
 impl PartialEq for FlagellaError {
     fn eq(&self, other: &Self) -> bool {
         match (self, other) {
@@ -162,10 +197,10 @@ impl PartialEq for FlagellaError {
 
 impl FlagellaError {
     /// An invalid parameter `field` with `value` and the rule it breaks.
-    pub fn invalid(field: impl Into<String>, value: impl ToString, allowed: impl Into<String>) -> Self {
+    pub fn invalid(field: impl Into<String>, value: impl ErrorValue, allowed: impl Into<String>) -> Self {
         ConfigError::InvalidParameter {
             field: field.into(),
-            value: value.to_string(),
+            value: value.error_text(),
             allowed: allowed.into(),
         }
         .into()

@@ -66,6 +66,7 @@ pub mod error;
 pub mod geometry;
 pub mod hydro;
 pub mod io;
+pub mod limits;
 pub mod studies;
 
 pub use error::{FlagellaError, Result};

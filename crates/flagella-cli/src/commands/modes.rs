@@ -27,15 +27,20 @@ pub fn run(path: Option<&Path>, json: bool) -> miette::Result<()> {
             "frame": "body frame, about the head centre; force/torque on the body, period-averaged; motion = overdamped free rigid motion",
             "modes": results,
         });
-        println!("{}", serde_json::to_string_pretty(&value).expect("finite JSON"));
+        let text = serde_json::to_string_pretty(&value).map_err(|e| miette::miette!("{e}"))?;
+        crate::stdout::print(&(text + "\n"))?;
     } else {
-        println!(
+        let mut text = String::new();
+        use std::fmt::Write as _;
+        let _ = writeln!(
+            text,
             "Locomotion modes, |omega| = {} rad/s, model {}, coupling {} (body frame, on the body, period-averaged)",
             spec.omega,
             problem.model.name(),
             problem.coupling.name()
         );
-        println!(
+        let _ = writeln!(
+            text,
             "{:<5} {:<18} | {:>11} {:>11} {:>11} | {:>11} {:>11} {:>11} | {:>11} {:>11} {:>11} | motion",
             "mode",
             "signs",
@@ -63,7 +68,8 @@ pub fn run(path: Option<&Path>, json: bool) -> miette::Result<()> {
                     }
                 })
                 .collect();
-            println!(
+            let _ = writeln!(
+                text,
                 "{:<5} {:<18} | {:>11.3e} {:>11.3e} {:>11.3e} | {:>11.3e} {:>11.3e} {:>11.3e} | {:>11.3e} {:>11.3e} {:>11.3e} | {:?}",
                 m.mode,
                 signs,
@@ -79,6 +85,7 @@ pub fn run(path: Option<&Path>, json: bool) -> miette::Result<()> {
                 m.motion
             );
         }
+        crate::stdout::print(&text)?;
     }
     Ok(())
 }

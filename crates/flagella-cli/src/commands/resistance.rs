@@ -19,6 +19,7 @@ pub fn run(path: &Path) -> miette::Result<()> {
     )
     .map_err(|e| report(e, path, &source))?;
     let k = resistance_matrix(&system, &problem.reference_point);
+    flagella::io::finite::check("the resistance matrix", &k.matrix).map_err(|e| miette::miette!("{e}"))?;
     let rows: Vec<Vec<f64>> = (0..6)
         .map(|i| (0..6).map(|j| k.matrix[(i, j)]).collect())
         .collect();
@@ -49,9 +50,6 @@ pub fn run(path: &Path) -> miette::Result<()> {
         "rotlet_correction": problem.model.rotlet_correction(),
         "condition_estimate_1norm": system.condition_estimate(),
     });
-    println!(
-        "{}",
-        serde_json::to_string_pretty(&output).expect("JSON of finite numbers")
-    );
-    Ok(())
+    let text = serde_json::to_string_pretty(&output).map_err(|e| miette::miette!("{e}"))?;
+    crate::stdout::print(&(text + "\n"))
 }

@@ -6,7 +6,7 @@ use crate::diagnostics::load_config;
 use crate::progress::bar;
 use flagella::config::{RunConfig, RunProblem};
 use flagella::dynamics::simulation::{Simulation, SimulationRun};
-use flagella::io::{atomic, timeseries, Table};
+use flagella::io::{atomic, Table};
 use flagella_plot::{line_plot, LinePlot, Series, Style};
 use std::path::Path;
 
@@ -36,11 +36,7 @@ pub fn simulate_and_write(simulation: &Simulation, out: &Path) -> anyhow::Result
         .run(&mut |n, _| progress.set_position(n as u64))
         .map_err(anyhow::Error::msg)?;
     progress.finish_and_clear();
-    let table = match &result {
-        SimulationRun::Pivot { run, .. } => timeseries::pivot(run),
-        SimulationRun::Free { run, .. } => timeseries::free(run),
-        SimulationRun::Clamped { run, .. } => timeseries::clamped(run),
-    };
+    let table = result.timeseries();
     table.write_csv(&out.join("timeseries.csv"))?;
     atomic::write_json(&out.join("summary.json"), &result.summary_json())?;
     match &result {

@@ -21,7 +21,7 @@
 //! (`r_eq = (3 r_h^2 h / 4)^(1/3)`: `C_t = r_eq / r_h`, `C_r = (r_eq / h)^3`); for the sphere
 //! and spheroid the exact drag (factor 1).
 
-use crate::error::require_positive;
+use crate::limits::{self, require_length};
 use crate::{FlagellaError, Result, Vec3};
 use std::f64::consts::PI;
 
@@ -169,18 +169,18 @@ impl HeadShape {
         let f = |k: &str| format!("{field}.{k}");
         match *self {
             HeadShape::Cylinder { radius, height } => {
-                require_positive(&f("radius"), radius)?;
-                require_positive(&f("height"), height)?;
+                require_length(&f("radius"), radius)?;
+                require_length(&f("height"), height)?;
             }
             HeadShape::Sphere { radius } => {
-                require_positive(&f("radius"), radius)?;
+                require_length(&f("radius"), radius)?;
             }
             HeadShape::Spheroid {
                 semi_major,
                 semi_minor,
             } => {
-                require_positive(&f("semi_major"), semi_major)?;
-                require_positive(&f("semi_minor"), semi_minor)?;
+                require_length(&f("semi_major"), semi_major)?;
+                require_length(&f("semi_minor"), semi_minor)?;
                 if semi_minor >= semi_major {
                     return Err(FlagellaError::invalid(
                         f("semi_minor"),
@@ -192,6 +192,12 @@ impl HeadShape {
         }
         Ok(())
     }
+}
+
+/// `0 < value <= high` (finite), naming `field`.
+fn positive_up_to(field: &str, value: f64, high: f64, unit: &str) -> Result<f64> {
+    crate::error::require_positive(field, value)?;
+    limits::require_in(field, value, 0.0, high, unit)
 }
 
 /// The exact Stokes resistance of a prolate spheroid (Chwang & Wu 1975, eqs. for the
@@ -301,15 +307,15 @@ impl Head {
     /// Range checks (fields `head.*`).
     pub fn validate(&self) -> Result<()> {
         self.shape.validate("head")?;
-        require_positive("head.mass", self.mass)?;
-        crate::error::require_non_negative("head.com_offset", self.com_offset)?;
-        require_positive("head.c_t", self.c_t)?;
-        require_positive("head.c_r", self.c_r)?;
-        require_positive("head.c_t_coupled", self.c_t_coupled)?;
-        require_positive("head.c_r_coupled", self.c_r_coupled)?;
-        crate::error::require_non_negative("head.gravity", self.gravity)?;
+        positive_up_to("head.mass", self.mass, limits::MAX_MASS, "kg")?;
+        limits::require_length_or_zero("head.com_offset", self.com_offset)?;
+        positive_up_to("head.c_t", self.c_t, limits::MAX_FACTOR, "")?;
+        positive_up_to("head.c_r", self.c_r, limits::MAX_FACTOR, "")?;
+        positive_up_to("head.c_t_coupled", self.c_t_coupled, limits::MAX_FACTOR, "")?;
+        positive_up_to("head.c_r_coupled", self.c_r_coupled, limits::MAX_FACTOR, "")?;
+        limits::require_in("head.gravity", self.gravity, 0.0, limits::MAX_GRAVITY, "m/s^2")?;
         for (i, v) in self.inertia.iter().enumerate() {
-            require_positive(&format!("head.inertia[{i}]"), *v)?;
+            positive_up_to(&format!("head.inertia[{i}]"), *v, limits::MAX_INERTIA, "kg m^2")?;
         }
         let half = self.shape.half_length();
         if self.com_offset >= half {

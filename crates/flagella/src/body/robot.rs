@@ -142,7 +142,7 @@ impl Robot {
                     "must be a unit vector",
                 ));
             }
-            crate::error::require_finite(&format!("{field}.phase"), f.phase)?;
+            crate::limits::require_angle(&format!("{field}.phase"), f.phase)?;
             f.motor.validate(&super::spin::MotorFields::flagellum(j))?;
             // The helix (beyond the shaft) must lie outside the head.
             let probe = f.position + f.design.shaft_length.max(f.design.filament_radius) * f.direction;

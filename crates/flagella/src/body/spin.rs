@@ -2,7 +2,10 @@
 //! (held or interpolated linearly between rows), with the exact turned angle
 //! `int_0^t omega dt` that sets the flagellum's phase.
 
-use crate::{FlagellaError, Result};
+use crate::{limits, FlagellaError, Result};
+
+/// Most rows of a motor table.
+pub const MAX_TABLE_ROWS: usize = 1_000_000;
 
 /// How a spin table is read between its rows.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize, Default)]
@@ -59,7 +62,7 @@ impl Motor {
     pub fn validate(&self, fields: &MotorFields) -> Result<()> {
         match self {
             Motor::Constant(w) => {
-                crate::error::require_finite(&fields.omega, *w)?;
+                limits::require_spin_rate(&fields.omega, *w)?;
             }
             Motor::Table { times, omegas, .. } => {
                 if times.is_empty() || times.len() != omegas.len() {
@@ -76,17 +79,24 @@ impl Motor {
                         "the first time must be 0",
                     ));
                 }
+                if times.len() > MAX_TABLE_ROWS {
+                    return Err(FlagellaError::invalid(
+                        fields.table_time.clone(),
+                        format!("{} rows", times.len()),
+                        format!("at most {MAX_TABLE_ROWS} rows"),
+                    ));
+                }
                 for w in times.windows(2) {
-                    if w[1].is_nan() || w[1] <= w[0] || !w[1].is_finite() {
+                    if w[1].is_nan() || w[1] <= w[0] || !w[1].is_finite() || w[1] > limits::MAX_DURATION {
                         return Err(FlagellaError::invalid(
                             fields.table_time.clone(),
                             format!("{} after {}", w[1], w[0]),
-                            "times must be finite and strictly increasing (sorted)",
+                            "times must be finite, strictly increasing (sorted) and at most 1e9 s",
                         ));
                     }
                 }
                 for (r, v) in omegas.iter().enumerate() {
-                    crate::error::require_finite(&format!("{}[{r}]", fields.table_omega), *v)?;
+                    limits::require_spin_rate(&format!("{}[{r}]", fields.table_omega), *v)?;
                 }
             }
         }

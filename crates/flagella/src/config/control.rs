@@ -42,6 +42,7 @@ pub struct ControlSection {
     /// Reference points `[time s, pitch rad]`, times non-decreasing (a repeated time is a
     /// step). Default: 5 deg at 0 s, a step to 2 deg at 8 s, a ramp to 6 deg over 14-20 s,
     /// held to 28 s (reachable at 30 rad/s: at most 8.68 deg for the paper's robot).
+    #[serde(deserialize_with = "super::arrays::exact_rows")]
     pub reference: Vec<[f64; 2]>,
     /// `"linear"` (default) or `"step"`.
     pub reference_interpolation: ReferenceInterpolation,
@@ -54,6 +55,7 @@ pub struct ControlSection {
     pub kd: f64,
     /// LQR weights `[pitch 1/rad^2, rate s^2/rad^2, integral 1/(rad^2 s^2)]`; integral 0: no
     /// integral state. Default `[1/(0.5 deg)^2, 0, 1/(0.5 deg)^2]`.
+    #[serde(deserialize_with = "super::arrays::exact")]
     pub lqr_q: [f64; 3],
     /// LQR input weight (s^2/rad^2). Default `1/(30 rad/s)^2`.
     pub lqr_r: f64,
@@ -68,6 +70,7 @@ pub struct ControlSection {
     /// Noise seed. Default 1.
     pub noise_seed: u64,
     /// Disturbance torque pulse `[t_start s, t_end s, torque N m]` about `y_B`. Default none.
+    #[serde(deserialize_with = "super::arrays::exact_option")]
     pub disturbance: Option<[f64; 3]>,
     /// Motor limit |omega_j| (rad/s). Default 30 (the paper's test platform, 0-30 rad/s).
     pub max_spin_rate: f64,
@@ -84,6 +87,7 @@ pub struct ControlSection {
     /// Reference of the paper's example for the inverse-problem report (rad). Default 35 deg.
     pub paper_reference: f64,
     /// Free setup: target direction of the axis `z_B`, inertial. Default [1, 1, 1].
+    #[serde(deserialize_with = "super::arrays::exact")]
     pub target_direction: [f64; 3],
     /// Free setup: tilt gain (1/s). Default 1.
     pub turn_gain: f64,
@@ -136,6 +140,43 @@ impl Default for ControlSection {
     }
 }
 
+/// The `[control]` table of a document, the rest kept aside (read as a document, so that
+/// errors inside `[control]` keep their place).
+#[derive(Deserialize)]
+struct ControlOnly {
+    #[serde(default)]
+    control: Option<ControlSection>,
+    #[serde(flatten)]
+    rest: toml::Table,
+}
+
+/// `source` with the table `name` blanked out (spaces, newlines kept), so that the rest
+/// parses alone with every position unchanged.
+fn without_section(source: &str, name: &str) -> String {
+    use toml::de::{DeTable, DeValue};
+    let Ok(root) = DeTable::parse(source) else {
+        return source.to_string();
+    };
+    let mut ranges = Vec::new();
+    if let Some((key, value)) = root.get_ref().iter().find(|(k, _)| k.get_ref().as_ref() == name) {
+        ranges.push(key.span().start.min(value.span().start)..value.span().end);
+        if let DeValue::Table(table) = value.get_ref() {
+            for (k, v) in table.iter() {
+                ranges.push(k.span().start..v.span().end);
+            }
+        }
+    }
+    let mut bytes = source.as_bytes().to_vec();
+    for range in ranges {
+        for b in &mut bytes[range.start.min(source.len())..range.end.min(source.len())] {
+            if *b != b'\n' {
+                *b = b' ';
+            }
+        }
+    }
+    String::from_utf8(bytes).unwrap_or_else(|_| source.to_string())
+}
+
 /// The whole `flagella control` configuration.
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct ControlConfig {
@@ -161,25 +202,19 @@ pub struct ControlProblem {
 }
 
 impl ControlConfig {
-    /// Parses TOML (a run configuration plus `[control]`).
+    /// Parses TOML (a run configuration plus `[control]`). Both parts are read from the
+    /// source text itself, so every parse or type error carries its line and column.
     pub fn from_toml(source: &str) -> Result<Self> {
-        let mut table: toml::Table = super::from_toml_str(source)?;
-        let section = match table.remove("control") {
-            None => ControlSection::default(),
-            Some(v) => v.try_into().map_err(|e: toml::de::Error| {
-                FlagellaError::parse(format!("in [control]: {}", e.message()))
-            })?,
-        };
-        let duration_given = table
+        let control: ControlOnly = super::from_toml_str(source)?;
+        let run: RunConfig = super::from_toml_str(&without_section(source, "control"))?;
+        let duration_given = control
+            .rest
             .get("time")
             .and_then(|t| t.as_table())
             .is_some_and(|t| t.contains_key("duration"));
-        let run: RunConfig = toml::Value::Table(table)
-            .try_into()
-            .map_err(|e: toml::de::Error| FlagellaError::parse(e.message()))?;
         Ok(ControlConfig {
             run,
-            control: section,
+            control: control.control.unwrap_or_default(),
             duration_given,
         })
     }
@@ -207,41 +242,72 @@ impl ControlConfig {
             };
         }
         let problem = run.build()?;
-        crate::error::require_positive("control.max_spin_rate", c.max_spin_rate)?;
-        crate::error::require_positive("control.max_spin_acceleration", c.max_spin_acceleration)?;
+        use crate::limits::{require_in, MAX_DURATION, MAX_GAIN, MAX_SPIN_RATE};
+        let positive = |field: &str, v: f64, high: f64, unit: &str| -> Result<f64> {
+            crate::error::require_positive(field, v)?;
+            require_in(field, v, 0.0, high, unit)
+        };
+        positive("control.max_spin_rate", c.max_spin_rate, MAX_SPIN_RATE, "rad/s")?;
+        positive(
+            "control.max_spin_acceleration",
+            c.max_spin_acceleration,
+            1e12,
+            "rad/s^2",
+        )?;
         if let Some(f) = c.f_max {
-            crate::error::require_positive("control.f_max", f)?;
+            positive("control.f_max", f, 1e9, "N")?;
         }
         for (name, v) in [("control.kp", c.kp), ("control.ki", c.ki), ("control.kd", c.kd)] {
-            crate::error::require_non_negative(name, v)?;
+            require_in(name, v, 0.0, MAX_GAIN, "")?;
         }
         for (i, v) in c.lqr_q.iter().enumerate() {
-            crate::error::require_non_negative(&format!("control.lqr_q[{i}]"), *v)?;
+            require_in(&format!("control.lqr_q[{i}]"), *v, 0.0, MAX_GAIN, "")?;
         }
-        crate::error::require_positive("control.lqr_r", c.lqr_r)?;
+        require_in("control.lqr_r", c.lqr_r, 1.0 / MAX_GAIN, MAX_GAIN, "s^2/rad^2")?;
         let sample_period = c.sample_period.unwrap_or(problem.time.dt);
-        crate::error::require_positive("control.sample_period", sample_period)?;
-        crate::error::require_non_negative("control.sensor_noise_std", c.sensor_noise_std)?;
-        crate::error::require_non_negative("control.rate_noise_std", c.rate_noise_std)?;
-        crate::error::require_positive("control.settle_tolerance", c.settle_tolerance)?;
-        crate::error::require_finite("control.paper_reference", c.paper_reference)?;
+        positive("control.sample_period", sample_period, MAX_DURATION, "s")?;
+        require_in("control.sensor_noise_std", c.sensor_noise_std, 0.0, 1e3, "rad")?;
+        require_in("control.rate_noise_std", c.rate_noise_std, 0.0, 1e6, "rad/s")?;
+        positive(
+            "control.settle_tolerance",
+            c.settle_tolerance,
+            std::f64::consts::PI,
+            "rad",
+        )?;
+        require_in(
+            "control.paper_reference",
+            c.paper_reference,
+            -std::f64::consts::FRAC_PI_2,
+            std::f64::consts::FRAC_PI_2,
+            "rad",
+        )?;
         if c.identification_omegas.len() < 2
+            || c.identification_omegas.len() > 64
             || c.identification_omegas
                 .iter()
-                .any(|w| !w.is_finite() || *w == 0.0)
+                .any(|w| !w.is_finite() || *w == 0.0 || w.abs() > MAX_SPIN_RATE)
         {
             return Err(FlagellaError::invalid(
                 "control.identification_omegas",
                 format!("{:?}", c.identification_omegas),
-                "needs two or more finite, non-zero rates (rad/s)",
+                "needs 2 to 64 finite, non-zero rates of at most 1e6 rad/s",
             ));
         }
-        if c.identification_samples < 4 {
+        if !(4..=4096).contains(&c.identification_samples) {
             return Err(FlagellaError::invalid(
                 "control.identification_samples",
                 c.identification_samples,
-                "must be at least 4",
+                "must be in 4..=4096",
             ));
+        }
+        for (i, p) in c.reference.iter().enumerate() {
+            require_in(
+                &format!("control.reference[{i}][0]"),
+                p[0],
+                0.0,
+                MAX_DURATION,
+                "s",
+            )?;
         }
         let actuation = match &c.pattern {
             Some(p) => Actuation { pattern: p.clone() },
@@ -250,7 +316,8 @@ impl ControlConfig {
                     "control.pattern",
                     "missing",
                     format!(
-                        "is required for a robot of {} flagella: one weight per flagellum in [-1, 1]                          (the paper's pair uses [1, -1])",
+                        "is required for a robot of {} flagella: one weight per flagellum in [-1, 1] \
+                         (the paper's pair uses [1, -1])",
                         problem.robot.count()
                     ),
                 )
@@ -265,12 +332,12 @@ impl ControlConfig {
         let disturbance = match c.disturbance {
             None => None,
             Some([start, end, torque]) => {
-                if !(start.is_finite() && end.is_finite() && torque.is_finite()) || start < 0.0 || end < start
-                {
+                let bounded = start.is_finite() && end.is_finite() && torque.is_finite();
+                if !bounded || start < 0.0 || end < start || end > MAX_DURATION || torque.abs() > 1e6 {
                     return Err(FlagellaError::invalid(
                         "control.disturbance",
                         format!("[{start}, {end}, {torque}]"),
-                        "must be [t_start >= 0 s, t_end >= t_start s, torque N m]",
+                        "must be [t_start >= 0 s, t_end in [t_start, 1e9] s, |torque| <= 1e6 N m]",
                     ));
                 }
                 Some(Disturbance { start, end, torque })
@@ -332,17 +399,22 @@ impl ControlConfig {
             }
             Setup::Free(_) => {
                 let t = c.target_direction;
-                if !t.iter().all(|v| v.is_finite()) || t.iter().all(|v| *v == 0.0) {
+                if !t.iter().all(|v| v.is_finite() && v.abs() <= 1e6) || t.iter().all(|v| *v == 0.0) {
                     return Err(FlagellaError::invalid(
                         "control.target_direction",
                         format!("{t:?}"),
                         "must be a finite, non-zero vector",
                     ));
                 }
-                crate::error::require_positive("control.turn_gain", c.turn_gain)?;
-                crate::error::require_positive("control.roll_gain", c.roll_gain)?;
-                crate::error::require_non_negative("control.swim_rate", c.swim_rate)?;
-                crate::error::require_positive("control.align_tolerance", c.align_tolerance)?;
+                positive("control.turn_gain", c.turn_gain, 1e6, "1/s")?;
+                positive("control.roll_gain", c.roll_gain, 1e6, "1/s")?;
+                require_in("control.swim_rate", c.swim_rate, 0.0, MAX_SPIN_RATE, "rad/s")?;
+                positive(
+                    "control.align_tolerance",
+                    c.align_tolerance,
+                    std::f64::consts::PI,
+                    "rad",
+                )?;
                 (
                     None,
                     Some(FreeControlOptions {
@@ -381,6 +453,19 @@ mod tests {
         let p = c.build().unwrap();
         assert_eq!(p.run.time.duration, 5.0);
         assert!(ControlConfig::from_toml("[control]\nbogus = 1\n").is_err());
+        // Type errors inside and outside [control] keep their line (defect: the key was lost).
+        for (text, line) in [
+            ("[head]\nmass = 0.1\n[control]\nkp = \"heavy\"\n", 4),
+            ("[control]\nkp = 1.0\n[head]\nmass = \"heavy\"\n", 4),
+        ] {
+            match ControlConfig::from_toml(text) {
+                Err(FlagellaError::Config(crate::error::ConfigError::Parse { line: l, message, .. })) => {
+                    assert_eq!(l, Some(line), "{message}");
+                    assert!(message.contains("heavy"), "{message}");
+                }
+                other => panic!("{other:?}"),
+            }
+        }
         assert!(ControlConfig::from_toml("[bogus]\n").is_err());
         let text = ControlConfig::default().to_toml_string().unwrap();
         assert_eq!(

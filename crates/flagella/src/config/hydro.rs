@@ -44,8 +44,16 @@ impl Default for FluidConfig {
 impl FluidConfig {
     /// Range checks.
     pub fn validate(&self) -> Result<()> {
-        require_positive("fluid.viscosity", self.viscosity)?;
+        let (low, high) = crate::limits::VISCOSITY;
+        crate::limits::require_in("fluid.viscosity", self.viscosity, low, high, "Pa s")?;
         require_positive("fluid.density", self.density)?;
+        crate::limits::require_in(
+            "fluid.density",
+            self.density,
+            0.0,
+            crate::limits::MAX_DENSITY,
+            "kg/m^3",
+        )?;
         Ok(())
     }
 }
@@ -65,6 +73,10 @@ pub struct DiscretizationConfig {
     pub rotlet_correction: bool,
     /// Refuse RSS systems whose estimated 1-norm condition number exceeds this. Default 1e10.
     pub max_condition: f64,
+    /// Memory the dense RSS matrix may take (GB). Default: 90 % of the machine's available
+    /// memory (or the CLI's `--max-memory`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub max_memory_gb: Option<f64>,
 }
 
 impl Default for DiscretizationConfig {
@@ -75,6 +87,7 @@ impl Default for DiscretizationConfig {
             epsilon: None,
             rotlet_correction: false,
             max_condition: 1e10,
+            max_memory_gb: None,
         }
     }
 }
@@ -88,16 +101,25 @@ impl DiscretizationConfig {
                 "both set",
                 "give either `epsilon` (absolute, m) or `epsilon_factor` (times the filament radius), not both",
             )),
-            (Some(f), None) => Ok(Regularization::RadiusFactor(require_positive("discretization.epsilon_factor", f)?)),
-            (None, Some(e)) => Ok(Regularization::Absolute(require_positive("discretization.epsilon", e)?)),
+            (Some(f), None) => Ok(Regularization::RadiusFactor(crate::limits::require_in(
+                "discretization.epsilon_factor",
+                f,
+                1e-3,
+                1e3,
+                "(times the filament radius)",
+            )?)),
+            (None, Some(e)) => Ok(Regularization::Absolute(crate::limits::require_length("discretization.epsilon", e)?)),
             (None, None) => Ok(Regularization::paper()),
         }
     }
 
     /// Range checks.
     pub fn validate(&self) -> Result<()> {
-        require_positive("discretization.segment_length", self.segment_length)?;
+        crate::limits::require_length("discretization.segment_length", self.segment_length)?;
         self.regularization()?;
+        if let Some(gb) = self.max_memory_gb {
+            crate::limits::require_in("discretization.max_memory_gb", gb, 1e-6, 1e6, "GB")?;
+        }
         if !(self.max_condition.is_finite() && self.max_condition > 1.0) {
             return Err(FlagellaError::invalid(
                 "discretization.max_condition",
@@ -116,6 +138,7 @@ impl DiscretizationConfig {
                 rotlet_correction: self.rotlet_correction,
                 check_condition: true,
                 max_condition: self.max_condition,
+                max_memory: self.max_memory_gb.map(|gb| gb * 1e9),
             }),
             ModelName::RftGrayHancock => HydroModel::Rft(RftCoefficients::GrayHancock),
             ModelName::RftLighthill => HydroModel::Rft(RftCoefficients::Lighthill),
@@ -164,10 +187,10 @@ pub struct FilamentConfig {
     /// `"cosine"` (default) or `"uniform"` node spacing. Spheroid only.
     pub spacing: Option<SpheroidSpacing>,
     /// A helix starts at `origin` on its axis; a rod or spheroid is centred on it (m).
-    #[serde(default)]
+    #[serde(default, deserialize_with = "super::arrays::exact")]
     pub origin: [f64; 3],
     /// Axis direction. Default `[0, 0, 1]`.
-    #[serde(default = "default_axis")]
+    #[serde(default = "default_axis", deserialize_with = "super::arrays::exact")]
     pub axis: [f64; 3],
     /// Phase about the axis (rad); irrelevant for the axisymmetric rod and spheroid.
     #[serde(default)]
@@ -262,7 +285,7 @@ pub struct ResistanceConfig {
     #[serde(default)]
     pub model: ModelName,
     /// Point about which torques and rotations are taken (m). Default the origin.
-    #[serde(default)]
+    #[serde(default, deserialize_with = "super::arrays::exact")]
     pub reference_point: [f64; 3],
     /// Fluid.
     #[serde(default)]
@@ -299,13 +322,7 @@ impl ResistanceConfig {
         self.fluid.validate()?;
         self.discretization.validate()?;
         let p = self.reference_point;
-        if !p.iter().all(|c| c.is_finite()) {
-            return Err(FlagellaError::invalid(
-                "reference_point",
-                format!("{p:?}"),
-                "must have finite components",
-            ));
-        }
+        crate::limits::require_point("reference_point", &Vec3::from(p))?;
         if self.filament.is_empty() {
             return Err(FlagellaError::invalid(
                 "filament",

@@ -5,6 +5,7 @@
 //! [`crate::error::ConfigError::InvalidParameter`] naming the dotted field path, which
 //! [`field_location`] maps back to a line and column of the source.
 
+mod arrays;
 mod control;
 mod hydro;
 mod locate;

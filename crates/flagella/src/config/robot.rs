@@ -5,7 +5,7 @@
 use crate::body::{
     Flagellum, FlagellumDesign, Head, HeadShape, Motor, MotorFields, Robot, SpinInterpolation,
 };
-use crate::error::{require_positive, ConfigError};
+use crate::error::ConfigError;
 use crate::geometry::Handedness;
 use crate::{FlagellaError, Result, Vec3};
 use serde::{Deserialize, Serialize};
@@ -53,6 +53,7 @@ pub struct HeadConfig {
     /// Gravity g (m/s^2). Default 9.8.
     pub gravity: f64,
     /// Moments of inertia about the body axes (kg m^2); default: the solid shape.
+    #[serde(deserialize_with = "super::arrays::exact_option")]
     pub inertia: Option<[f64; 3]>,
 }
 
@@ -198,6 +199,7 @@ pub struct FlagellaConfig {
     /// Shaft from the head face to the helix (m). Default 0.005.
     pub shaft_length: f64,
     /// Initial phases (rad). Default [0, 0].
+    #[serde(deserialize_with = "super::arrays::exact")]
     pub phase: [f64; 2],
 }
 
@@ -234,9 +236,9 @@ impl FlagellaConfig {
     pub fn robot(&self, head: Head, motors: [Motor; 2]) -> Result<Robot> {
         let design = self.design();
         design.validate("flagella")?;
-        require_positive("flagella.spacing", self.spacing)?;
+        crate::limits::require_length("flagella.spacing", self.spacing)?;
         for (i, p) in self.phase.iter().enumerate() {
-            crate::error::require_finite(&format!("flagella.phase[{i}]"), *p)?;
+            crate::limits::require_angle(&format!("flagella.phase[{i}]"), *p)?;
         }
         let min_spacing = 2.0 * self.helix_radius + self.filament_radius;
         if self.spacing <= min_spacing {
@@ -259,10 +261,12 @@ impl FlagellaConfig {
 pub struct SpinConfig {
     /// Constant rates of flagellum 1 and 2 (rad/s), positive = counter-clockwise seen from
     /// the head. Default [20.94, -20.94] (counter-rotation, 200 rpm).
+    #[serde(deserialize_with = "super::arrays::exact_option")]
     pub omega: Option<[f64; 2]>,
     /// Table times (s), strictly increasing from 0.
     pub table_time: Option<Vec<f64>>,
     /// Table rows `[omega_1, omega_2]` (rad/s).
+    #[serde(deserialize_with = "super::arrays::exact_rows_option")]
     pub table_omega: Option<Vec<[f64; 2]>>,
     /// `"step"` (default) or `"linear"`.
     pub interpolation: SpinInterpolation,
@@ -334,9 +338,10 @@ impl SpinConfig {
 #[serde(deny_unknown_fields)]
 pub struct FlagellumConfig {
     /// Where the shaft meets the head, body frame (m). Required.
+    #[serde(default, deserialize_with = "super::arrays::exact_option")]
     pub position: Option<[f64; 3]>,
     /// The helix axis, head to tip, body frame (unit vector). Default `[0, 0, 1]`.
-    #[serde(default = "default_direction")]
+    #[serde(default = "default_direction", deserialize_with = "super::arrays::exact")]
     pub direction: [f64; 3],
     /// `"right"` (default) or `"left"`.
     #[serde(default)]
@@ -472,7 +477,7 @@ impl FlagellumConfig {
         crate::geometry::finite_point(&format!("{field}.position"), &position)?;
         let direction =
             crate::geometry::unit_axis(&format!("{field}.direction"), &Vec3::from(self.direction))?;
-        crate::error::require_finite(&format!("{field}.phase"), self.phase)?;
+        crate::limits::require_angle(&format!("{field}.phase"), self.phase)?;
         Ok(Flagellum {
             design,
             position,

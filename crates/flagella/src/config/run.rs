@@ -71,6 +71,7 @@ impl Default for TimeConfig {
 #[serde(deny_unknown_fields, default)]
 pub struct PivotConfig {
     /// Pivot point, body frame (m), in the x_B z_B plane. Default the COG.
+    #[serde(deserialize_with = "super::arrays::exact")]
     pub point: [f64; 3],
     /// Initial pitch (rad). Default 0.
     pub initial_pitch: f64,
@@ -83,10 +84,12 @@ pub struct PivotConfig {
 #[serde(deny_unknown_fields, default)]
 pub struct FreeConfig {
     /// Initial COG position, inertial (m).
+    #[serde(deserialize_with = "super::arrays::exact")]
     pub position: [f64; 3],
     /// Initial pitch about y (rad), used when `orientation` is absent.
     pub initial_pitch: f64,
     /// Initial orientation as a quaternion `[w, x, y, z]` (normalised on use).
+    #[serde(deserialize_with = "super::arrays::exact_option")]
     pub orientation: Option<[f64; 4]>,
 }
 
@@ -225,8 +228,8 @@ impl RunConfig {
                 "y must be 0 (the pivot axis is y_B)",
             ));
         }
-        crate::error::require_finite("pivot.initial_pitch", self.pivot.initial_pitch)?;
-        crate::error::require_finite("pivot.initial_rate", self.pivot.initial_rate)?;
+        crate::limits::require_angle("pivot.initial_pitch", self.pivot.initial_pitch)?;
+        crate::limits::require_spin_rate("pivot.initial_rate", self.pivot.initial_rate)?;
         Ok(PivotSetup {
             pivot: point,
             initial_pitch: self.pivot.initial_pitch,
@@ -241,7 +244,7 @@ impl RunConfig {
         let orientation = match self.free.orientation {
             Some(q) => {
                 let quaternion = nalgebra::Quaternion::new(q[0], q[1], q[2], q[3]);
-                if !q.iter().all(|c| c.is_finite()) || quaternion.norm() == 0.0 {
+                if !q.iter().all(|c| c.is_finite() && c.abs() <= 1e6) || quaternion.norm() < 1e-12 {
                     return Err(FlagellaError::invalid(
                         "free.orientation",
                         format!("{q:?}"),
@@ -251,7 +254,7 @@ impl RunConfig {
                 UnitQuaternion::new_normalize(quaternion)
             }
             None => {
-                crate::error::require_finite("free.initial_pitch", self.free.initial_pitch)?;
+                crate::limits::require_angle("free.initial_pitch", self.free.initial_pitch)?;
                 UnitQuaternion::from_axis_angle(&Vec3::y_axis(), self.free.initial_pitch)
             }
         };
@@ -294,7 +297,10 @@ impl RunConfig {
             None => crate::dynamics::modes::all_patterns(robot.count())?,
         };
         let omega = match m.omega {
-            Some(w) => crate::error::require_positive("modes.omega", w)?,
+            Some(w) => {
+                crate::error::require_positive("modes.omega", w)?;
+                crate::limits::require_spin_rate("modes.omega", w)?
+            }
             None => robot.spin_schedule().max_abs(),
         };
         let samples = m.samples.unwrap_or(32);

@@ -385,9 +385,7 @@ pub fn simulate_pivot(
                 }
                 ControllerKind::OpenLoop => {}
             }
-            while next_sample <= t_old + 1e-9 * dt {
-                next_sample += options.sample_period;
-            }
+            next_sample = super::next_sample_after(next_sample, t_old, options.sample_period, dt);
         }
         let delta = (command - applied).clamp(-du_max * h, du_max * h);
         applied += delta;

@@ -292,9 +292,7 @@ pub fn simulate_free(
             } else {
                 command = w;
             }
-            while next_sample <= t_old + 1e-9 * dt {
-                next_sample += options.sample_period;
-            }
+            next_sample = super::next_sample_after(next_sample, t_old, options.sample_period, dt);
         }
         let mut new_omega = vec![0.0; n_motors];
         for j in 0..n_motors {

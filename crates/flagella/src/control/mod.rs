@@ -97,6 +97,31 @@ impl Actuation {
     }
 }
 
+/// The next sampling instant after the one at `t` on the grid `next + k period`, at most
+/// one per time step: periods below the step (even ones too small to move `next` in floating
+/// point) sample every step.
+pub(crate) fn next_sample_after(next: f64, t: f64, period: f64, dt: f64) -> f64 {
+    let due = t + 1e-9 * dt;
+    let mut next = next;
+    for _ in 0..4 {
+        if next > due {
+            return next;
+        }
+        next += period;
+    }
+    if next > due {
+        next
+    } else {
+        // A period far below the step: the grid point after `t`, or the next step.
+        let grid = ((due / period).floor() + 1.0) * period;
+        if grid > due && grid.is_finite() {
+            grid.min(t + dt)
+        } else {
+            t + dt
+        }
+    }
+}
+
 /// How a reference schedule is read between its points.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
 #[serde(rename_all = "lowercase")]

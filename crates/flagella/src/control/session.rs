@@ -62,8 +62,9 @@ impl ControlOutcome {
 /// Runs the control problem; `progress(step, total)` after every step.
 pub fn run(problem: &ControlProblem, progress: &mut dyn FnMut(usize, usize)) -> Result<ControlOutcome> {
     let simulation = problem.run.simulation();
+    simulation.estimate()?.check()?;
     let idle = crate::body::SpinSchedule::constant(&vec![0.0; simulation.robot.count()]);
-    match &problem.run.setup {
+    let outcome = match &problem.run.setup {
         Setup::Pivot(setup) => {
             let mut model = simulation.pivot_model(setup);
             model.spin = idle;
@@ -79,7 +80,10 @@ pub fn run(problem: &ControlProblem, progress: &mut dyn FnMut(usize, usize)) -> 
             "clamped",
             "control needs a robot that can move: setup = \"pivot\" or \"free\"",
         )),
-    }
+    }?;
+    crate::io::finite::check("the summary", outcome.summary())?;
+    crate::io::finite::check_table("the time series", &outcome.timeseries())?;
+    Ok(outcome)
 }
 
 fn reynolds(problem: &ControlProblem, omega: f64) -> ReynoldsNumbers {

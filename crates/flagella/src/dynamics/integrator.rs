@@ -30,8 +30,21 @@ pub struct TimeStepping {
 impl TimeStepping {
     /// Range checks (fields `time.*`).
     pub fn validate(&self) -> Result<()> {
-        require_positive("time.dt", self.dt)?;
+        crate::limits::require_in(
+            "time.dt",
+            self.dt,
+            crate::limits::MIN_TIME_STEP,
+            crate::limits::MAX_DURATION,
+            "s",
+        )?;
         require_positive("time.duration", self.duration)?;
+        crate::limits::require_in(
+            "time.duration",
+            self.duration,
+            0.0,
+            crate::limits::MAX_DURATION,
+            "s",
+        )?;
         if self.dt > self.duration {
             return Err(FlagellaError::invalid(
                 "time.dt",

@@ -12,6 +12,7 @@
 //! * [`clamped`]: the head held fixed (thrust measurements).
 //! * [`simulation`]: robot + fluid + discretisation + set-up -> a run ([`simulation::Simulation`]).
 //! * [`summary`]: steady state, rise time, oscillation, drift of a run.
+//! * [`resources`]: the cost of a run, estimated and bounded before it starts.
 //!
 //! Fluid inertia is neglected (Stokes flow); the head's own inertia is kept.
 
@@ -22,6 +23,7 @@ pub mod integrator;
 pub mod loads;
 pub mod modes;
 pub mod pivot;
+pub mod resources;
 pub mod simulation;
 pub mod summary;
 

@@ -11,6 +11,7 @@ use super::free::{FreeModel, FreeRun, FreeSetup};
 use super::integrator::{Integrator, TimeStepping};
 use super::loads::{provider_for, DirectLoads, LoadProvider, LoadRequest};
 use super::pivot::{PivotModel, PivotRun, PivotSetup};
+use super::resources::ResourceEstimate;
 use super::summary::{self, ClampedSummary, FreeSummary, PivotSummary, RunInfo};
 use super::{Coupling, ReynoldsNumbers};
 use crate::body::{Robot, SpinSchedule};
@@ -102,6 +103,25 @@ impl SimulationRun {
             SimulationRun::Free { run, .. } => &run.frames,
             SimulationRun::Clamped { run, .. } => &run.frames,
         }
+    }
+
+    /// The time series (`timeseries.csv`).
+    pub fn timeseries(&self) -> crate::io::Table {
+        match self {
+            SimulationRun::Pivot { run, .. } => crate::io::timeseries::pivot(run),
+            SimulationRun::Free { run, .. } => crate::io::timeseries::free(run),
+            SimulationRun::Clamped { run, .. } => crate::io::timeseries::clamped(run),
+        }
+    }
+
+    /// Refuses a run whose summary or time series holds a non-finite number.
+    pub fn check_finite(&self) -> Result<()> {
+        match self {
+            SimulationRun::Pivot { summary, .. } => crate::io::finite::check("the summary", summary)?,
+            SimulationRun::Free { summary, .. } => crate::io::finite::check("the summary", summary)?,
+            SimulationRun::Clamped { summary, .. } => crate::io::finite::check("the summary", summary)?,
+        }
+        crate::io::finite::check_table("the time series", &self.timeseries())
     }
 
     /// The summary as JSON.
@@ -211,8 +231,22 @@ impl Simulation {
         )
     }
 
-    /// Runs the simulation; `progress(step, total)` after every step.
+    /// The estimated cost of the run ([`ResourceEstimate`]).
+    pub fn estimate(&self) -> Result<ResourceEstimate> {
+        ResourceEstimate::new(&self.robot, self.segment_length, &self.time, self.frame_every)
+    }
+
+    /// Runs the simulation; `progress(step, total)` after every step. Refuses first a run
+    /// beyond the resource limits ([`ResourceEstimate::check`]), and at the end one whose
+    /// outputs are not all finite ([`SimulationRun::check_finite`]).
     pub fn run(&self, progress: &mut dyn FnMut(usize, usize)) -> Result<SimulationRun> {
+        self.estimate()?.check()?;
+        let run = self.run_unchecked(progress)?;
+        run.check_finite()?;
+        Ok(run)
+    }
+
+    fn run_unchecked(&self, progress: &mut dyn FnMut(usize, usize)) -> Result<SimulationRun> {
         match &self.setup {
             Setup::Pivot(setup) => {
                 let model = self.pivot_model(setup);

@@ -12,7 +12,7 @@
 //! `shaft_length`. Without a shaft the helix starts at `origin` (on its axis).
 
 use super::{axis_rotation, finite_point, segment_count_for, unit_axis, Filament};
-use crate::error::{require_finite, require_non_negative, require_positive};
+use crate::limits::{require_angle, require_length, require_length_or_zero};
 use crate::{FlagellaError, Result, Vec3};
 use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
@@ -112,12 +112,12 @@ impl Helix {
     /// Checks the parameters; `field` prefixes the names in error messages.
     pub fn validate(&self, field: &str) -> Result<()> {
         let f = |name: &str| format!("{field}.{name}");
-        require_positive(&f("helix_radius"), self.helix_radius)?;
-        require_positive(&f("pitch"), self.pitch)?;
-        require_positive(&f("axial_length"), self.axial_length)?;
-        require_positive(&f("filament_radius"), self.filament_radius)?;
-        require_finite(&f("phase"), self.phase)?;
-        require_non_negative(&f("shaft_length"), self.shaft_length)?;
+        require_length(&f("helix_radius"), self.helix_radius)?;
+        require_length(&f("pitch"), self.pitch)?;
+        require_length(&f("axial_length"), self.axial_length)?;
+        require_length(&f("filament_radius"), self.filament_radius)?;
+        require_angle(&f("phase"), self.phase)?;
+        require_length_or_zero(&f("shaft_length"), self.shaft_length)?;
         finite_point(&f("origin"), &self.origin)?;
         unit_axis(&f("axis"), &self.axis)?;
         if self.filament_radius >= self.helix_radius {
@@ -160,6 +160,8 @@ impl Helix {
         let mut nodes = Vec::with_capacity(n + 3);
         if self.shaft_length > 0.0 {
             let axis = self.axis.normalize();
+            // Bounded like the helix (the count below is the historical ceil, kept exactly).
+            segment_count_for(self.shaft_length.max(segment_length), segment_length, field)?;
             let shaft_segments = (self.shaft_length / segment_length).ceil().max(1.0) as usize;
             for i in 0..=shaft_segments {
                 nodes.push(self.origin + axis * (self.shaft_length * i as f64 / shaft_segments as f64));

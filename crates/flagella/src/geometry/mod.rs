@@ -203,7 +203,27 @@ impl Shape {
 /// Number of equal segments of length at most `segment_length` that cover `length`;
 /// errors if one segment would be longer than the whole piece.
 pub(crate) fn segment_count_for(length: f64, segment_length: f64, field: &str) -> Result<usize> {
-    crate::error::require_positive(&format!("{field}.segment_length"), segment_length)?;
+    crate::limits::require_length("discretization.segment_length", segment_length)?;
+    if !length.is_finite() {
+        return Err(crate::FlagellaError::invalid(
+            field.to_string(),
+            length,
+            "its length overflows: check the geometry keys",
+        ));
+    }
+    let count = length / segment_length;
+    let limit = crate::limits::MAX_NODES_PER_FILAMENT - 1;
+    if count > limit as f64 {
+        return Err(crate::FlagellaError::invalid(
+            "discretization.segment_length",
+            segment_length,
+            format!(
+                "gives {count:.3e} segments on `{field}` (contour length {length:.4e} m), more than the {limit} \
+                 a filament may have: use segment_length >= {:.4e} m",
+                length / limit as f64
+            ),
+        ));
+    }
     if segment_length > length * (1.0 + 1e-12) {
         return Err(crate::FlagellaError::invalid(
             "discretization.segment_length",
@@ -218,25 +238,21 @@ pub(crate) fn segment_count_for(length: f64, segment_length: f64, field: &str) -
 /// Validates a direction vector (finite, non-zero) and returns it normalised.
 pub(crate) fn unit_axis(field: &str, axis: &Vec3) -> Result<Vec3> {
     let norm = axis.norm();
-    if !axis.iter().all(|c| c.is_finite()) || norm == 0.0 {
+    let bounded = axis
+        .iter()
+        .all(|c| c.is_finite() && c.abs() <= crate::limits::MAX_POSITION);
+    if !bounded || norm < 1e-12 {
         return Err(crate::FlagellaError::invalid(
             field,
             format!("[{}, {}, {}]", axis.x, axis.y, axis.z),
-            "must be a finite, non-zero vector",
+            "must be a non-zero vector (length >= 1e-12) with finite components within 1e6",
         ));
     }
     Ok(axis / norm)
 }
 
-/// Validates a position vector (finite).
+/// Validates a position vector (finite, within [`crate::limits::MAX_POSITION`] of the
+/// origin).
 pub fn finite_point(field: &str, p: &Vec3) -> Result<()> {
-    if p.iter().all(|c| c.is_finite()) {
-        Ok(())
-    } else {
-        Err(crate::FlagellaError::invalid(
-            field,
-            format!("[{}, {}, {}]", p.x, p.y, p.z),
-            "must have finite components",
-        ))
-    }
+    crate::limits::require_point(field, p)
 }

@@ -1,7 +1,7 @@
 //! Straight rods of constant radius, centred on their origin.
 
 use super::{axis_rotation, finite_point, segment_count_for, unit_axis, Filament};
-use crate::error::require_positive;
+use crate::limits::require_length;
 use crate::{FlagellaError, Result, Vec3};
 
 /// A straight rod of length `length` along `axis`, centred on `origin`.
@@ -21,8 +21,8 @@ impl Rod {
     /// Checks the parameters.
     pub fn validate(&self, field: &str) -> Result<()> {
         let f = |name: &str| format!("{field}.{name}");
-        require_positive(&f("length"), self.length)?;
-        require_positive(&f("filament_radius"), self.filament_radius)?;
+        require_length(&f("length"), self.length)?;
+        require_length(&f("filament_radius"), self.filament_radius)?;
         if self.filament_radius * 2.0 >= self.length {
             return Err(FlagellaError::invalid(
                 f("filament_radius"),

@@ -5,7 +5,7 @@
 //! proportional to the local radius, slender-body theory reproduces it (Cortez 2018).
 
 use super::{axis_rotation, finite_point, segment_count_for, unit_axis, Filament};
-use crate::error::require_positive;
+use crate::limits::require_length;
 use crate::{FlagellaError, Result, Vec3};
 use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
@@ -54,8 +54,8 @@ impl Spheroid {
     /// Checks the parameters.
     pub fn validate(&self, field: &str) -> Result<()> {
         let f = |name: &str| format!("{field}.{name}");
-        require_positive(&f("semi_major"), self.semi_major)?;
-        require_positive(&f("semi_minor"), self.semi_minor)?;
+        require_length(&f("semi_major"), self.semi_major)?;
+        require_length(&f("semi_minor"), self.semi_minor)?;
         if self.semi_minor >= self.semi_major {
             return Err(FlagellaError::invalid(
                 f("semi_minor"),
@@ -79,7 +79,7 @@ impl Spheroid {
         let uniform = segment_count_for(2.0 * a, segment_length, field)?;
         let n = match self.spacing {
             SpheroidSpacing::Uniform => uniform,
-            SpheroidSpacing::Cosine => ((PI * a / segment_length) * (1.0 - 1e-12)).ceil().max(2.0) as usize,
+            SpheroidSpacing::Cosine => segment_count_for(PI * a, segment_length, field)?.max(2),
         };
         let s_of = |i: usize| match self.spacing {
             SpheroidSpacing::Uniform => -a + 2.0 * a * i as f64 / n as f64,

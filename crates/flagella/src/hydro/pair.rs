@@ -100,6 +100,14 @@ impl PairSolver {
         };
         let base = Shape::Helix(helix.clone()).discretize(segment_length, "flagellum")?;
         let epsilon = segment_epsilons(std::slice::from_ref(&base), &regularization)?.remove(0);
+        let bytes = 3.0 * 8.0 * (3.0 * base.node_count() as f64).powi(2);
+        crate::limits::require_memory(
+            &format!("the pair solver's three blocks of {} nodes", base.node_count()),
+            bytes,
+            crate::limits::memory_limit(),
+            "discretization.segment_length",
+            "use longer segments",
+        )?;
         let self_block = assemble_block(&base.nodes, &base, &epsilon);
         let lu = LuFactor::new(self_block, Par::Seq)?;
         Ok(PairSolver {

@@ -10,7 +10,7 @@ use super::linear::LuFactor;
 use super::rft::RftCoefficients;
 use super::{rss, totals};
 use crate::geometry::Filament;
-use crate::{Mat3, Result, Vec3};
+use crate::{FlagellaError, Mat3, Result, Vec3};
 use faer::{Mat, Par};
 use std::f64::consts::PI;
 
@@ -55,6 +55,8 @@ pub struct RssOptions {
     pub check_condition: bool,
     /// Largest acceptable estimated 1-norm condition number.
     pub max_condition: f64,
+    /// Memory the dense system may take (bytes); `None`: [`crate::limits::memory_limit`].
+    pub max_memory: Option<f64>,
 }
 
 impl Default for RssOptions {
@@ -64,6 +66,7 @@ impl Default for RssOptions {
             rotlet_correction: false,
             check_condition: true,
             max_condition: 1e10,
+            max_memory: None,
         }
     }
 }
@@ -116,6 +119,7 @@ impl HydroSystem {
         let solver = match model {
             HydroModel::Rss(options) => {
                 let epsilon = segment_epsilons(filaments, &options.regularization)?;
+                check_size(filaments, &epsilon, options)?;
                 let a = rss::assemble(filaments, &epsilon);
                 let lu = LuFactor::new(a, par)?;
                 let condition = if options.check_condition {
@@ -308,6 +312,53 @@ pub fn segment_epsilons(filaments: &[Filament], regularization: &Regularization)
                 .collect()
         })
         .collect())
+}
+
+/// Below this segment length over regularization the RSS matrix is numerically singular
+/// (condition number beyond 1e16 for the paper's flagellum, docs/model.md section 2):
+/// refused before anything is assembled when the condition is checked.
+pub const MIN_LENGTH_OVER_EPSILON: f64 = 0.1;
+
+/// The size checks made before assembling: the node count, the memory of the dense matrix
+/// (`8 (3N)^2` bytes, factorised in place) and, when the condition is checked, the
+/// segment length over the regularization.
+fn check_size(filaments: &[Filament], epsilon: &[Vec<f64>], options: &RssOptions) -> Result<()> {
+    let nodes: usize = filaments.iter().map(Filament::node_count).sum();
+    if nodes > crate::limits::MAX_NODES {
+        return Err(FlagellaError::invalid(
+            "discretization.segment_length",
+            format!("{nodes} nodes"),
+            format!(
+                "at most {} nodes in one system: use longer segments",
+                crate::limits::MAX_NODES
+            ),
+        ));
+    }
+    let bytes = 8.0 * (3.0 * nodes as f64).powi(2);
+    let limit = options.max_memory.unwrap_or_else(crate::limits::memory_limit);
+    // The matrix grows like 1/segment_length^2: the longest segment that fits.
+    let scale = (bytes / limit).sqrt();
+    crate::limits::require_memory(
+        &format!("the dense RSS matrix of {nodes} nodes"),
+        bytes,
+        limit,
+        "discretization.segment_length",
+        &format!("use segments about {scale:.2} times longer, or fewer or shorter filaments"),
+    )?;
+    if options.check_condition {
+        let ratio = min_length_over_epsilon(filaments, epsilon);
+        if ratio < MIN_LENGTH_OVER_EPSILON {
+            return Err(FlagellaError::invalid(
+                "discretization.segment_length",
+                format!("segment length / epsilon = {ratio:.3e}"),
+                format!(
+                    "below {MIN_LENGTH_OVER_EPSILON} the RSS matrix is numerically singular: use segments at \
+                     least 0.5 epsilon long, or a smaller epsilon"
+                ),
+            ));
+        }
+    }
+    Ok(())
 }
 
 fn min_length_over_epsilon(filaments: &[Filament], epsilon: &[Vec<f64>]) -> f64 {

@@ -2,6 +2,7 @@
 //! ParaView.
 
 pub mod atomic;
+pub mod finite;
 pub mod frames;
 pub mod table;
 pub mod timeseries;

@@ -85,12 +85,25 @@ fn csv_field(s: &str) -> String {
     }
 }
 
-/// Merges the point files of `dir` into `results.csv` (or `csv`) and `results.json` (next to
-/// the CSV, same stem). Refuses if any point is missing, saying how many. Rows are sorted by
+/// Merges the point files of `dir` into `results.csv` and `results.json` in `dir` (or in the
+/// directory `out`, created if needed; never the sweep's `points` directory). Refuses if any
+/// point is missing, saying how many. Rows are sorted by
 /// index; columns are `index`, the axis keys, the outputs (first appearance in index order)
 /// and `error`; numbers are written exactly (shortest round trip, `{:e}`). Identical point
 /// files give identical bytes.
-pub fn merge(dir: &Path, csv: Option<&Path>) -> Result<MergeReport> {
+pub fn merge(dir: &Path, out: Option<&Path>) -> Result<MergeReport> {
+    let out_dir = out.unwrap_or(dir);
+    let inside_points = |p: &Path| {
+        let points = dir.join("points");
+        let canonical = |q: &Path| q.canonicalize().unwrap_or_else(|_| q.to_path_buf());
+        canonical(p).starts_with(canonical(&points))
+    };
+    if inside_points(out_dir) {
+        return Err(FlagellaError::io_message(
+            out_dir,
+            "is the sweep's points directory: merge results elsewhere (--out names a directory)",
+        ));
+    }
     let (manifest, results) = read_results(dir)?;
     let mut outputs: Vec<String> = Vec::new();
     for r in &results {
@@ -119,10 +132,8 @@ pub fn merge(dir: &Path, csv: Option<&Path>) -> Result<MergeReport> {
         text.push_str(&row.join(","));
         text.push('\n');
     }
-    let csv_path = csv
-        .map(Path::to_path_buf)
-        .unwrap_or_else(|| dir.join("results.csv"));
-    let json_path = csv_path.with_extension("json");
+    let csv_path = out_dir.join("results.csv");
+    let json_path = out_dir.join("results.json");
     let summary = Summary {
         format: FORMAT_VERSION,
         name: &manifest.name,
@@ -275,11 +286,13 @@ mod tests {
         .replace("HASH", plan.hash());
         assert_eq!(json, expected);
 
-        // Elsewhere: the parent is created, the JSON goes next to the CSV, same bytes.
-        let out = dir.join("elsewhere/deeper/all.csv");
+        // Elsewhere: the directory is created, same bytes; never into the points.
+        let out = dir.join("elsewhere/deeper");
         let moved = merge(&dir, Some(&out)).unwrap();
-        assert_eq!(moved.json, dir.join("elsewhere/deeper/all.json"));
-        assert_eq!(std::fs::read_to_string(&out).unwrap(), csv);
+        assert_eq!(moved.json, out.join("results.json"));
+        assert_eq!(std::fs::read_to_string(out.join("results.csv")).unwrap(), csv);
+        let e = merge(&dir, Some(&dir.join("points"))).unwrap_err().to_string();
+        assert!(e.contains("points directory"), "{e}");
         assert_eq!(std::fs::read_to_string(&moved.json).unwrap(), json);
 
         // read_results: in index order, as written.
