@@ -8,6 +8,7 @@ use crate::diagnostics::load_config;
 use crate::progress::bar;
 use flagella::config::{ControlConfig, ControlProblem};
 use flagella::control::session::{self, ControlOutcome};
+use flagella::io::output::OutputDir;
 use flagella::io::{atomic, Table};
 use flagella_plot::{line_plot, LinePlot, Series, Style};
 use std::path::Path;
@@ -20,11 +21,12 @@ pub fn load(path: Option<&Path>) -> miette::Result<(ControlConfig, ControlProble
 /// Runs the verb.
 pub fn run(path: Option<&Path>, out: &Path) -> miette::Result<()> {
     let (config, problem) = load(path)?;
-    std::fs::create_dir_all(out)
-        .map_err(|e| miette::miette!("cannot create output directory {}: {e}", out.display()))?;
-    write_outcome(&problem, out).map_err(|e| miette::miette!("{e:#}"))?;
+    let dir = OutputDir::create(out).map_err(|e| miette::miette!("{e}"))?;
+    write_outcome(&problem, dir.path()).map_err(|e| miette::miette!("{e:#}"))?;
     let text = config.to_toml_string().map_err(|e| miette::miette!("{e}"))?;
-    atomic::write(&out.join("config_used.toml"), text.as_bytes()).map_err(|e| miette::miette!("{e}"))?;
+    atomic::write(&dir.path().join("config_used.toml"), text.as_bytes())
+        .map_err(|e| miette::miette!("{e}"))?;
+    dir.commit().map_err(|e| miette::miette!("{e}"))?;
     eprintln!("wrote {}", out.display());
     Ok(())
 }

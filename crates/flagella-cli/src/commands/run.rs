@@ -6,6 +6,7 @@ use crate::diagnostics::load_config;
 use crate::progress::bar;
 use flagella::config::{RunConfig, RunProblem};
 use flagella::dynamics::simulation::{Simulation, SimulationRun};
+use flagella::io::output::OutputDir;
 use flagella::io::{atomic, Table};
 use flagella_plot::{line_plot, LinePlot, Series, Style};
 use std::path::Path;
@@ -18,13 +19,14 @@ pub fn load(path: Option<&Path>) -> miette::Result<(RunConfig, RunProblem)> {
 /// Runs the verb.
 pub fn run(path: Option<&Path>, out: &Path) -> miette::Result<()> {
     let (config, problem) = load(path)?;
-    std::fs::create_dir_all(out)
-        .map_err(|e| miette::miette!("cannot create output directory {}: {e}", out.display()))?;
     let simulation = problem.simulation();
-    simulate_and_write(&simulation, out).map_err(|e| miette::miette!("{e:#}"))?;
+    // Everything goes to a staging directory that replaces `out` only when complete.
+    let dir = OutputDir::create(out).map_err(|e| miette::miette!("{e}"))?;
+    simulate_and_write(&simulation, dir.path()).map_err(|e| miette::miette!("{e:#}"))?;
     let config_copy = toml::to_string_pretty(&config).map_err(|e| miette::miette!("{e}"))?;
-    atomic::write(&out.join("config_used.toml"), config_copy.as_bytes())
+    atomic::write(&dir.path().join("config_used.toml"), config_copy.as_bytes())
         .map_err(|e| miette::miette!("{e}"))?;
+    dir.commit().map_err(|e| miette::miette!("{e}"))?;
     eprintln!("wrote {}", out.display());
     Ok(())
 }

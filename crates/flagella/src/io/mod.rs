@@ -4,6 +4,7 @@
 pub mod atomic;
 pub mod finite;
 pub mod frames;
+pub mod output;
 pub mod table;
 pub mod timeseries;
 pub mod vtk;
