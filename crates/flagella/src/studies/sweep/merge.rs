@@ -11,7 +11,7 @@ use serde::Serialize;
 use std::path::{Path, PathBuf};
 
 /// Reads the manifest and every point result of `dir`, in index order; refuses (saying how
-/// many and which) if any point is missing or unreadable.
+/// many and which) if any point is missing, unreadable or fails its checksum.
 pub fn read_results(dir: &Path) -> Result<(Manifest, Vec<PointResult>)> {
     let manifest = Manifest::read(dir)?;
     let mut results = Vec::with_capacity(manifest.points);
@@ -27,7 +27,7 @@ pub fn read_results(dir: &Path) -> Result<(Manifest, Vec<PointResult>)> {
         return Err(FlagellaError::io_message(
             dir,
             format!(
-                "{} of {} points are missing or unreadable (first: {}{}); run the missing shards \
+                "{} of {} points are missing, unreadable or corrupt (checksum) (first: {}{}); run the missing shards \
                  (`flagella sweep` resumes) before merging",
                 missing.len(),
                 manifest.points,
@@ -224,7 +224,7 @@ mod tests {
         let e = merge(&dir, None).unwrap_err().to_string();
         assert!(
             e.ends_with(
-                "1 of 3 points are missing or unreadable (first: 0); run the missing shards \
+                "1 of 3 points are missing, unreadable or corrupt (checksum) (first: 0); run the missing shards \
                  (`flagella sweep` resumes) before merging"
             ),
             "{e}"
@@ -308,7 +308,7 @@ mod tests {
         std::fs::write(point_path(&dir, 0), "{").unwrap();
         let e = read_results(&dir).unwrap_err().to_string();
         assert!(
-            e.contains("2 of 3 points are missing or unreadable (first: 0, 2);"),
+            e.contains("2 of 3 points are missing, unreadable or corrupt (checksum) (first: 0, 2);"),
             "{e}"
         );
         std::fs::remove_dir_all(&dir).unwrap();

@@ -105,6 +105,26 @@ struct PointFile {
     coordinates: Vec<(String, String)>,
     outputs: Vec<(String, String)>,
     error: Option<String>,
+    /// SHA-256 of the file's text without this field: a changed digit is detected.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    checksum: Option<String>,
+}
+
+impl PointFile {
+    /// The pretty JSON without the checksum, and its SHA-256.
+    fn body_and_checksum(&self) -> Option<(String, String)> {
+        let body = PointFile {
+            checksum: None,
+            coordinates: self.coordinates.clone(),
+            outputs: self.outputs.clone(),
+            error: self.error.clone(),
+            hash: self.hash.clone(),
+            ..*self
+        };
+        let text = serde_json::to_string_pretty(&body).ok()? + "\n";
+        let sum = crate::io::output::sha256_hex(text.as_bytes());
+        Some((text, sum))
+    }
 }
 
 /// The file of point `index`: `DIR/points/point_NNNNNN.json`.
@@ -118,6 +138,11 @@ pub fn read_point(dir: &Path, hash: &str, index: usize) -> Option<PointResult> {
     let text = std::fs::read_to_string(point_path(dir, index)).ok()?;
     let file: PointFile = serde_json::from_str(&text).ok()?;
     if file.format != FORMAT_VERSION || file.hash != hash || file.index != index {
+        return None;
+    }
+    // A file without its checksum, or whose contents changed, is not a finished point.
+    let (_, sum) = file.body_and_checksum()?;
+    if file.checksum.as_deref() != Some(sum.as_str()) {
         return None;
     }
     let mut outputs = Vec::with_capacity(file.outputs.len());
@@ -154,6 +179,14 @@ pub(crate) fn write_point(dir: &Path, plan: &SweepPlan, result: &PointResult) ->
             .map(|(n, v)| (n.clone(), format_number(*v)))
             .collect(),
         error: result.error.clone(),
+        checksum: None,
+    };
+    let (_, sum) = file
+        .body_and_checksum()
+        .ok_or_else(|| FlagellaError::parse("cannot serialise a point result"))?;
+    let file = PointFile {
+        checksum: Some(sum),
+        ..file
     };
     let text = serde_json::to_string_pretty(&file).map_err(|e| FlagellaError::parse(e.to_string()))? + "\n";
     atomic::write(&point_path(dir, result.index), text.as_bytes())
@@ -278,10 +311,17 @@ mod tests {
       "inf"
     ]
   ],
-  "error": "partial"
+  "error": "partial",
+  "checksum": "CHECKSUM"
 }
 "#
         .replace("HASH", plan.hash());
+        // The checksum is the SHA-256 of the same text without its line (computed
+        // independently: Python's hashlib gives 349fe9b7... for the plan hash 3c46e8cca1f6bbb5).
+        let body = expected.replace(",\n  \"checksum\": \"CHECKSUM\"", "");
+        let expected = expected.replace("CHECKSUM", &crate::io::output::sha256_hex(body.as_bytes()));
+        assert_eq!(plan.hash(), "3c46e8cca1f6bbb5");
+        assert!(expected.contains("349fe9b72148c93fea4335dc467d4cc986c49aaaf27f1838dafbff70dc5f2bce"));
         assert_eq!(text, expected);
         assert_eq!(names(&dir.join("points")), ["point_000001.json"]);
         assert_eq!(read_point(&dir, plan.hash(), 1), Some(result));
@@ -293,10 +333,17 @@ mod tests {
         assert_eq!(read_point(&dir, plan.hash(), 0), None);
         std::fs::write(point_path(&dir, 0), &text[..text.len() / 2]).unwrap();
         assert_eq!(read_point(&dir, plan.hash(), 0), None);
-        let mut other = text.replace("\"index\": 1", "\"index\": 0");
-        assert!(read_point_text(&dir, plan.hash(), &other).is_some());
-        other = other.replace("\"1.5e-3\"", "\"1.5e-3x\"");
-        assert!(read_point_text(&dir, plan.hash(), &other).is_none());
+        // The checksum covers every field: a moved file, a changed digit or a file without
+        // its checksum is not a finished point (resume recomputes it, merge refuses).
+        let moved = text.replace("\"index\": 1", "\"index\": 0");
+        assert!(read_point_text(&dir, plan.hash(), &moved).is_none());
+        let digit = text.replace("\"1.5e-3\"", "\"1.6e-3\"");
+        std::fs::write(point_path(&dir, 1), &digit).unwrap();
+        assert_eq!(read_point(&dir, plan.hash(), 1), None);
+        std::fs::write(point_path(&dir, 1), &body).unwrap();
+        assert_eq!(read_point(&dir, plan.hash(), 1), None);
+        std::fs::write(point_path(&dir, 1), &text).unwrap();
+        assert!(read_point(&dir, plan.hash(), 1).is_some());
         let version = text
             .replace("\"index\": 1", "\"index\": 0")
             .replace("\"format\": 1", "\"format\": 2");
