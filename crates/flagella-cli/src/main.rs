@@ -15,6 +15,10 @@ use std::process::ExitCode;
 #[derive(Parser, Debug)]
 #[command(name = "flagella", version, about, long_about = None)]
 struct Cli {
+    /// Memory a computation may use (GB); default: 90 % of the machine's available memory.
+    /// Runs that need more are refused before they start, naming the key to change.
+    #[arg(long, global = true, value_name = "GB")]
+    max_memory: Option<f64>,
     #[command(subcommand)]
     command: Command,
 }
@@ -91,6 +95,13 @@ enum Command {
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
+    if let Some(gb) = cli.max_memory {
+        if !(gb.is_finite() && (1e-6..=1e6).contains(&gb)) {
+            eprintln!("--max-memory must be a number of GB in [1e-6, 1e6], not {gb}");
+            return ExitCode::from(2);
+        }
+        flagella::limits::set_memory_limit(Some((gb * 1e9) as u64));
+    }
     let result = match &cli.command {
         Command::Resistance { config } => commands::resistance::run(config),
         Command::Run { config, out } => commands::run::run(config.as_deref(), out),

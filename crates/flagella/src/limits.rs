@@ -35,6 +35,17 @@ fn available_memory() -> Option<f64> {
     Some(kb * 1024.0)
 }
 
+/// `bytes` in GB, MB or kB, whichever reads best.
+pub fn bytes_text(bytes: f64) -> String {
+    if bytes >= 1e9 {
+        format!("{:.3} GB", bytes / 1e9)
+    } else if bytes >= 1e6 {
+        format!("{:.3} MB", bytes / 1e6)
+    } else {
+        format!("{:.3} kB", bytes / 1e3)
+    }
+}
+
 /// Refuses `bytes` of memory for `what` beyond `limit`, saying what to change (`advice`).
 pub fn require_memory(what: &str, bytes: f64, limit: f64, key: &str, advice: &str) -> Result<()> {
     if bytes <= limit {
@@ -42,11 +53,11 @@ pub fn require_memory(what: &str, bytes: f64, limit: f64, key: &str, advice: &st
     }
     Err(FlagellaError::invalid(
         key,
-        format!("{what} needs {:.3} GB", bytes / 1e9),
+        format!("{what} needs {}", bytes_text(bytes)),
         format!(
-            "beyond the memory limit of {:.3} GB (the machine's available memory, or \
+            "beyond the memory limit of {} (the machine's available memory, or \
              discretization.max_memory_gb / --max-memory): {advice}",
-            limit / 1e9
+            bytes_text(limit)
         ),
     ))
 }
@@ -61,14 +72,14 @@ pub const MAX_POSITION: f64 = 1e6;
 pub const VISCOSITY: (f64, f64) = (1e-9, 1e12);
 /// Largest density (kg/m^3).
 pub const MAX_DENSITY: f64 = 1e6;
-/// Largest mass (kg).
-pub const MAX_MASS: f64 = 1e6;
-/// Largest moment of inertia (kg m^2).
-pub const MAX_INERTIA: f64 = 1e9;
+/// Mass range (kg): from a bacterium (1e-15) to a tonne.
+pub const MASS: (f64, f64) = (1e-18, 1e6);
+/// Moment-of-inertia range (kg m^2).
+pub const INERTIA: (f64, f64) = (1e-40, 1e9);
 /// Largest gravitational acceleration (m/s^2).
 pub const MAX_GRAVITY: f64 = 1e4;
-/// Largest drag factor (dimensionless).
-pub const MAX_FACTOR: f64 = 1e6;
+/// Drag-factor range (dimensionless).
+pub const FACTOR: (f64, f64) = (1e-6, 1e6);
 /// Largest spin rate (rad/s).
 pub const MAX_SPIN_RATE: f64 = 1e6;
 /// Largest angle (rad) of a phase or an initial pitch.

@@ -340,28 +340,36 @@ phase_samples = 4
 segment_length = 0.01
 [[axis]]
 key = "head.mass"
-values = [-1.0, 0.1]
+values = [0.1, -1.0]
 "#,
     )
     .unwrap();
     let dir = fresh_dir("errors");
     let report = run_sweep(&plan, &dir, &SweepOptions::default(), &no_progress).unwrap();
     assert_eq!((report.computed, report.errors), (2, 1));
-    let bad = flagella::studies::sweep::read_point(&dir, plan.hash(), 0).unwrap();
+    let bad = flagella::studies::sweep::read_point(&dir, plan.hash(), 1).unwrap();
     assert!(
         bad.error.as_deref().unwrap().contains("head.mass"),
         "{:?}",
         bad.error
     );
     assert!(bad.outputs.is_empty());
-    let good = flagella::studies::sweep::read_point(&dir, plan.hash(), 1).unwrap();
+    let good = flagella::studies::sweep::read_point(&dir, plan.hash(), 0).unwrap();
     assert!(good.error.is_none(), "{:?}", good.error);
     let pitch = good.output("steady_pitch_analytic_rad").unwrap();
     assert!(pitch.is_finite() && pitch != 0.0);
     let m = merge(&dir, None).unwrap();
     assert_eq!(m.errors, 1);
     let csv = String::from_utf8(read(dir.join("results.csv"))).unwrap();
-    assert!(csv.lines().nth(1).unwrap().contains("head.mass"));
+    assert!(csv.lines().nth(2).unwrap().contains("head.mass"));
+    // A first point that cannot run is refused before anything runs, naming the key.
+    let first =
+        SweepPlan::from_toml("name = \"x\"\n[base.discretization]\nsegment_length = nan\n").unwrap_err();
+    assert_eq!(
+        first.field(),
+        Some("base.discretization.segment_length"),
+        "{first}"
+    );
 }
 
 #[test]

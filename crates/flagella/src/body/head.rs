@@ -194,12 +194,6 @@ impl HeadShape {
     }
 }
 
-/// `0 < value <= high` (finite), naming `field`.
-fn positive_up_to(field: &str, value: f64, high: f64, unit: &str) -> Result<f64> {
-    crate::error::require_positive(field, value)?;
-    limits::require_in(field, value, 0.0, high, unit)
-}
-
 /// The exact Stokes resistance of a prolate spheroid (Chwang & Wu 1975, eqs. for the
 /// translating and rotating spheroid; Kim & Karrila 1991, ch. 3): force per speed along and
 /// across the axis (N s/m), torque per angular speed about and across the axis (N m s).
@@ -307,15 +301,18 @@ impl Head {
     /// Range checks (fields `head.*`).
     pub fn validate(&self) -> Result<()> {
         self.shape.validate("head")?;
-        positive_up_to("head.mass", self.mass, limits::MAX_MASS, "kg")?;
+        let within = |field: &str, v: f64, (low, high): (f64, f64), unit: &str| {
+            limits::require_in(field, v, low, high, unit)
+        };
+        within("head.mass", self.mass, limits::MASS, "kg")?;
         limits::require_length_or_zero("head.com_offset", self.com_offset)?;
-        positive_up_to("head.c_t", self.c_t, limits::MAX_FACTOR, "")?;
-        positive_up_to("head.c_r", self.c_r, limits::MAX_FACTOR, "")?;
-        positive_up_to("head.c_t_coupled", self.c_t_coupled, limits::MAX_FACTOR, "")?;
-        positive_up_to("head.c_r_coupled", self.c_r_coupled, limits::MAX_FACTOR, "")?;
+        within("head.c_t", self.c_t, limits::FACTOR, "")?;
+        within("head.c_r", self.c_r, limits::FACTOR, "")?;
+        within("head.c_t_coupled", self.c_t_coupled, limits::FACTOR, "")?;
+        within("head.c_r_coupled", self.c_r_coupled, limits::FACTOR, "")?;
         limits::require_in("head.gravity", self.gravity, 0.0, limits::MAX_GRAVITY, "m/s^2")?;
         for (i, v) in self.inertia.iter().enumerate() {
-            positive_up_to(&format!("head.inertia[{i}]"), *v, limits::MAX_INERTIA, "kg m^2")?;
+            within(&format!("head.inertia[{i}]"), *v, limits::INERTIA, "kg m^2")?;
         }
         let half = self.shape.half_length();
         if self.com_offset >= half {

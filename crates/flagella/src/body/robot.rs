@@ -148,11 +148,11 @@ impl Robot {
             let probe = f.position + f.design.shaft_length.max(f.design.filament_radius) * f.direction;
             if self.head.shape.contains(&probe) {
                 return Err(FlagellaError::invalid(
-                    format!("{field}.direction"),
-                    format!("[{}, {}, {}]", f.direction.x, f.direction.y, f.direction.z),
+                    format!("{field}.position"),
+                    format!("[{}, {}, {}]", f.position.x, f.position.y, f.position.z),
                     format!(
-                        "points into the {} head from {field}.position: flagella must point away from \
-                         the head",
+                        "the flagellum runs into the {} head: its shaft must start on or outside the \
+                         head's surface and point away from it (see {field}.direction)",
                         self.head.shape.name()
                     ),
                 ));
@@ -301,7 +301,7 @@ mod tests {
         assert_eq!(r.validate().unwrap_err().field(), Some("flagellum[1].position"));
         let mut r = Robot::paper();
         r.flagella[0].direction = -Vec3::z();
-        assert_eq!(r.validate().unwrap_err().field(), Some("flagellum[0].direction"));
+        assert_eq!(r.validate().unwrap_err().field(), Some("flagellum[0].position"));
         // Tilted axes crossing each other.
         let mut r = Robot::paper();
         r.flagella[0].direction = Vec3::new(-0.3, 0.0, 1.0).normalize();

@@ -233,6 +233,16 @@ impl ControlConfig {
     /// Validates everything.
     pub fn build(&self) -> Result<ControlProblem> {
         let c = &self.control;
+        // The reference's times set the default duration: checked first.
+        for (i, p) in c.reference.iter().enumerate() {
+            crate::limits::require_in(
+                &format!("control.reference[{i}][0]"),
+                p[0],
+                0.0,
+                crate::limits::MAX_DURATION,
+                "s",
+            )?;
+        }
         let mut run = self.run.clone();
         if !self.duration_given {
             run.time.duration = match run.setup {

@@ -1,7 +1,7 @@
 //! Configuration of the hydrodynamic core: fluid, discretisation, model, filaments, and the
 //! `flagella resistance` problem built from them.
 
-use crate::error::{require_finite, require_positive};
+use crate::error::require_finite;
 use crate::geometry::{Filament, Handedness, Helix, Rod, Shape, Spheroid, SpheroidSpacing};
 use crate::hydro::{HydroModel, Regularization, RftCoefficients, RssOptions};
 use crate::{FlagellaError, Result, Vec3};
@@ -46,11 +46,10 @@ impl FluidConfig {
     pub fn validate(&self) -> Result<()> {
         let (low, high) = crate::limits::VISCOSITY;
         crate::limits::require_in("fluid.viscosity", self.viscosity, low, high, "Pa s")?;
-        require_positive("fluid.density", self.density)?;
         crate::limits::require_in(
             "fluid.density",
             self.density,
-            0.0,
+            1e-6,
             crate::limits::MAX_DENSITY,
             "kg/m^3",
         )?;

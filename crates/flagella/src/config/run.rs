@@ -318,13 +318,32 @@ impl RunConfig {
         })
     }
 
+    /// An error about `flagellum[j].<key>` of the shorthand pair renamed `flagella.<key>`
+    /// (the section the user wrote).
+    fn shorthand_field(&self, e: FlagellaError) -> FlagellaError {
+        match e {
+            FlagellaError::Config(crate::error::ConfigError::InvalidParameter {
+                field,
+                value,
+                allowed,
+            }) if self.uses_pair_shorthand() && field.starts_with("flagellum[") => {
+                let key = field.split_once("].").map_or("", |(_, k)| k);
+                FlagellaError::invalid(format!("flagella.{key}"), value, allowed)
+            }
+            other => other,
+        }
+    }
+
     /// Validates everything.
     pub fn build(&self) -> Result<RunProblem> {
         self.fluid.validate()?;
         self.discretization.validate()?;
         let robot = self.robot()?;
-        // Discretise once to check the segment length against every flagellum.
-        robot.flagella_at(&robot.initial_phases(), self.discretization.segment_length)?;
+        // Discretise once to check the segment length against every flagellum (errors of
+        // the shorthand pair named by its own section).
+        robot
+            .flagella_at(&robot.initial_phases(), self.discretization.segment_length)
+            .map_err(|e| self.shorthand_field(e))?;
         let time = TimeStepping {
             dt: self.time.dt,
             duration: self.time.duration,

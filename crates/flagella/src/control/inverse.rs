@@ -107,11 +107,11 @@ pub fn solve(
     if u.abs() > u_max * (1.0 + 1e-12) {
         let binding = if u_max < limits.max_spin_rate {
             format!(
-                "the thrust limit control.f_max = {:?} N",
+                "the thrust limit `control.f_max` = {:?} N",
                 limits.f_max.unwrap_or(f64::NAN)
             )
         } else {
-            format!("control.max_spin_rate = {} rad/s", limits.max_spin_rate)
+            format!("`control.max_spin_rate` = {:e} rad/s", limits.max_spin_rate)
         };
         return Err(FlagellaError::unreachable(
             format!(

@@ -7,7 +7,6 @@
 //! loads evaluated at the new time. The overdamped limit `I -> 0`
 //! (`c beta' = tau - k sin(beta)`) is offered too, with the same BDF2 scheme.
 
-use crate::error::require_positive;
 use crate::{FlagellaError, Result};
 use serde::{Deserialize, Serialize};
 
@@ -30,26 +29,14 @@ pub struct TimeStepping {
 impl TimeStepping {
     /// Range checks (fields `time.*`).
     pub fn validate(&self) -> Result<()> {
-        crate::limits::require_in(
-            "time.dt",
-            self.dt,
-            crate::limits::MIN_TIME_STEP,
-            crate::limits::MAX_DURATION,
-            "s",
-        )?;
-        require_positive("time.duration", self.duration)?;
-        crate::limits::require_in(
-            "time.duration",
-            self.duration,
-            0.0,
-            crate::limits::MAX_DURATION,
-            "s",
-        )?;
+        use crate::limits::{require_in, MAX_DURATION, MIN_TIME_STEP};
+        require_in("time.duration", self.duration, MIN_TIME_STEP, MAX_DURATION, "s")?;
+        require_in("time.dt", self.dt, MIN_TIME_STEP, MAX_DURATION, "s")?;
         if self.dt > self.duration {
             return Err(FlagellaError::invalid(
                 "time.dt",
                 self.dt,
-                format!("must not exceed time.duration = {}", self.duration),
+                format!("must not exceed time.duration = {:e} s", self.duration),
             ));
         }
         if self.output_every == 0 {

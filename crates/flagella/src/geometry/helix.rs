@@ -155,13 +155,18 @@ impl Helix {
     pub fn discretize(&self, segment_length: f64, field: &str) -> Result<Filament> {
         self.validate(field)?;
         let contour = self.helical_contour_length();
-        let n = segment_count_for(contour, segment_length, field)?;
+        let n = segment_count_for(contour, segment_length, field, "axial_length")?;
         let t_end = 2.0 * PI * self.turns();
         let mut nodes = Vec::with_capacity(n + 3);
         if self.shaft_length > 0.0 {
             let axis = self.axis.normalize();
             // Bounded like the helix (the count below is the historical ceil, kept exactly).
-            segment_count_for(self.shaft_length.max(segment_length), segment_length, field)?;
+            segment_count_for(
+                self.shaft_length.max(segment_length),
+                segment_length,
+                field,
+                "shaft_length",
+            )?;
             let shaft_segments = (self.shaft_length / segment_length).ceil().max(1.0) as usize;
             for i in 0..=shaft_segments {
                 nodes.push(self.origin + axis * (self.shaft_length * i as f64 / shaft_segments as f64));
@@ -227,8 +232,14 @@ mod tests {
         let mut h = Helix::paper_table1();
         h.pitch = f64::NAN;
         assert_eq!(h.validate("f").unwrap_err().field(), Some("f.pitch"));
+        // A segment longer than the filament names the segment length and the filament's
+        // length key; a number of segments beyond the budget names the segment length.
         let h = Helix::paper_table1();
         let e = h.discretize(1.0, "f").unwrap_err();
         assert_eq!(e.field(), Some("discretization.segment_length"));
+        assert!(e.to_string().contains("axial_length"), "{e}");
+        let e = h.discretize(1e-9, "f").unwrap_err();
+        assert_eq!(e.field(), Some("discretization.segment_length"));
+        assert!(e.to_string().contains("use segment_length >="), "{e}");
     }
 }

@@ -201,8 +201,14 @@ impl Shape {
 }
 
 /// Number of equal segments of length at most `segment_length` that cover `length`;
-/// errors if one segment would be longer than the whole piece.
-pub(crate) fn segment_count_for(length: f64, segment_length: f64, field: &str) -> Result<usize> {
+/// errors if one segment would be longer than the whole piece (naming `field.length_key`,
+/// the shape's key that sets its length) or if there would be too many.
+pub(crate) fn segment_count_for(
+    length: f64,
+    segment_length: f64,
+    field: &str,
+    length_key: &str,
+) -> Result<usize> {
     crate::limits::require_length("discretization.segment_length", segment_length)?;
     if !length.is_finite() {
         return Err(crate::FlagellaError::invalid(
@@ -228,7 +234,10 @@ pub(crate) fn segment_count_for(length: f64, segment_length: f64, field: &str) -
         return Err(crate::FlagellaError::invalid(
             "discretization.segment_length",
             segment_length,
-            format!("must not exceed the contour length {length:.6e} m of `{field}`"),
+            format!(
+                "must not exceed the contour length {length:.6e} m of `{field}` (set by its \
+                 {length_key}): use shorter segments or a longer filament"
+            ),
         ));
     }
     let n = (length / segment_length * (1.0 - 1e-12)).ceil() as usize;

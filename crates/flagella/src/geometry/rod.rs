@@ -41,7 +41,7 @@ impl Rod {
     /// Discretises into equal segments of length at most `segment_length`.
     pub fn discretize(&self, segment_length: f64, field: &str) -> Result<Filament> {
         self.validate(field)?;
-        let n = segment_count_for(self.length, segment_length, field)?;
+        let n = segment_count_for(self.length, segment_length, field, "length")?;
         let rotation = axis_rotation(&self.axis);
         let nodes: Vec<Vec3> = (0..=n)
             .map(|i| {

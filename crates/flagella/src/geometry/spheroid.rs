@@ -76,10 +76,10 @@ impl Spheroid {
     pub fn discretize(&self, segment_length: f64, field: &str) -> Result<Filament> {
         self.validate(field)?;
         let a = self.semi_major;
-        let uniform = segment_count_for(2.0 * a, segment_length, field)?;
+        let uniform = segment_count_for(2.0 * a, segment_length, field, "semi_major")?;
         let n = match self.spacing {
             SpheroidSpacing::Uniform => uniform,
-            SpheroidSpacing::Cosine => segment_count_for(PI * a, segment_length, field)?.max(2),
+            SpheroidSpacing::Cosine => segment_count_for(PI * a, segment_length, field, "semi_major")?.max(2),
         };
         let s_of = |i: usize| match self.spacing {
             SpheroidSpacing::Uniform => -a + 2.0 * a * i as f64 / n as f64,

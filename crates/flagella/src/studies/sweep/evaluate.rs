@@ -105,9 +105,15 @@ pub(crate) fn evaluate_config(
             put("torque_y_N_m", avg.torque_y);
             put("torque_amplitude_N_m", avg.torque_amplitude);
             put("damping_N_m_s", avg.damping);
-            put("F_bar", avg.thrust[0] / (mu * w * r * l));
-            put("T_bar", avg.torque_y / (mu * w * r * r * l));
-            put("condition", loads.condition.unwrap_or(f64::NAN));
+            // The normalised loads need a spin; RFT has no condition number: left out, so
+            // that every output is a finite number (an empty cell in the merged CSV).
+            if w > 0.0 {
+                put("F_bar", avg.thrust[0] / (mu * w * r * l));
+                put("T_bar", avg.torque_y / (mu * w * r * r * l));
+            }
+            if let Some(c) = loads.condition {
+                put("condition", c);
+            }
         }
         Quantity::Steady => {
             let avg = model.period_average(&mut loads, &omega, phase_samples)?;
@@ -136,15 +142,20 @@ pub(crate) fn evaluate_config(
                 * (last.iter().cloned().fold(f64::MIN, f64::max)
                     - last.iter().cloned().fold(f64::MAX, f64::min));
             let avg = model.period_average(&mut loads, &omega, phase_samples)?;
-            let analytic = model.steady_state(&avg).map_or(f64::NAN, |s| s.pitch);
+            let analytic = model.steady_state(&avg).ok().map(|s| s.pitch);
             let start = samples[0].beta;
             let rise = samples
                 .iter()
                 .find(|s| (s.beta - start).abs() >= (1.0 - (-1.0f64).exp()) * (steady - start).abs())
-                .map_or(f64::NAN, |s| s.time);
+                .map(|s| s.time);
             put("steady_pitch_rad", steady);
-            put("steady_pitch_analytic_rad", analytic);
-            put("rise_time_s", rise);
+            // Left out when the robot tumbles (no steady state) or never rises.
+            if let Some(a) = analytic {
+                put("steady_pitch_analytic_rad", a);
+            }
+            if let Some(t) = rise {
+                put("rise_time_s", t);
+            }
             put("pitch_oscillation_amplitude_rad", amplitude);
         }
     }
@@ -201,10 +212,10 @@ mod tests {
     #[test]
     fn an_invalid_point_records_its_error_and_no_outputs() {
         let plan = SweepPlan::from_toml(
-            "name = \"x\"\nquantity = \"steady\"\n[[axis]]\nkey = \"head.mass\"\nvalues = [-1.0]\n",
+            "name = \"x\"\nquantity = \"steady\"\n[[axis]]\nkey = \"head.mass\"\nvalues = [0.1, -1.0]\n",
         )
         .unwrap();
-        let point = plan.point(0);
+        let point = plan.point(1);
         let expected = plan
             .config_at(&point)
             .and_then(|c| c.build().map(|_| ()))
@@ -214,7 +225,7 @@ mod tests {
         assert_eq!(
             evaluate_point(&plan, &point),
             PointResult {
-                index: 0,
+                index: 1,
                 coordinates: vec![-1.0],
                 outputs: Vec::new(),
                 error: Some(expected),

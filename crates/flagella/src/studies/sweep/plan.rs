@@ -94,6 +94,16 @@ impl SweepPlan {
                 "sweeps evaluate the pivot set-up (loads about the pivot, steady pitch)",
             ));
         }
+        // A non-finite number in the base is never meaningful, even where an axis overrides it.
+        if let Ok(base) = toml::Value::try_from(&config.base) {
+            if let Some(path) = first_non_finite(&base, "base") {
+                return Err(FlagellaError::invalid(
+                    path,
+                    "a non-finite number",
+                    "must be a finite number",
+                ));
+            }
+        }
         let mut axes = Vec::with_capacity(config.axis.len());
         let mut normalised = Vec::new();
         let mut seen: Vec<String> = Vec::new();
@@ -212,8 +222,41 @@ impl SweepPlan {
             hash,
             len,
         };
-        plan.config_at(&plan.point(0))?;
+        // The first point must be a valid run: a base that no point could run (a NaN segment
+        // length, ...) is refused now, naming its key, rather than failing at every point.
+        plan.config_at(&plan.point(0))?.build().map_err(|e| match e {
+            FlagellaError::Config(crate::error::ConfigError::InvalidParameter {
+                field,
+                value,
+                allowed,
+            }) => {
+                let key = plan.key_that_set(&field);
+                FlagellaError::invalid(key, value, format!("{allowed} (at the sweep's first point)"))
+            }
+            other => other,
+        })?;
         Ok(plan)
+    }
+
+    /// The key of the sweep file that set the run-configuration `field`: an axis of that key,
+    /// a normalised axis that sets it (`axis[n]`, e.g. `R_over_lambda` sets the pitch), or
+    /// the base (`base.<field>`).
+    fn key_that_set(&self, field: &str) -> String {
+        if self.axes.iter().any(|a| a.key == field) {
+            return field.to_string();
+        }
+        let pattern = super::keys::index_pattern(field);
+        for (n, a) in self.axes.iter().enumerate() {
+            if let Some(k) = NormalisedKey::parse(&a.key) {
+                if overwritten(&[k])
+                    .iter()
+                    .any(|c| pattern == *c || pattern.starts_with(&format!("{c}[")))
+                {
+                    return format!("axis[{n}]");
+                }
+            }
+        }
+        format!("base.{field}")
     }
 
     /// Number of points.
@@ -275,6 +318,21 @@ impl SweepPlan {
         }
         apply_normalised(&mut config, &normalised)?;
         Ok(config)
+    }
+}
+
+/// The dotted path of the first non-finite float in `value` (below `path`).
+fn first_non_finite(value: &toml::Value, path: &str) -> Option<String> {
+    match value {
+        toml::Value::Float(f) if !f.is_finite() => Some(path.to_string()),
+        toml::Value::Table(t) => t
+            .iter()
+            .find_map(|(k, v)| first_non_finite(v, &format!("{path}.{k}"))),
+        toml::Value::Array(a) => a
+            .iter()
+            .enumerate()
+            .find_map(|(i, v)| first_non_finite(v, &format!("{path}[{i}]"))),
+        _ => None,
     }
 }
 
