@@ -3,8 +3,9 @@
 //! * `kernel`: RSS segment-block evaluations per second (near field: closed form; far
 //!   field: 6-point Gauss-Legendre at ~12 segment lengths, 3-point beyond 40), beside the
 //!   baseline of one point regularized Stokeslet.
-//! * `assemble` and `lu`: assembly and LU factorisation of the dense RSS system for 64, 256,
-//!   1024 and 4096 nodes (sequential). The `lu` throughput is reported in elements/s where
+//! * `kernel/batch_*`: the batched SIMD kernel (`hydro::kernel::batch`) on the same targets.
+//! * `assemble` and `lu`: assembly (on 1 and 2 threads) and LU factorisation (sequential) of
+//!   the dense RSS system for 64, 256, 1024 and 4096 nodes. The `lu` throughput is reported in elements/s where
 //!   one element is one floating-point operation (`2/3 n^3` for `n = 3N`), i.e. FLOP/s.
 //! * `gemm_ceiling`: a dense matrix product (`2 n^3` flop) in the same run: the practical
 //!   floating-point ceiling of the machine that the LU rate is compared with.
@@ -14,6 +15,7 @@
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
 use faer::{Mat, Par};
 use flagella::geometry::{Helix, Shape};
+use flagella::hydro::kernel::batch::{segment_blocks, BlockEntries, Targets};
 use flagella::hydro::kernel::{regularized_stokeslet, segment_kernel};
 use flagella::hydro::linear::LuFactor;
 use flagella::hydro::rss::assemble;
@@ -86,6 +88,21 @@ fn kernel(c: &mut Criterion) {
             acc
         })
     });
+    // The batched SIMD kernel over the same targets (one segment, 1024 targets per call).
+    let mut out = BlockEntries::default();
+    for (name, targets) in [
+        ("batch_near_closed_form", &near),
+        ("batch_far_gauss", &far),
+        ("batch_very_far_gauss3", &very_far),
+    ] {
+        let batch = Targets::new(targets);
+        group.bench_function(name, |b| {
+            b.iter(|| {
+                segment_blocks(black_box(&batch), &start, &end, 1.6e-3, &mut out);
+                out.a1[0][0]
+            })
+        });
+    }
     group.bench_function("baseline_point_stokeslet", |b| {
         b.iter(|| {
             let mut acc = 0.0;
@@ -110,9 +127,16 @@ fn assembly_and_lu(c: &mut Criterion) {
         let nodes: usize = filaments.iter().map(|f| f.node_count()).sum();
         let segments: usize = filaments.iter().map(|f| f.segment_count()).sum();
         assemble_group.throughput(Throughput::Elements((nodes * segments) as u64));
-        assemble_group.bench_with_input(BenchmarkId::from_parameter(nodes), &n, |b, _| {
-            b.iter(|| assemble(black_box(&filaments), &eps))
-        });
+        for threads in [1, 2] {
+            let pool = rayon::ThreadPoolBuilder::new()
+                .num_threads(threads)
+                .build()
+                .unwrap();
+            let id = BenchmarkId::new(format!("{threads}_threads"), nodes);
+            assemble_group.bench_with_input(id, &n, |b, _| {
+                b.iter(|| pool.install(|| assemble(black_box(&filaments), &eps)))
+            });
+        }
     }
     assemble_group.finish();
     let mut lu_group = c.benchmark_group("lu");

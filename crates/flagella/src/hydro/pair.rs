@@ -472,8 +472,8 @@ mod tests {
         // The cross blocks are the off-diagonal blocks of the full matrix.
         for i in 0..3 * n {
             for k in 0..3 * n {
-                assert_eq!(c01[(i, k)], full[(i, 3 * n + k)]);
-                assert_eq!(c10[(i, k)], full[(3 * n + i, k)]);
+                assert_eq!(c01[(i, k)], full[(i, 3 * n + k)], "c01 ({i}, {k}) of {n}");
+                assert_eq!(c10[(i, k)], full[(3 * n + i, k)], "c10 ({i}, {k}) of {n}");
             }
         }
     }

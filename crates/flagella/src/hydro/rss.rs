@@ -6,10 +6,12 @@
 //! segment of every filament: the interaction between filaments is exact, not approximated.
 //! `A` is dense and not symmetric.
 
-use super::kernel::segment_kernel;
+use super::kernel::batch::{self, BlockEntries, Targets};
 use crate::geometry::Filament;
 use crate::Vec3;
-use faer::Mat;
+use faer::{Mat, MatMut};
+use rayon::prelude::*;
+use std::ops::Range;
 
 /// Global index of the first node of each filament, plus the total node count at the end.
 pub fn node_offsets(filaments: &[Filament]) -> Vec<usize> {
@@ -32,9 +34,9 @@ pub fn assemble_block(targets: &[Vec3], source: &Filament, epsilon: &[f64]) -> M
     Mat::from_fn(rows, cols, |i, j| data[j * rows + i])
 }
 
-/// [`assemble_block`] into a reusable column-major buffer (resized and zeroed; the hot loop
-/// of long filaments writes with plain index arithmetic). Returns `(rows, cols)`; view the
-/// result with `faer::MatRef::from_column_major_slice(data, rows, cols)`.
+/// [`assemble_block`] into a reusable column-major buffer (resized and zeroed). Returns
+/// `(rows, cols)`; view the result with `faer::MatRef::from_column_major_slice(data, rows,
+/// cols)`. The segment blocks come from the batched SIMD kernel ([`batch::segment_blocks`]).
 pub fn assemble_block_into(
     data: &mut Vec<f64>,
     targets: &[Vec3],
@@ -45,48 +47,196 @@ pub fn assemble_block_into(
     let cols = 3 * source.node_count();
     data.clear();
     data.resize(rows * cols, 0.0);
+    let batch = Targets::new(targets);
+    let mut entries = BlockEntries::default();
     for k in 0..source.segment_count() {
-        let start = source.nodes[k];
-        let end = source.nodes[k + 1];
-        for (m, target) in targets.iter().enumerate() {
-            let blocks = segment_kernel(target, &start, &end, epsilon[k]);
-            for j in 0..3 {
-                let first = (3 * k + j) * rows + 3 * m;
-                let second = (3 * k + 3 + j) * rows + 3 * m;
-                for i in 0..3 {
-                    data[first + i] += blocks.a1[(i, j)];
-                    data[second + i] += blocks.a2[(i, j)];
-                }
-            }
+        batch::segment_blocks(
+            &batch,
+            &source.nodes[k],
+            &source.nodes[k + 1],
+            epsilon[k],
+            &mut entries,
+        );
+        for j in 0..3 {
+            add_block_column(&mut data[(3 * k + j) * rows..][..rows], j, &entries.a1);
+            add_block_column(&mut data[(3 * k + 3 + j) * rows..][..rows], j, &entries.a2);
         }
     }
     (rows, cols)
 }
 
+/// Adds column `j` of the symmetric 3x3 blocks `entries` (one block per target, entries by
+/// [`batch::entry`]) into `column` (three rows per target).
+#[inline]
+fn add_block_column(column: &mut [f64], j: usize, entries: &[Vec<f64>; 6]) {
+    let [e0, e1, e2] = [batch::entry(0, j), batch::entry(1, j), batch::entry(2, j)];
+    for (m, node_rows) in column.chunks_exact_mut(3).enumerate() {
+        node_rows[0] += entries[e0][m];
+        node_rows[1] += entries[e1][m];
+        node_rows[2] += entries[e2][m];
+    }
+}
+
+/// Nodes per column block of the parallel assembly: enough blocks to balance the threads,
+/// few enough that the segments shared by neighbouring blocks (computed by both) cost little.
+fn column_block_nodes(nodes: usize) -> usize {
+    let blocks = 8 * rayon::current_num_threads();
+    nodes.div_ceil(blocks).max(16)
+}
+
 /// Assembles `A` (without the factor `8 pi mu`) for all `filaments`, where
 /// `epsilon[i][k]` is the regularization of segment `k` of filament `i`.
+///
+/// The columns are split into blocks of consecutive nodes assembled in parallel (rayon's
+/// current pool). Column `k` of a filament receives `A1` of segment `k` and `A2` of segment
+/// `k - 1`; each block evaluates every segment touching its nodes, so a segment on a block
+/// boundary is evaluated by both blocks, with identical results. Every entry is the same
+/// sum of the same two terms however the columns are split: the matrix is bit-identical on
+/// any number of threads.
 pub fn assemble(filaments: &[Filament], epsilon: &[Vec<f64>]) -> Mat<f64> {
     let offsets = node_offsets(filaments);
     let n = *offsets.last().unwrap_or(&0);
-    let targets: Vec<_> = filaments.iter().flat_map(|f| f.nodes.iter().copied()).collect();
+    let nodes: Vec<Vec3> = filaments.iter().flat_map(|f| f.nodes.iter().copied()).collect();
+    let targets = Targets::new(&nodes);
     let mut a = Mat::<f64>::zeros(3 * n, 3 * n);
+    let block_nodes = column_block_nodes(n);
+    let mut blocks = Vec::with_capacity(n.div_ceil(block_nodes.max(1)));
+    let mut rest = a.as_mut();
+    let mut first = 0;
+    while first < n {
+        let last = (first + block_nodes).min(n);
+        let (block, remaining) = rest.split_at_col_mut(3 * (last - first));
+        blocks.push((first..last, block));
+        rest = remaining;
+        first = last;
+    }
+    blocks.into_par_iter().for_each(|(range, block)| {
+        assemble_columns(block, range, filaments, &offsets, epsilon, &targets);
+    });
+    a
+}
+
+/// The columns of the nodes `range` (global node indices) of `A` into `block`.
+fn assemble_columns(
+    block: MatMut<'_, f64>,
+    range: Range<usize>,
+    filaments: &[Filament],
+    offsets: &[usize],
+    epsilon: &[Vec<f64>],
+    targets: &Targets,
+) {
+    let Some(mut block) = block.try_as_col_major_mut() else {
+        unreachable!("a column block of an owned matrix is contiguous in its columns");
+    };
+    let mut entries = BlockEntries::default();
     for (fi, filament) in filaments.iter().enumerate() {
-        for k in 0..filament.segment_count() {
-            let start = filament.nodes[k];
-            let end = filament.nodes[k + 1];
-            let eps = epsilon[fi][k];
-            let col_first = 3 * (offsets[fi] + k);
-            let col_second = col_first + 3;
-            for (m, target) in targets.iter().enumerate() {
-                let blocks = segment_kernel(target, &start, &end, eps);
-                for j in 0..3 {
-                    for i in 0..3 {
-                        a[(3 * m + i, col_first + j)] += blocks.a1[(i, j)];
-                        a[(3 * m + i, col_second + j)] += blocks.a2[(i, j)];
+        let offset = offsets[fi];
+        // Segments `k` whose first node `offset + k` or second node lies in the range.
+        let first = range.start.saturating_sub(1).max(offset) - offset;
+        let last = range
+            .end
+            .min(offset + filament.segment_count())
+            .saturating_sub(offset);
+        for k in first..last {
+            let (start, end) = (&filament.nodes[k], &filament.nodes[k + 1]);
+            batch::segment_blocks(targets, start, end, epsilon[fi][k], &mut entries);
+            for (node, blocks) in [(offset + k, &entries.a1), (offset + k + 1, &entries.a2)] {
+                if range.contains(&node) {
+                    for j in 0..3 {
+                        let column = block.as_mut().col_mut(3 * (node - range.start) + j);
+                        add_block_column(column.as_slice_mut(), j, blocks);
                     }
                 }
             }
         }
     }
-    a
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::geometry::{Helix, Shape};
+    use crate::hydro::kernel::segment_kernel;
+
+    /// The assembly of the definition: every segment, every target, the scalar kernel.
+    fn reference(filaments: &[Filament], epsilon: &[Vec<f64>]) -> Mat<f64> {
+        let offsets = node_offsets(filaments);
+        let n = *offsets.last().unwrap();
+        let targets: Vec<_> = filaments.iter().flat_map(|f| f.nodes.iter().copied()).collect();
+        let mut a = Mat::<f64>::zeros(3 * n, 3 * n);
+        for (fi, filament) in filaments.iter().enumerate() {
+            for k in 0..filament.segment_count() {
+                let col = 3 * (offsets[fi] + k);
+                for (m, target) in targets.iter().enumerate() {
+                    let blocks =
+                        segment_kernel(target, &filament.nodes[k], &filament.nodes[k + 1], epsilon[fi][k]);
+                    for j in 0..3 {
+                        for i in 0..3 {
+                            a[(3 * m + i, col + j)] += blocks.a1[(i, j)];
+                            a[(3 * m + i, col + 3 + j)] += blocks.a2[(i, j)];
+                        }
+                    }
+                }
+            }
+        }
+        a
+    }
+
+    fn helices(count: usize, segment: f64) -> (Vec<Filament>, Vec<Vec<f64>>) {
+        let filaments: Vec<Filament> = (0..count)
+            .map(|i| {
+                let helix = Helix {
+                    origin: Vec3::new(0.02 * i as f64, 0.003 * i as f64, 0.0),
+                    ..Helix::paper_table1()
+                };
+                Shape::Helix(helix).discretize(segment, "flagellum").unwrap()
+            })
+            .collect();
+        let epsilon = filaments
+            .iter()
+            .map(|f| f.segment_radius.iter().map(|r| 1.031 * r).collect())
+            .collect();
+        (filaments, epsilon)
+    }
+
+    #[test]
+    fn parallel_batched_assembly_equals_the_definition() {
+        let (filaments, epsilon) = helices(3, 4e-3);
+        let want = reference(&filaments, &epsilon);
+        let got = assemble(&filaments, &epsilon);
+        let scale = (0..want.ncols())
+            .flat_map(|j| (0..want.nrows()).map(move |i| (i, j)))
+            .map(|(i, j)| want[(i, j)].abs())
+            .fold(0.0, f64::max);
+        for j in 0..want.ncols() {
+            for i in 0..want.nrows() {
+                let err = (got[(i, j)] - want[(i, j)]).abs();
+                assert!(
+                    err <= 1e-14 * scale,
+                    "entry ({i}, {j}): {} vs {}",
+                    got[(i, j)],
+                    want[(i, j)]
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn assembly_is_bit_identical_on_any_number_of_threads() {
+        let (filaments, epsilon) = helices(2, 3e-3);
+        let on = |threads: usize| {
+            rayon::ThreadPoolBuilder::new()
+                .num_threads(threads)
+                .build()
+                .unwrap()
+                .install(|| assemble(&filaments, &epsilon))
+        };
+        let (one, two, five) = (on(1), on(2), on(5));
+        for j in 0..one.ncols() {
+            for i in 0..one.nrows() {
+                assert_eq!(one[(i, j)].to_bits(), two[(i, j)].to_bits(), "({i}, {j})");
+                assert_eq!(one[(i, j)].to_bits(), five[(i, j)].to_bits(), "({i}, {j})");
+            }
+        }
+    }
 }

@@ -21,6 +21,8 @@
 //! `n`-point rule errs by about `(4 D/L)^-2n` (Bernstein-ellipse bound), so 6 points beyond
 //! 5 segment lengths (`< 3e-16`), 4 beyond 12 (`< 4e-14`) and 3 beyond 40 (`< 6e-14`).
 
+pub mod batch;
+
 use crate::{Mat3, Vec3};
 
 /// Targets farther than this many segment lengths from the segment midpoint use the
@@ -42,7 +44,7 @@ pub const FAR_FIELD_RATIO_4: f64 = 12.0;
 pub const FAR_FIELD_RATIO_3: f64 = 40.0;
 
 /// Nodes and weights of 3-point Gauss-Legendre quadrature mapped to `[0, 1]`.
-const GAUSS_3: [(f64, f64); 3] = {
+pub(crate) const GAUSS_3: [(f64, f64); 3] = {
     const X: f64 = 0.774_596_669_241_483_4;
     [
         (0.5 - 0.5 * X, 5.0 / 18.0),
@@ -52,7 +54,7 @@ const GAUSS_3: [(f64, f64); 3] = {
 };
 
 /// Nodes and weights of 4-point Gauss-Legendre quadrature mapped to `[0, 1]`.
-const GAUSS_4: [(f64, f64); 4] = {
+pub(crate) const GAUSS_4: [(f64, f64); 4] = {
     const X: [f64; 2] = [0.339_981_043_584_856_3, 0.861_136_311_594_052_6];
     const W: [f64; 2] = [0.652_145_154_862_546_1, 0.347_854_845_137_453_9];
     [
@@ -64,7 +66,7 @@ const GAUSS_4: [(f64, f64); 4] = {
 };
 
 /// Nodes and weights of 6-point Gauss-Legendre quadrature mapped to `[0, 1]`.
-const GAUSS_6: [(f64, f64); 6] = {
+pub(crate) const GAUSS_6: [(f64, f64); 6] = {
     const X: [f64; 3] = [
         0.238_619_186_083_196_9,
         0.661_209_386_466_264_5,
