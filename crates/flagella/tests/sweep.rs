@@ -9,7 +9,7 @@
 
 use flagella::studies::sweep::{
     apply_normalised, evaluate_all, evaluate_point, merge, point_path, read_results, run_sweep,
-    run_sweep_with, NormalisedKey, Point, PointResult, Shard, SweepOptions, SweepPlan,
+    run_sweep_with, EvaluationOrder, NormalisedKey, Point, PointResult, Shard, SweepOptions, SweepPlan,
 };
 use std::path::PathBuf;
 use std::sync::atomic::{AtomicUsize, Ordering};
@@ -200,6 +200,7 @@ fn resume_skips_finished_points_and_refuses_another_sweep() {
     let options = SweepOptions {
         shard: Shard::ALL,
         threads: Some(2),
+        ..SweepOptions::default()
     };
     let last = AtomicUsize::new(0);
     let progress = |n: usize| {
@@ -251,6 +252,7 @@ fn sharded_runs_merged_equal_the_single_run_and_threads_do_not_matter() {
         &SweepOptions {
             shard: Shard::ALL,
             threads: Some(1),
+            ..SweepOptions::default()
         },
         &no_progress,
     )
@@ -276,6 +278,7 @@ fn sharded_runs_merged_equal_the_single_run_and_threads_do_not_matter() {
             &SweepOptions {
                 shard: Shard::new(i, 3).unwrap(),
                 threads: Some(1),
+                ..SweepOptions::default()
             },
             &no_progress,
         )
@@ -290,6 +293,7 @@ fn sharded_runs_merged_equal_the_single_run_and_threads_do_not_matter() {
         &SweepOptions {
             shard: Shard::new(1, 3).unwrap(),
             threads: Some(1),
+            ..SweepOptions::default()
         },
         &no_progress,
     )
@@ -298,6 +302,7 @@ fn sharded_runs_merged_equal_the_single_run_and_threads_do_not_matter() {
     assert_eq!(read(sharded.join("results.csv")), csv);
     assert_eq!(read(sharded.join("results.json")), json);
 
+    // Two threads, the costliest points (here: the last ones) started first: the same files.
     let two = fresh_dir("two-threads");
     run_sweep(
         &plan,
@@ -305,6 +310,7 @@ fn sharded_runs_merged_equal_the_single_run_and_threads_do_not_matter() {
         &SweepOptions {
             shard: Shard::ALL,
             threads: Some(2),
+            order: EvaluationOrder::CostliestFirst((0..plan.len()).map(|i| i as f64).collect()),
         },
         &no_progress,
     )

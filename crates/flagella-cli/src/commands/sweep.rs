@@ -42,7 +42,11 @@ pub fn run(
         out.display()
     );
     let progress = bar(in_shard as u64, "sweep");
-    let options = SweepOptions { shard, threads };
+    let options = SweepOptions {
+        shard,
+        threads,
+        ..SweepOptions::default()
+    };
     let result = sweep::run_sweep(&plan, &out, &options, &|n| progress.set_position(n as u64));
     progress.finish_and_clear();
     let done = result.map_err(|e| miette::miette!("{e}"))?;

@@ -1,7 +1,9 @@
 //! The parallel driver: the points of one shard evaluated in a local rayon pool (each point
 //! single-threaded, a panic recorded as the point's error), every result written as soon as
 //! it is known and the points already written skipped, so that an interrupted sweep
-//! resumes; and [`evaluate_all`], the same in memory.
+//! resumes; and [`evaluate_all`] / [`evaluate_all_ordered`], the same in memory. An
+//! [`EvaluationOrder`] chooses which points start first (load balance only: results, files
+//! and their contents never depend on it).
 
 use super::evaluate::{evaluate_point, PointResult};
 use super::plan::{Point, SweepPlan};
@@ -14,12 +16,51 @@ use std::path::Path;
 use std::sync::atomic::{AtomicUsize, Ordering};
 
 /// Driver options.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[derive(Debug, Clone, PartialEq, Default)]
 pub struct SweepOptions {
     /// Which points to run.
     pub shard: Shard,
     /// Worker threads (a local pool); `None`: rayon's default (the number of CPUs).
     pub threads: Option<usize>,
+    /// The order in which the points are started (default: index order).
+    pub order: EvaluationOrder,
+}
+
+/// The order in which a driver hands the points to its workers. It only balances the load:
+/// every point is evaluated on its own, so results, point files and merged outputs do not
+/// depend on it.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub enum EvaluationOrder {
+    /// Index order.
+    #[default]
+    Index,
+    /// Largest estimated cost first: `costs[i]` is the cost of point `i` (one entry per point
+    /// of the plan, any unit); equal costs keep index order. Starting the long points first
+    /// keeps a parallel run from ending on one of them.
+    CostliestFirst(Vec<f64>),
+}
+
+impl EvaluationOrder {
+    /// `indices` (points of a plan of `len` points) rearranged into this order; refuses a
+    /// cost list of the wrong length.
+    pub fn arrange(&self, len: usize, indices: &mut [usize]) -> Result<()> {
+        match self {
+            EvaluationOrder::Index => indices.sort_unstable(),
+            EvaluationOrder::CostliestFirst(costs) => {
+                if costs.len() != len {
+                    return Err(FlagellaError::invalid(
+                        "order",
+                        format!("{} costs", costs.len()),
+                        format!("needs one cost per point of the sweep ({len})"),
+                    ));
+                }
+                indices.sort_unstable();
+                // A stable sort: equal costs stay in index order.
+                indices.sort_by(|a, b| costs[*b].total_cmp(&costs[*a]));
+            }
+        }
+        Ok(())
+    }
 }
 
 /// What a driver call did.
@@ -50,8 +91,8 @@ pub fn run_sweep(
 /// The parallel driver. Prepares `dir` (creates it with `points/` and the manifest, or checks
 /// that its manifest describes this sweep), skips the points of the shard whose result file
 /// is valid, evaluates the others with `evaluate` in a local rayon
-/// pool of `options.threads` threads (the global pool is never used) and writes every
-/// result atomically as soon as it is known. `progress(n)` is called with the number of the
+/// pool of `options.threads` threads (the global pool is never used), started in
+/// `options.order`, and writes every result atomically as soon as it is known. `progress(n)` is called with the number of the
 /// shard's points finished so far (skipped ones included; first with the skipped count). A
 /// panicking evaluation is recorded as the point's error; an I/O error stops the sweep.
 pub fn run_sweep_with(
@@ -89,6 +130,7 @@ pub fn run_sweep_with(
             }
         }
     }
+    options.order.arrange(plan.len(), &mut todo)?;
     let skipped = mine.len() - todo.len();
     let finished = AtomicUsize::new(skipped);
     let failed = AtomicUsize::new(0);
@@ -124,19 +166,33 @@ pub fn evaluate_all(
     evaluate: &(dyn Fn(&SweepPlan, &Point) -> PointResult + Sync),
     progress: &(dyn Fn(usize) + Sync),
 ) -> Result<Vec<PointResult>> {
+    evaluate_all_ordered(plan, threads, &EvaluationOrder::Index, evaluate, progress)
+}
+
+/// [`evaluate_all`] with the points started in `order`; results still in index order.
+pub fn evaluate_all_ordered(
+    plan: &SweepPlan,
+    threads: Option<usize>,
+    order: &EvaluationOrder,
+    evaluate: &(dyn Fn(&SweepPlan, &Point) -> PointResult + Sync),
+    progress: &(dyn Fn(usize) + Sync),
+) -> Result<Vec<PointResult>> {
+    let mut todo: Vec<usize> = (0..plan.len()).collect();
+    order.arrange(plan.len(), &mut todo)?;
     let pool = local_pool(threads)?;
     let finished = AtomicUsize::new(0);
-    Ok(pool.install(|| {
-        (0..plan.len())
-            .into_par_iter()
+    let mut results: Vec<(usize, PointResult)> = pool.install(|| {
+        todo.par_iter()
             .with_max_len(1)
-            .map(|i| {
+            .map(|&i| {
                 let r = guarded(plan, &plan.point(i), evaluate);
                 progress(finished.fetch_add(1, Ordering::SeqCst) + 1);
-                r
+                (i, r)
             })
             .collect()
-    }))
+    });
+    results.sort_by_key(|(i, _)| *i);
+    Ok(results.into_iter().map(|(_, r)| r).collect())
 }
 
 fn local_pool(threads: Option<usize>) -> Result<rayon::ThreadPool> {
@@ -212,6 +268,52 @@ mod tests {
     }
 
     #[test]
+    fn the_order_sorts_by_cost_keeping_ties_in_index_order() {
+        let mut all: Vec<usize> = vec![4, 0, 3, 1, 2];
+        EvaluationOrder::Index.arrange(5, &mut all).unwrap();
+        assert_eq!(all, [0, 1, 2, 3, 4]);
+        let costs = EvaluationOrder::CostliestFirst(vec![1.0, 5.0, 2.0, 5.0, 0.5]);
+        costs.arrange(5, &mut all).unwrap();
+        assert_eq!(all, [1, 3, 2, 0, 4]);
+        // A subset (a shard, the unfinished points) keeps the same relative order.
+        let mut some = vec![4, 2, 0];
+        costs.arrange(5, &mut some).unwrap();
+        assert_eq!(some, [2, 0, 4]);
+        assert_eq!(
+            costs.arrange(4, &mut some).unwrap_err(),
+            FlagellaError::invalid("order", "5 costs", "needs one cost per point of the sweep (4)")
+        );
+    }
+
+    #[test]
+    fn ordered_evaluation_starts_the_costliest_first_and_returns_index_order() {
+        let plan = SweepPlan::from_toml(
+            "name = \"x\"\n[[axis]]\nkey = \"head.mass\"\nvalues = [0.1, 0.2, 0.3, 0.4]\n",
+        )
+        .unwrap();
+        let started = std::sync::Mutex::new(Vec::new());
+        let record = |_: &SweepPlan, p: &Point| {
+            started.lock().unwrap().push(p.index);
+            PointResult {
+                index: p.index,
+                coordinates: p.coordinates.clone(),
+                outputs: vec![("i".into(), p.index as f64)],
+                error: None,
+            }
+        };
+        let order = EvaluationOrder::CostliestFirst(vec![1.0, 3.0, 2.0, 4.0]);
+        let results = evaluate_all_ordered(&plan, Some(1), &order, &record, &|_| {}).unwrap();
+        assert_eq!(*started.lock().unwrap(), [3, 1, 2, 0]);
+        let indices: Vec<usize> = results.iter().map(|r| r.index).collect();
+        assert_eq!(indices, [0, 1, 2, 3]);
+        assert_eq!(
+            results,
+            evaluate_all(&plan, Some(2), &record, &|_| {}).unwrap(),
+            "the order changes nothing but the schedule"
+        );
+    }
+
+    #[test]
     fn the_local_pool_has_the_requested_threads() {
         assert_eq!(local_pool(Some(3)).unwrap().current_num_threads(), 3);
         assert_eq!(
@@ -254,6 +356,7 @@ mod tests {
         let options = SweepOptions {
             shard: Shard::new(0, 2).unwrap(),
             threads: Some(1),
+            ..SweepOptions::default()
         };
         let skip = |plan: &SweepPlan, p: &Point| PointResult {
             index: p.index,

@@ -11,7 +11,8 @@
 //! * [`run_sweep`] / [`run_sweep_with`]: the parallel driver over the points of one
 //!   [`Shard`] (rayon, in a local pool; each point runs single-threaded linear algebra). Every
 //!   result goes atomically to `DIR/points/point_NNNNNN.json`; points whose file exists are
-//!   skipped, so an interrupted sweep resumes without recomputing them.
+//!   skipped, so an interrupted sweep resumes without recomputing them. An
+//!   [`EvaluationOrder`] in the [`SweepOptions`] can start the costliest points first.
 //! * [`merge`](fn@merge): checks that every point is present and writes `results.csv` and
 //!   `results.json`, byte-identical for identical inputs whatever the sharding, the thread
 //!   count or the interruptions.
@@ -37,7 +38,9 @@ mod store;
 
 pub use axes::Axis;
 pub use config::{AxisConfig, Quantity, Spacing, SweepConfig};
-pub use driver::{evaluate_all, run_sweep, run_sweep_with, SweepOptions, SweepReport};
+pub use driver::{
+    evaluate_all, evaluate_all_ordered, run_sweep, run_sweep_with, EvaluationOrder, SweepOptions, SweepReport,
+};
 pub use evaluate::{evaluate_point, PointResult};
 pub use keys::{apply_normalised, NormalisedKey};
 pub use merge::{merge, read_results, MergeReport};
