@@ -68,10 +68,14 @@ enum Command {
         #[arg(long)]
         threads: Option<usize>,
     },
-    /// Regenerate the paper's figures (CSV with units, PNG, SVG), report.md and figures.json.
+    /// Regenerate the paper's figures (CSV with units, PNG, SVG), report.md (the paper's claims
+    /// checked against our numbers) and figures.json; the parameter grids resume from
+    /// DIR/grids after an interruption.
     Figures {
-        /// Only this figure (e.g. fig6b_steady_vs_omega); all if absent.
-        #[arg(long)]
+        /// Only these figures, a comma-separated list (e.g.
+        /// fig6b_steady_vs_omega,fig5cd_inset_force_ratio); all if absent. A partial run writes
+        /// report_<names>.md and figures_<names>.json, the names joined by `+`.
+        #[arg(long, value_name = "NAME[,NAME...]")]
         only: Option<String>,
         /// Output directory.
         #[arg(long, default_value = "out/figures")]

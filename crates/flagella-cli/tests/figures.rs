@@ -1,31 +1,127 @@
-//! `flagella figures --only NAME`: each cheap figure is generated at full size by the binary
-//! and its CSV checked for a physical property the paper reports. (The Fig. 5 maps, the only
-//! expensive figures, are covered by the full timing run reported in the figure report.)
+//! `flagella figures --only NAME[,NAME...]`: each cheap figure is generated at full size by
+//! the binary and its CSV checked against a law it must obey, computed independently where
+//! the figure's own construction would make the check hold anyway:
+//!
+//! * Fig. 4: the sign patterns move as the paper says (turns about `+-y_B`, translations
+//!   along `+-z_B`), counter-rotation cancels the thrust by symmetry;
+//! * Fig. 5c, d: interaction escalates the counter-rotating force and reduces the co-rotating
+//!   one, fading monotonically with `d/R`; the torque grows with `d/R`;
+//! * Fig. 6: the analytic steady pitch obeys `m g r_m sin(beta_ss) = <tau> omega` with the
+//!   period-averaged torque per unit rate `<tau>` about the head centre computed by another
+//!   solver (the fast pair solver's block-preconditioned GMRES instead of the dense LU of the
+//!   figures), Table I's `m g r_m`; the simulated runs reach it;
+//! * Fig. RSS a.2: the forces are `2 pi / omega`-periodic and the thrusts opposite;
+//! * Fig. 7: every period-averaged thrust and torque of panel a equals the pair solver's per
+//!   unit rate times `omega`, and the controlled pitch reaches its reference.
+//!
+//! The pair solver is converged to a relative residual of [`GMRES_TOLERANCE`]; the relative
+//! error of its force densities is then at most `kappa` times that, `kappa` the condition
+//! number of the block-preconditioned pair operator `I + P^-1 C` (near 1 for the paper's
+//! weakly interacting pair at 22 mm: the differences found are about half the tolerance), and
+//! the loads are sums of the densities without cancellation, so [`AGREEMENT`] (`100` times
+//! the tolerance) bounds the difference with room for `kappa` up to `100`. The dense path's
+//! own rounding (`~1e-16` times the condition number of the RSS matrix) is far below. A
+//! wrong reference point (the head face instead of the centre) would be off by about 1 %.
+//! A resumed run keeps the finished grid points and recomputes only the missing ones. (The
+//! Fig. 5 maps, the only expensive figures, are covered by
+//! `crates/flagella/tests/figure_maps.rs` on a coarse grid and by the full run reported in
+//! the figure report.)
 
+use flagella::body::{FlagellumDesign, Robot};
+use flagella::hydro::pair::PairSolver;
+use flagella::hydro::totals::{total_force, total_torque};
+use flagella::hydro::Regularization;
+use flagella::studies::figures::Selection;
+use flagella::Vec3;
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-fn generate(name: &str) -> PathBuf {
-    let out = Path::new(env!("CARGO_TARGET_TMPDIR")).join(format!("figures-{name}"));
-    let _ = std::fs::remove_dir_all(&out);
+/// Relative residual of the independent pair solves.
+const GMRES_TOLERANCE: f64 = 1e-10;
+
+/// Largest relative difference between the figures and the independent route.
+const AGREEMENT: f64 = 1e2 * GMRES_TOLERANCE;
+
+/// Table I: `m g r_m` (N m).
+const RIGHTING_STIFFNESS: f64 = 0.1 * 9.8 * 2e-3;
+
+/// The paper's pair counter-rotating at unit rates `(+1, -1)`, period-averaged over the 32
+/// phases of the figures by the fast pair solver: the thrust (`z_B` force on the body) of
+/// each flagellum (N s/rad) and the `y_B` torque about the head centre (N m s/rad).
+fn pair_solver_loads() -> ([f64; 2], f64) {
+    let robot = Robot::paper();
+    let design = FlagellumDesign::paper();
+    let spacing = robot.pair_spacing().unwrap();
+    let solver = PairSolver::new(
+        &design.helix(Vec3::zeros(), 0.0),
+        spacing,
+        Regularization::paper(),
+        1.0,
+        5e-3,
+        -Vec3::z(),
+    )
+    .unwrap();
+    // The pair solver's frame has its origin at the attachment midpoint on the head face;
+    // the head centre (the pivot) lies half the head's height behind it. Taking the torque
+    // about that point is the shift of reference `T_c = T_face + h e_z x F` by the pair's
+    // lateral force.
+    let face = robot.flagella[0].position.z;
+    let centre = Vec3::new(0.0, 0.0, -face);
+    let samples = 32;
+    let (mut thrust, mut torque) = ([0.0; 2], 0.0);
+    for m in 0..samples {
+        let s = 2.0 * std::f64::consts::PI * m as f64 / samples as f64;
+        let phase = robot.phase_after(&[s, -s]);
+        let (density, filaments, _) = solver
+            .solve([phase[0], phase[1]], [1.0, -1.0], GMRES_TOLERANCE)
+            .unwrap();
+        for j in 0..2 {
+            thrust[j] -= total_force(&filaments[j], &density[j]).z / samples as f64;
+            torque -= total_torque(&filaments[j], &density[j], &centre).y / samples as f64;
+        }
+    }
+    (thrust, torque)
+}
+
+fn assert_close(ours: f64, independent: f64, what: &str) {
+    let rel = (ours - independent).abs() / independent.abs();
+    assert!(
+        rel <= AGREEMENT,
+        "{what}: {ours:e} vs {independent:e} (relative {rel:.1e} > {AGREEMENT:.0e})"
+    );
+}
+
+fn run(out: &Path, names: &str) {
     let status = Command::new(env!("CARGO_BIN_EXE_flagella"))
-        .args(["figures", "--only", name, "--out"])
-        .arg(&out)
+        .args(["figures", "--only", names, "--out"])
+        .arg(out)
         .status()
         .expect("run flagella");
-    assert!(status.success(), "flagella figures --only {name} failed");
-    for ext in ["png", "svg"] {
-        let p = out.join(format!("{name}.{ext}"));
-        assert!(
-            p.metadata().map(|m| m.len() > 1000).unwrap_or(false),
-            "missing {}",
-            p.display()
-        );
+    assert!(status.success(), "flagella figures --only {names} failed");
+}
+
+/// Runs `flagella figures --only names` into a fresh directory; checks every figure's plots
+/// and the partial run's own report and summary.
+fn generate(names: &str) -> PathBuf {
+    let out = Path::new(env!("CARGO_TARGET_TMPDIR")).join(format!("figures-{}", names.replace(',', "+")));
+    let _ = std::fs::remove_dir_all(&out);
+    run(&out, names);
+    for name in names.split(',') {
+        for ext in ["png", "svg"] {
+            let p = out.join(format!("{name}.{ext}"));
+            assert!(
+                p.metadata().map(|m| m.len() > 1000).unwrap_or(false),
+                "missing {}",
+                p.display()
+            );
+        }
     }
     // A partial run writes its own report and summary, next to (not over) the full set's.
+    let label = Selection::parse(names).unwrap().label();
     assert!(
-        out.join(format!("report_{name}.md")).exists() && out.join(format!("figures_{name}.json")).exists()
+        out.join(format!("report_{label}.md")).exists() && out.join(format!("figures_{label}.json")).exists(),
+        "report_{label}.md"
     );
     out
 }
@@ -76,7 +172,7 @@ fn fig4_mode_signs() {
 
 #[test]
 fn fig5cd_interaction_ratios_and_torque_trend() {
-    let out = generate("fig5c_torque_vs_spacing");
+    let out = generate("fig5c_torque_vs_spacing,fig5d_thrust_vs_spacing");
     let d = read_csv(&out.join("fig5d_thrust_vs_spacing.csv"));
     let x = col(&d, "d_over_r_1");
     let counter = col(&d, "thrust_ratio_counter_over_isolated_1");
@@ -105,8 +201,9 @@ fn fig5cd_interaction_ratios_and_torque_trend() {
 }
 
 #[test]
-fn fig6_steady_pitch_increases_with_omega() {
-    let out = generate("fig6b_steady_vs_omega");
+fn fig6_steady_pitch_balances_an_independently_solved_torque() {
+    let out =
+        generate("fig6a_pitch_vs_time,fig6b_steady_vs_omega,fig6c_steady_vs_radius,fig6d_steady_vs_pitch");
     let c = read_csv(&out.join("fig6b_steady_vs_omega.csv"));
     let w = col(&c, "omega_rad_s");
     let sim = col(&c, "steady_pitch_simulated_deg");
@@ -121,11 +218,13 @@ fn fig6_steady_pitch_increases_with_omega() {
             "plateau {s} vs analytic {a}"
         );
     }
-    // sin(beta_ss) is linear in omega.
+    // The analytic steady state against m g r_m sin(beta) = <tau> omega, <tau> by the pair solver.
+    let (_, tau) = pair_solver_loads();
+    let torque = col(&c, "mean_torque_y_N_m");
     for i in 0..5 {
-        let k = ana[i].to_radians().sin() / w[i];
-        let k0 = ana[4].to_radians().sin() / w[4];
-        assert!((k / k0 - 1.0).abs() < 1e-6, "sin(beta)/omega not constant");
+        assert_close(torque[i], tau * w[i], "<tau> about the head centre");
+        let beta = (tau * w[i] / RIGHTING_STIFFNESS).asin().to_degrees();
+        assert_close(ana[i], beta, "analytic steady pitch");
     }
     // Panel a rises to the plateau; panels c, d exist and are finite.
     let a = read_csv(&out.join("fig6a_pitch_vs_time.csv"));
@@ -188,20 +287,26 @@ fn fig_rss_forces_are_periodic_and_opposite() {
 }
 
 #[test]
-fn fig7_thrust_is_linear_in_omega_and_control_reaches_reference() {
-    let out = generate("fig7a_thrust_vs_omega");
+fn fig7_thrust_equals_the_pair_solver_control_reaches_reference_and_runs_resume() {
+    let out = generate("fig7a_thrust_vs_omega,fig7b_controlled_pitch");
     let c = read_csv(&out.join("fig7a_thrust_vs_omega.csv"));
-    for (w, f) in [("omega1_rad_s", "thrust1_N"), ("omega2_rad_s", "thrust2_N")] {
-        let x = col(&c, w);
-        let y = col(&c, f);
-        let k = x.iter().zip(y).map(|(a, b)| a * b).sum::<f64>() / x.iter().map(|a| a * a).sum::<f64>();
-        let res: f64 = x.iter().zip(y).map(|(a, b)| (b - k * a).powi(2)).sum();
-        let tot: f64 = y.iter().map(|b| b * b).sum();
-        let r2 = 1.0 - res / tot;
-        assert!(r2 > 0.999999, "R^2 = {r2}");
-        // Our sign convention: omega > 0 pushes towards -z_B; |K| close to the paper's 6e-4.
-        assert!(k < 0.0 && (k.abs() - 6e-4).abs() < 0.1 * 6e-4, "K = {k}");
+    let (thrust, tau) = pair_solver_loads();
+    let w = col(&c, "omega1_rad_s");
+    assert_eq!(w.len(), 11);
+    for (j, name) in ["thrust1_N", "thrust2_N"].iter().enumerate() {
+        for (f, w) in col(&c, name).iter().zip(w) {
+            assert_close(*f, thrust[j] * w, name);
+        }
     }
+    for (t, w) in col(&c, "mean_torque_y_N_m").iter().zip(w) {
+        assert_close(*t, tau * w, "mean_torque_y_N_m");
+    }
+    // Our sign convention: omega > 0 pushes towards -z_B; |K| close to the paper's 6e-4.
+    assert!(
+        thrust[0] < 0.0 && (thrust[0].abs() - 6e-4).abs() < 0.1 * 6e-4,
+        "K = {}",
+        thrust[0]
+    );
     let b = read_csv(&out.join("fig7b_controlled_pitch.csv"));
     let p = col(&b, "pitch_controlled_deg");
     assert!(
@@ -213,5 +318,45 @@ fn fig7_thrust_is_linear_in_omega_and_control_reaches_reference() {
     assert!(
         *q.last().unwrap() < 15.0,
         "the paper's 201.6 rpm gives far less than 35 deg"
+    );
+
+    // Resuming: as if killed before point 4 of the grid was written, a rerun computes that
+    // point only (the others' files are untouched) and writes the same CSV.
+    let points = out.join("grids").join("fig7").join("omega").join("points");
+    let csv = std::fs::read(out.join("fig7a_thrust_vs_omega.csv")).unwrap();
+    let time = |i: usize| {
+        std::fs::metadata(points.join(format!("point_{i:06}.json")))
+            .and_then(|m| m.modified())
+            .unwrap()
+    };
+    let before: Vec<_> = (0..11).map(time).collect();
+    std::fs::remove_file(points.join("point_000004.json")).unwrap();
+    run(&out, "fig7a_thrust_vs_omega");
+    for i in (0..11).filter(|i| *i != 4) {
+        assert_eq!(time(i), before[i], "point {i} was recomputed");
+    }
+    assert!(points.join("point_000004.json").exists());
+    assert_eq!(std::fs::read(out.join("fig7a_thrust_vs_omega.csv")).unwrap(), csv);
+}
+
+#[test]
+fn a_list_selects_figures_the_inset_alone_and_unknown_names_are_refused() {
+    let out = generate("fig5cd_inset_force_ratio");
+    assert!(
+        !out.join("fig5c_torque_vs_spacing.csv").exists(),
+        "only the inset"
+    );
+    let bad = Command::new(env!("CARGO_BIN_EXE_flagella"))
+        .args(["figures", "--only", "fig4_modes,fig8", "--out"])
+        .arg(Path::new(env!("CARGO_TARGET_TMPDIR")).join("figures-bad"))
+        .output()
+        .expect("run flagella");
+    let text = String::from_utf8_lossy(&bad.stderr);
+    assert!(!bad.status.success());
+    assert!(
+        text.contains("`fig8`")
+            && text.contains("fig7b_controlled_pitch")
+            && text.contains("fig5cd_inset_force_ratio"),
+        "{text}"
     );
 }

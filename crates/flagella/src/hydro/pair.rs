@@ -44,6 +44,9 @@ pub struct PairLoads {
     pub torque_amplitude: f64,
     /// Largest number of Krylov iterations used by one solve.
     pub iterations: usize,
+    /// Phases solved (the others of the `samples` follow by symmetry: 5 of 8 in
+    /// counter-rotation).
+    pub solves: usize,
 }
 
 /// A factorised self block shared by both flagella of a pair.
@@ -207,6 +210,7 @@ impl PairSolver {
         let mut torque = vec![f64::NAN; samples];
         let mut thrust = vec![[f64::NAN; 2]; samples];
         let mut iterations = 0;
+        let mut solves = 0;
         let mut buffers = [Vec::new(), Vec::new()];
         for m in 0..samples {
             if !torque[m].is_nan() {
@@ -217,6 +221,7 @@ impl PairSolver {
             let phase = [-(self.chirality * signs[0]) * s, -(self.chirality * signs[1]) * s];
             let (density, filaments, iters) = self.solve_with(phase, signs, tolerance, &mut buffers)?;
             iterations = iterations.max(iters);
+            solves += 1;
             let mut t = 0.0;
             let mut f = [0.0; 2];
             for j in 0..2 {
@@ -245,6 +250,7 @@ impl PairSolver {
             torque_y: torque.iter().sum::<f64>() / n,
             torque_amplitude: 0.5 * (max - min),
             iterations,
+            solves,
         })
     }
 
@@ -403,6 +409,23 @@ impl PairOperator<'_> {
 mod tests {
     use super::*;
     use crate::hydro::rss::assemble;
+
+    #[test]
+    fn counter_rotation_solves_five_of_eight_phases() {
+        let solver = PairSolver::new(
+            &Helix::paper_table1(),
+            0.022,
+            Regularization::paper(),
+            1.0,
+            0.005,
+            -Vec3::z(),
+        )
+        .unwrap();
+        let counter = solver.pair_loads([1.0, -1.0], 8, 1e-10).unwrap();
+        let co = solver.pair_loads([1.0, 1.0], 8, 1e-10).unwrap();
+        assert_eq!((counter.solves, co.solves), (5, 8));
+        assert_eq!(solver.pair_loads([1.0, -1.0], 16, 1e-10).unwrap().solves, 9);
+    }
 
     #[test]
     fn operator_matches_the_assembled_matrix() {

@@ -63,6 +63,26 @@ pub fn format_cell(v: f64) -> String {
     }
 }
 
+/// Serde `serialize_with` for a numeric CSV cell of a row struct: the text of
+/// [`format_cell`], so rows serialised by a CSV writer read exactly like a [`Table`] (shortest
+/// round trip in exponent form; an empty cell for a non-finite value).
+pub fn serialize_cell<S: serde::Serializer>(
+    value: &f64,
+    serializer: S,
+) -> std::result::Result<S::Ok, S::Error> {
+    serializer.serialize_str(&format_cell(*value))
+}
+
+/// [`serialize_cell`] for a count (mode numbers, node counts): the same exponent form as every
+/// other cell (`3e0`), so a column reads the same whether its producer kept it as an integer
+/// or not.
+pub fn serialize_count_cell<S: serde::Serializer>(
+    value: &usize,
+    serializer: S,
+) -> std::result::Result<S::Ok, S::Error> {
+    serializer.serialize_str(&format_cell(*value as f64))
+}
+
 /// Column names for a 3-vector: `<prefix>x_<unit>`, `<prefix>y_<unit>`, `<prefix>z_<unit>`.
 pub fn vector_columns(prefix: &str, unit: &str) -> Vec<String> {
     ["x", "y", "z"]

@@ -174,6 +174,7 @@ pub fn design_point(
                     torque_y: torque,
                     torque_amplitude: 0.0,
                     iterations: 0,
+                    solves: 0,
                 },
                 nodes,
             })

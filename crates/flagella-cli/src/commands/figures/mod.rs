@@ -1,0 +1,161 @@
+//! `flagella figures [--only NAME[,NAME...]] [--out DIR]`: regenerates the paper's figures,
+//! each as `<name>.csv` (units in the column names), `<name>.png` and `<name>.svg`, plus
+//! `report.md` (our numbers beside the paper's claims, with computed verdicts) and
+//! `figures.json` (timings, key numbers, checks). The data, checks and report come from
+//! `flagella::studies::figures`; this verb selects, reports progress, times, and writes.
+//!
+//! `--only` takes a comma-separated list of figure names
+//! ([`figure_names`](flagella::studies::figures::figure_names): the twelve figures and
+//! `fig5cd_inset_force_ratio`); only those figures' files are written, and a partial run
+//! writes `report_<names>.md` and `figures_<names>.json`, the names in output order joined
+//! by `+`, beside (not over) the full set's. The parameter grids run on the sweep engine
+//! with their point files under `DIR/grids/<group>/<grid>/`, so an interrupted run resumes
+//! without recomputing the finished points (delete `DIR/grids` after changing the code).
+
+mod fig4;
+mod fig5;
+mod fig6;
+mod fig7;
+mod fig_rss;
+
+use crate::output::write_json;
+use crate::progress::bar;
+use anyhow::{Context, Result};
+use flagella::studies::figures::report::{self, regularization_words, ReportMeta};
+use flagella::studies::figures::{produce, FigureContext, GridRunner, GroupData, Selection};
+use serde::Serialize;
+use serde_json::json;
+use std::path::Path;
+use std::time::Instant;
+
+/// Runs the verb.
+pub fn run(only: Option<&str>, out: &Path) -> miette::Result<()> {
+    let selection = match only {
+        Some(list) => Some(Selection::parse(list).map_err(|e| miette::miette!("--only: {e}"))?),
+        None => None,
+    };
+    std::fs::create_dir_all(out)
+        .map_err(|e| miette::miette!("cannot create output directory {}: {e}", out.display()))?;
+    run_all(selection.as_ref(), out).map_err(|e| miette::miette!("{e:#}"))?;
+    eprintln!("wrote {}", out.display());
+    Ok(())
+}
+
+fn run_all(only: Option<&Selection>, out: &Path) -> Result<()> {
+    let ctx = FigureContext::default();
+    let selection = only.cloned().unwrap_or_else(Selection::all);
+    let groups = selection.groups();
+    let progress = bar(selection.names().len() as u64, "figures");
+    let grids = out.join("grids");
+    let grid_progress = |grid: &str, n: usize, total: usize| {
+        progress.set_message(format!("figures: {grid} {n}/{total} points"));
+    };
+    let runner = GridRunner {
+        root: Some(&grids),
+        threads: None,
+        progress: &grid_progress,
+    };
+    let start = Instant::now();
+    let mut timings = serde_json::Map::new();
+    let mut keys = serde_json::Map::new();
+    let mut checks = Vec::new();
+    let mut sections = Vec::new();
+    for (group, figures) in &groups {
+        progress.set_message(format!("figures: {}", group.name));
+        let t0 = Instant::now();
+        let data = produce(group, figures, &ctx, &runner)
+            .map_err(anyhow::Error::msg)
+            .with_context(|| format!("figure group {}", group.name))?;
+        write(&data, figures, out).with_context(|| format!("writing figure group {}", group.name))?;
+        let seconds = t0.elapsed().as_secs_f64();
+        let mine = data.checks(figures);
+        sections.push(data.section(figures, &ctx, &mine));
+        checks.extend(mine);
+        timings.insert(
+            group.name.to_string(),
+            json!({ "seconds": seconds, "figures": figures }),
+        );
+        keys.insert(group.name.to_string(), data.key(figures));
+        progress.inc(figures.len() as u64);
+    }
+    progress.finish_and_clear();
+    let total_seconds = start.elapsed().as_secs_f64();
+    let threads = rayon::current_num_threads();
+    // A partial run (`--only`) writes its own report and summary, leaving the full set's intact.
+    let suffix = only.map_or(String::new(), |s| format!("_{}", s.label()));
+    let json_name = format!("figures{suffix}.json");
+    let summary = json!({
+        "only": only.map(|s| s.names().to_vec()),
+        "total_seconds": total_seconds,
+        "threads": threads,
+        "timings_s": timings,
+        "key_numbers": keys,
+        "checks": checks,
+        "settings": {
+            "model": ctx.model.name(),
+            "regularization": regularization_words(&ctx.model),
+            "viscosity_Pa_s": ctx.viscosity,
+            "segment_length_m": ctx.segment_length,
+            "phase_samples": ctx.phase_samples,
+            "coupling": ctx.coupling.name(),
+        },
+    });
+    write_json(&out.join(&json_name), &summary)?;
+    let meta = ReportMeta {
+        options: only.map_or(String::new(), |s| format!(" --only {}", s.names().join(","))),
+        seconds: total_seconds,
+        threads,
+        json_name,
+    };
+    let text = report::render(&ctx, &meta, &checks, &sections);
+    flagella::io::atomic::write(&out.join(format!("report{suffix}.md")), text.as_bytes())
+        .context("cannot write the report")?;
+    Ok(())
+}
+
+/// Writes the CSVs and plots of the selected `figures` of a group.
+fn write(data: &GroupData, figures: &[&str], out: &Path) -> Result<()> {
+    match data {
+        GroupData::Fig4(f) => fig4::write(f, out),
+        GroupData::Fig5Maps(m) => fig5::write_maps(m, figures, out),
+        GroupData::Fig5Spacing(f) => fig5::write_spacing(f, figures, out),
+        GroupData::Fig6(f) => fig6::write(f, figures, out),
+        GroupData::Rss(f) => fig_rss::write(f, out),
+        GroupData::Fig7(f) => fig7::write(f, figures, out),
+    }
+}
+
+/// Writes `rows` as CSV (the header from the row struct's field names) through the library's
+/// atomic writer.
+pub(crate) fn write_rows<T: Serialize>(path: &Path, rows: &[T]) -> Result<()> {
+    anyhow::ensure!(!rows.is_empty(), "no rows for {}", path.display());
+    let mut writer = csv::WriterBuilder::new()
+        .has_headers(true)
+        .from_writer(Vec::new());
+    for row in rows {
+        writer.serialize(row)?;
+    }
+    finish(path, writer)
+}
+
+/// Writes `header`, then `rows` serialised as sequences of cells (for columns that depend on
+/// the data).
+pub(crate) fn write_rows_with_header<T: Serialize>(path: &Path, header: &[String], rows: &[T]) -> Result<()> {
+    anyhow::ensure!(!rows.is_empty(), "no rows for {}", path.display());
+    let mut writer = csv::WriterBuilder::new()
+        .has_headers(false)
+        .from_writer(Vec::new());
+    writer.write_record(header)?;
+    for row in rows {
+        writer.serialize(row)?;
+    }
+    finish(path, writer)
+}
+
+fn finish(path: &Path, writer: csv::Writer<Vec<u8>>) -> Result<()> {
+    let bytes = writer
+        .into_inner()
+        .map_err(|e| anyhow::anyhow!("cannot serialise {}: {e}", path.display()))?;
+    flagella::io::atomic::write(path, &bytes)?;
+    Ok(())
+}

@@ -1,0 +1,223 @@
+//! The figure grids on the sweep engine: a [`Grid`] is a base [`RunConfig`] and axes with
+//! explicit values, turned into a [`SweepPlan`] named `<group>.<grid>` and evaluated point by
+//! point with a custom evaluator, in parallel over the points; with a [`GridRunner::root`]
+//! every result goes to `<root>/<group>/<grid>/points/` through [`run_sweep_with`]
+//! (resumable: finished points are read back, not recomputed), else in memory through
+//! [`evaluate_all_ordered`]. Either way the results come back in index order, so a grid's
+//! numbers do not depend on the thread count, the evaluation order or interruptions.
+//!
+//! The points of a grid are the Cartesian product of its axes in row-major order (the last
+//! axis varies fastest), `point.index = sum_a i_a prod_{b > a} n_b`.
+
+use crate::config::RunConfig;
+use crate::studies::sweep::{
+    self, evaluate_all_ordered, run_sweep_with, AxisConfig, EvaluationOrder, Point, PointResult, Quantity,
+    Spacing, SweepConfig, SweepOptions, SweepPlan,
+};
+use crate::{FlagellaError, Result};
+use std::path::Path;
+
+/// How the figure grids run on the sweep engine.
+#[derive(Clone, Copy)]
+pub struct GridRunner<'a> {
+    /// Directory of the grids' point files (`<root>/<group>/<grid>/`, resumable); `None`: in
+    /// memory.
+    pub root: Option<&'a Path>,
+    /// Worker threads (a local pool per grid); `None`: rayon's default.
+    pub threads: Option<usize>,
+    /// Called with the grid (`group/grid`), the points finished and the grid's size.
+    pub progress: &'a (dyn Fn(&str, usize, usize) + Sync),
+}
+
+fn no_progress(_: &str, _: usize, _: usize) {}
+
+impl GridRunner<'static> {
+    /// In memory, rayon's default thread count, no progress.
+    pub const IN_MEMORY: GridRunner<'static> = GridRunner {
+        root: None,
+        threads: None,
+        progress: &no_progress,
+    };
+}
+
+impl std::fmt::Debug for GridRunner<'_> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("GridRunner")
+            .field("root", &self.root)
+            .field("threads", &self.threads)
+            .finish_non_exhaustive()
+    }
+}
+
+/// One figure grid: a base configuration and axes with explicit values.
+#[derive(Debug, Clone)]
+pub struct Grid {
+    /// The figure group (the first directory level).
+    pub group: &'static str,
+    /// The grid's name within the group (the second level).
+    pub name: &'static str,
+    /// The configuration every point starts from.
+    pub base: RunConfig,
+    /// Phase samples of the period averages.
+    pub phase_samples: usize,
+    /// Axes, outermost first (sweep keys, e.g. `R_over_lambda`), with their exact values.
+    pub axes: Vec<(&'static str, Vec<f64>)>,
+    /// The order in which the points start.
+    pub order: EvaluationOrder,
+}
+
+/// A grid point's evaluation: named outputs from the point's configuration and the grid's
+/// phase samples.
+pub type GridEvaluator<'a> = dyn Fn(&RunConfig, usize) -> Result<Vec<(String, f64)>> + Sync + 'a;
+
+impl Grid {
+    /// The sweep plan: named `<group>.<grid>`, the axes as explicit `values` (never
+    /// regenerated from a range, so the coordinates are the producer's bit for bit).
+    pub fn plan(&self) -> Result<SweepPlan> {
+        SweepPlan::new(SweepConfig {
+            name: format!("{}.{}", self.group, self.name),
+            // The figure evaluators compute loads (or their steady state); the name tells them apart.
+            quantity: Quantity::Loads,
+            phase_samples: self.phase_samples,
+            base: self.base.clone(),
+            axis: self
+                .axes
+                .iter()
+                .map(|(key, values)| AxisConfig {
+                    key: key.to_string(),
+                    values: Some(values.clone()),
+                    start: None,
+                    stop: None,
+                    count: None,
+                    spacing: Spacing::Linear,
+                })
+                .collect(),
+        })
+    }
+
+    /// Evaluates every point with `evaluate` (in parallel over points; resumable under
+    /// `runner.root`) and returns the results in index order; the first failed point is an
+    /// error.
+    pub fn run(&self, runner: &GridRunner, evaluate: &GridEvaluator) -> Result<Vec<PointResult>> {
+        let plan = self.plan()?;
+        let label = format!("{}/{}", self.group, self.name);
+        let total = plan.len();
+        let progress = |n: usize| (runner.progress)(&label, n, total);
+        let wrapped = |plan: &SweepPlan, point: &Point| {
+            let result = plan
+                .config_at(point)
+                .and_then(|c| evaluate(&c, plan.config.phase_samples));
+            let (outputs, error) = match result {
+                Ok(o) => (o, None),
+                Err(e) => (Vec::new(), Some(e.to_string())),
+            };
+            PointResult {
+                index: point.index,
+                coordinates: point.coordinates.clone(),
+                outputs,
+                error,
+            }
+        };
+        let (results, dir) = match runner.root {
+            Some(root) => {
+                let dir = root.join(self.group).join(self.name);
+                let options = SweepOptions {
+                    threads: runner.threads,
+                    order: self.order.clone(),
+                    ..SweepOptions::default()
+                };
+                run_sweep_with(&plan, &dir, &options, &wrapped, &progress)?;
+                (sweep::read_results(&dir)?.1, Some(dir))
+            }
+            None => (
+                evaluate_all_ordered(&plan, runner.threads, &self.order, &wrapped, &progress)?,
+                None,
+            ),
+        };
+        if let Some(r) = results.iter().find(|r| r.error.is_some()) {
+            let message = r.error.clone().unwrap_or_default();
+            return Err(match dir {
+                Some(dir) => FlagellaError::io_message(
+                    &sweep::point_path(&dir, r.index),
+                    format!(
+                        "grid {label}, point {} {:?}: {message} (delete the file to retry)",
+                        r.index, r.coordinates
+                    ),
+                ),
+                None => FlagellaError::invalid(
+                    format!("grid {label}, point {}", r.index),
+                    format!("{:?}", r.coordinates),
+                    message,
+                ),
+            });
+        }
+        Ok(results)
+    }
+}
+
+/// Output `name` of every result, in index order.
+pub fn column(results: &[PointResult], name: &str) -> Result<Vec<f64>> {
+    results
+        .iter()
+        .map(|r| {
+            r.output(name).ok_or_else(|| {
+                FlagellaError::invalid(
+                    format!("grid point {}", r.index),
+                    format!(
+                        "outputs {:?}",
+                        r.outputs.iter().map(|(n, _)| n).collect::<Vec<_>>()
+                    ),
+                    format!("has no output `{name}`"),
+                )
+            })
+        })
+        .collect()
+}
+
+/// Named outputs from pairs of static names and values.
+pub(crate) fn outputs<const N: usize>(values: [(&str, f64); N]) -> Vec<(String, f64)> {
+    values.iter().map(|(n, v)| (n.to_string(), *v)).collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::studies::figures::{logspace, pair_of, FigureContext};
+
+    #[test]
+    fn grids_keep_their_coordinates_bit_for_bit() {
+        let values = logspace(0.025, 0.4, 16);
+        let grid = Grid {
+            group: "test",
+            name: "axes",
+            base: FigureContext::default().base_config(),
+            phase_samples: 8,
+            axes: vec![("R_over_lambda", values.clone()), ("lambda_over_l", vec![0.5])],
+            order: EvaluationOrder::Index,
+        };
+        let plan = grid.plan().unwrap();
+        assert_eq!(plan.len(), 16);
+        for (i, p) in plan.points().enumerate() {
+            assert_eq!(p.coordinates[0].to_bits(), values[i].to_bits());
+        }
+        let results = grid
+            .run(&GridRunner::IN_MEMORY, &|c, samples| {
+                let (d, _) = pair_of(c)?;
+                Ok(outputs([("pitch", d.pitch), ("samples", samples as f64)]))
+            })
+            .unwrap();
+        let pitch = column(&results, "pitch").unwrap();
+        for (p, v) in pitch.iter().zip(&values) {
+            assert_eq!(p.to_bits(), (6.36e-3 / v).to_bits());
+        }
+        assert_eq!(column(&results, "samples").unwrap(), vec![8.0; 16]);
+        assert!(column(&results, "missing").is_err());
+        let failing = grid.run(&GridRunner::IN_MEMORY, &|_, _| {
+            Err(FlagellaError::non_finite("x"))
+        });
+        assert!(failing
+            .unwrap_err()
+            .to_string()
+            .contains("grid test/axes, point 0"));
+    }
+}
