@@ -110,7 +110,8 @@ impl Verdict {
 pub struct Check {
     /// The figure (`fig5b_torque_map`, ...).
     pub figure: String,
-    /// The paper's words.
+    /// The paper's words (in quotation marks), or the claim in our words when the paper states
+    /// it without a sentence to quote.
     pub claim: String,
     /// Our numbers, formatted.
     pub ours: String,
@@ -120,10 +121,16 @@ pub struct Check {
     pub why: String,
 }
 
-pub(crate) fn check(figure: &str, claim: &str, ours: String, verdict: Verdict, why: String) -> Check {
+/// The paper's words in quotation marks (a claim that is not a quotation is given in words of
+/// ours, without them).
+pub(crate) fn quote(words: &str) -> String {
+    format!("\"{words}\"")
+}
+
+pub(crate) fn check(figure: &str, claim: String, ours: String, verdict: Verdict, why: String) -> Check {
     Check {
         figure: figure.to_string(),
-        claim: claim.to_string(),
+        claim,
         ours,
         verdict,
         why,

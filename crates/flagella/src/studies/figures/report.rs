@@ -89,7 +89,7 @@ pub fn render(ctx: &FigureContext, meta: &ReportMeta, checks: &[Check], sections
     for c in checks {
         let _ = writeln!(
             out,
-            "| `{}` | \"{}\" | {} | **{}** |",
+            "| `{}` | {} | {} | **{}** |",
             c.figure,
             cell(&c.claim),
             cell(&c.ours),
@@ -109,7 +109,7 @@ pub(crate) fn verdicts(out: &mut String, checks: &[Check]) {
     for c in checks {
         let _ = writeln!(
             out,
-            "- **{}** (`{}`): \"{}\". Ours: {}. {}.",
+            "- **{}** (`{}`): {}. Ours: {}. {}.",
             c.verdict.label(),
             c.figure,
             c.claim,
@@ -120,10 +120,11 @@ pub(crate) fn verdicts(out: &mut String, checks: &[Check]) {
     out.push('\n');
 }
 
-pub(crate) fn agrees(checks: &[Check], figure: &str, claim_start: &str) -> bool {
+/// Whether the check of `figure` whose claim mentions `needle` agrees.
+pub(crate) fn agrees(checks: &[Check], figure: &str, needle: &str) -> bool {
     checks
         .iter()
-        .any(|c| c.figure == figure && c.claim.starts_with(claim_start) && c.verdict == Verdict::Agrees)
+        .any(|c| c.figure == figure && c.claim.contains(needle) && c.verdict == Verdict::Agrees)
 }
 
 /// The section of a group (`figures`: its selected figures), with its checks.

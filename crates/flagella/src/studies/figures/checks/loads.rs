@@ -1,7 +1,9 @@
 //! Checks of the paper's claims about loads: the modes and resultants of Fig. 4, the maps of
 //! Fig. 5a, b, the spacing curves and insets of Fig. 5c, d, the force series of Fig. RSS a.2.
 
-use super::{check, relative, Check, Verdict, CANCEL, CLOSE, NONLINEAR_FACTOR, NONLINEAR_MIN, OBLIQUE_DEG};
+use super::{
+    check, quote, relative, Check, Verdict, CANCEL, CLOSE, NONLINEAR_FACTOR, NONLINEAR_MIN, OBLIQUE_DEG,
+};
 use super::{OSCILLATION, OWN_SHARE, TREND_AGREES, TREND_DISAGREES};
 use crate::studies::figures::fig4::{Fig4Modes, PAPER_MOTIONS};
 use crate::studies::figures::fig5_maps::{Fig5Maps, MapKind, MapSummary};
@@ -19,8 +21,10 @@ pub fn modes_check(motions: &[String], paper: &[String]) -> Check {
     let all = matching == paper.len() && motions.len() == paper.len();
     check(
         "fig4_modes",
-        "(a.1) Left turn when omega_1>0, omega_2<0, (a.2) Right turn when omega_1<0, omega_2>0, (a.3) \
+        quote(
+            "(a.1) Left turn when omega_1>0, omega_2<0, (a.2) Right turn when omega_1<0, omega_2>0, (a.3) \
          upward translation when omega_1<0, omega_2<0, (a.4) downward translation when omega_1>0, omega_2>0",
+        ),
         format!("modes 1-{}: {}", motions.len(), motions.join(", ")),
         Verdict::grade(all, matching > 0),
         format!(
@@ -41,8 +45,8 @@ pub fn resultants_check(senses: &[bool], oblique_deg: f64, apart_deg: f64, plana
     let oblique = oblique_deg >= OBLIQUE_DEG && apart_deg >= OBLIQUE_DEG;
     check(
         "fig4_modes",
-        "a counterclockwise rotation yield a resultant force pointing obliquely downward, while the \
-         clockwise rotation yield an upward force",
+        quote("a counterclockwise rotation yield a resultant force pointing obliquely downward, while the \
+         clockwise rotation yield an upward force"),
         format!(
             "{} of {} resultants point down for omega > 0 and up for omega < 0; in the co-rotating modes at \
              least {oblique_deg:.0} deg from z_B, the pair's two {apart_deg:.0} deg apart",
@@ -102,8 +106,10 @@ pub fn map_maximum_check(kind: MapKind, s: &MapSummary) -> Check {
     let verdict = Verdict::grade(ix == 0 && iy == 0, ix == 0);
     check(
         kind.name(),
-        "The highest value locate at the left-bottom region, indicating the maximum torque and thrust. \
+        quote(
+            "The highest value locate at the left-bottom region, indicating the maximum torque and thrust. \
          However, the region represents an elongated flagellum concerning the radius, i.e., L = 1600 R",
+        ),
         format!(
             "largest |{}| = {:.3e} at lambda/l = {:.3}, R/lambda = {:.3} (l/R = {:.0})",
             kind.symbol(),
@@ -139,7 +145,7 @@ pub fn map_trend_check(kind: MapKind, axis: &str, fraction: f64) -> Check {
     };
     check(
         kind.name(),
-        "We find that the two quantities increases as the normalized pitch and radius increase",
+        quote("We find that the two quantities increases as the normalized pitch and radius increase"),
         format!(
             "|{}| increases with {axis} in {:.0} % of adjacent grid pairs",
             kind.symbol(),
@@ -181,7 +187,7 @@ pub fn spacing_increase_check(figure: &str, what: &str, values: &[f64], increasi
     let decreasing = crate::studies::figures::decreasing(values);
     check(
         figure,
-        "As d/R increases, T_bar and F_bar monotonically increase",
+        quote("As d/R increases, T_bar and F_bar monotonically increase"),
         format!(
             "{what}: {:.4} at the smallest d/R, {:.4} at the largest; {}",
             at(values, 0),
@@ -211,8 +217,11 @@ pub fn spacing_increase_check(figure: &str, what: &str, values: &[f64], increasi
 pub fn nonlinearity_check(near: f64, far: f64) -> Check {
     check(
         "fig5c_torque_vs_spacing",
-        "non-linearity of the curve due to hydrodynamics occurs when two flagellum is in proximity \
-         (caption: when two flagella are in proximity, i.e., d/R < 5)",
+        format!(
+            "{} (caption: {})",
+            quote("non-linearity of the curve due to hydrodynamics occurs when two flagellum is in proximity"),
+            quote("when two flagella are in proximity, i.e., d/R < 5")
+        ),
         format!(
             "a straight line fitted to |T_bar| on d/R >= 5 leaves residuals below {:.1} % there, up to {:.1} % \
              for d/R < 5",
@@ -231,8 +240,10 @@ pub fn nonlinearity_check(near: f64, far: f64) -> Check {
 pub fn inset_check(on_their_sides: bool, fading: bool, counter_22: f64, co_22: f64) -> Check {
     check(
         "fig5cd_inset_force_ratio",
-        "Hydrodynamics escalates the force magnitude when they rotate in the opposite direction but \
+        quote(
+            "Hydrodynamics escalates the force magnitude when they rotate in the opposite direction but \
          decreases the magnitude when they rotate in the same direction",
+        ),
         format!("thrust over the isolated flagellum's at d = 22 mm: counter {counter_22:.3}, co {co_22:.3}"),
         Verdict::grade(on_their_sides && fading, on_their_sides),
         format!(
@@ -261,8 +272,8 @@ pub fn inset_check(on_their_sides: bool, fading: bool, counter_22: f64, co_22: f
 pub fn infinite_distance_check(torque_peaks_far: bool, thrust_peaks_far: bool) -> Check {
     check(
         "fig5d_thrust_vs_spacing",
-        "the maximum propulsive force and turnover torque occur when two flagella are spaced an infinite \
-         distance",
+        quote("the maximum propulsive force and turnover torque occur when two flagella are spaced an infinite \
+         distance"),
         format!(
             "|T_bar| {} at the largest d/R; the counter-rotating |F_bar| {} there",
             if torque_peaks_far {
@@ -291,7 +302,7 @@ pub fn infinite_distance_check(torque_peaks_far: bool, thrust_peaks_far: bool) -
 pub fn approximate_torque_check(figure: &str, ratio: f64, ratio_far: Option<f64>) -> Check {
     check(
         figure,
-        "the turn-over torque (f_1 - f_2) x d/2 of the two flagella's forces",
+        "the paper's turnover torque: (f_1 - f_2) x d/2 from the two flagella's forces".to_string(),
         format!(
             "(f1 - f2) x d/2 over the exact torque: {ratio:.3} at d = 22 mm{}",
             ratio_far.map_or(String::new(), |r| format!(", {r:.3} at the largest d"))
@@ -353,8 +364,8 @@ pub fn opposite_thrust_check(f1z: f64, f2z: f64) -> Check {
     let cancel = (f1z + f2z).abs() / f1z.abs();
     check(
         "fig_rss_a2_forces",
-        "The opposite sign of forces along the z-axis can cancel the propulsive effect but instead generate \
-         a turn-over torque",
+        quote("The opposite sign of forces along the z-axis can cancel the propulsive effect but instead generate \
+         a turn-over torque"),
         format!("mean F_bar_z: flagellum 1 {f1z:.4}, flagellum 2 {f2z:.4}"),
         Verdict::grade(f1z * f2z < 0.0 && cancel <= CANCEL, f1z * f2z < 0.0),
         format!(
@@ -371,7 +382,7 @@ pub fn wave_check(amplitude_over_thrust: f64, own_share: f64) -> Check {
     let waves = amplitude_over_thrust >= OSCILLATION;
     check(
         "fig_rss_a2_forces",
-        "The sinusoidal wave pattern arises due to the long-ranged hydrodynamics interactions",
+        quote("The sinusoidal wave pattern arises due to the long-ranged hydrodynamics interactions"),
         format!(
             "lateral amplitude {:.0} % of the mean thrust; an isolated helix's rotating lateral force makes \
              {:.0} % of it",

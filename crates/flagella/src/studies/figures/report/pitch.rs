@@ -160,7 +160,7 @@ pub(super) fn fig7(f: &Fig7Control, checks: &[Check]) -> String {
         f.platform_max_pitch_deg(),
     );
     verdicts(&mut r, checks);
-    if !agrees(checks, "fig7b_controlled_pitch", "By solving") {
+    if !agrees(checks, "fig7b_controlled_pitch", "201.6 rpm") {
         let _ = writeln!(
             r,
             "The paper's 201.6 rpm corresponds to about {:.0} deg here; it does not follow from Table I, as \
