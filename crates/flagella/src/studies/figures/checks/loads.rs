@@ -78,21 +78,16 @@ pub fn fig4_checks(f: &Fig4Modes) -> Vec<Check> {
         .iter()
         .flat_map(|&i| [0, 1].map(|j| f.obliquity_deg(i, j)))
         .collect();
-    let fold = |pick: fn(&(f64, f64)) -> f64, start: f64, f: fn(f64, f64) -> f64| {
-        angles.iter().map(pick).fold(start, f)
-    };
+    // In space (the smallest) and in the panels' x_B z_B plane (the largest).
+    let oblique = angles.iter().map(|a| a.0).fold(f64::INFINITY, f64::min);
+    let planar = angles.iter().map(|a| a.1).fold(0.0, f64::max);
     let apart = co
         .iter()
         .map(|&i| f.resultant_angle_deg(i))
         .fold(f64::INFINITY, f64::min);
     vec![
         modes_check(&motions, &paper),
-        resultants_check(
-            &senses,
-            fold(|a| a.0, f64::INFINITY, f64::min),
-            apart,
-            fold(|a| a.1, 0.0, f64::max),
-        ),
+        resultants_check(&senses, oblique, apart, planar),
     ]
 }
 

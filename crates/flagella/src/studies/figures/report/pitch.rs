@@ -21,7 +21,7 @@ pub(super) fn fig6(f: &Fig6Pitch, ctx: &FigureContext, checks: &[Check]) -> Stri
          as docs/model.md section 6 says: lambda/l = 1/3, R/lambda = 0.2, d/R = 3.5; panel d's axis is \
          lambda/l.\n\n",
     );
-    let d = &f.robot.flagella[0].design;
+    let d = f.robot.flagella.first().map_or(&f.sweep_design, |fl| &fl.design);
     let _ = writeln!(
         r,
         "Ours: the paper robot (R = {:.2} mm, lambda = {:.1} mm, l = {:.1} mm, d = {:.0} mm, {:.0} mm shaft), \
