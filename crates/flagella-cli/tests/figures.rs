@@ -301,12 +301,13 @@ fn fig7_thrust_equals_the_pair_solver_control_reaches_reference_and_runs_resume(
     for (t, w) in col(&c, "mean_torque_y_N_m").iter().zip(w) {
         assert_close(*t, tau * w, "mean_torque_y_N_m");
     }
-    // Our sign convention: omega > 0 pushes towards -z_B; |K| close to the paper's 6e-4.
-    assert!(
-        thrust[0] < 0.0 && (thrust[0].abs() - 6e-4).abs() < 0.1 * 6e-4,
-        "K = {}",
-        thrust[0]
-    );
+    // The slopes through the origin: our sign convention (omega > 0 pushes towards -z_B), |K|
+    // close to the paper's 6e-4.
+    for (wname, fname) in [("omega1_rad_s", "thrust1_N"), ("omega2_rad_s", "thrust2_N")] {
+        let (x, y) = (col(&c, wname), col(&c, fname));
+        let k = x.iter().zip(y).map(|(a, b)| a * b).sum::<f64>() / x.iter().map(|a| a * a).sum::<f64>();
+        assert!(k < 0.0 && (k.abs() - 6e-4).abs() < 0.1 * 6e-4, "K = {k}");
+    }
     let b = read_csv(&out.join("fig7b_controlled_pitch.csv"));
     let p = col(&b, "pitch_controlled_deg");
     assert!(
