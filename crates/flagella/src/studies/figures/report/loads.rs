@@ -221,6 +221,27 @@ fn torque_map_notes(m: &Fig5Maps) -> String {
     r
 }
 
+/// Where the co-rotating lateral forces lift `|F|` above the isolated flagellum's.
+fn co_force_note(f: &Fig5Spacing, closer_than_thrust: bool) -> String {
+    let above: Vec<f64> = f
+        .d_over_r
+        .iter()
+        .zip(f.force_ratio_co())
+        .filter(|(_, r)| *r > 1.0)
+        .map(|(x, _)| *x)
+        .collect();
+    match (closer_than_thrust, above.last()) {
+        (true, Some(x)) => format!(
+            " (the co-rotating lateral forces grow at small d: |F| is closer to the isolated value than the \
+             thrust, and exceeds it up to d/R = {x:.2})"
+        ),
+        (true, None) => {
+            " (the co-rotating lateral forces keep |F| closer to the isolated value than the thrust)".into()
+        }
+        _ => String::new(),
+    }
+}
+
 pub(super) fn spacing(f: &Fig5Spacing, checks: &[Check]) -> String {
     let s = f.summary();
     let x = &f.d_over_r;
@@ -303,12 +324,7 @@ pub(super) fn spacing(f: &Fig5Spacing, checks: &[Check]) -> String {
         s.thrust_ratio_co_d22mm,
         s.force_ratio_counter_d22mm,
         s.force_ratio_co_d22mm,
-        if s.force_ratio_co_d22mm > s.thrust_ratio_co_d22mm {
-            " (the co-rotating lateral forces grow at small d, so |F| is closer to the isolated value than the \
-             thrust)"
-        } else {
-            ""
-        }
+        co_force_note(f, s.force_ratio_co_d22mm > s.thrust_ratio_co_d22mm)
     );
     verdicts(&mut r, checks);
     let mut why = Vec::new();
