@@ -73,7 +73,7 @@ fn axis_midpoint() -> Vec3 {
 /// the `z` axis through the axis midpoint.
 fn coefficients(model: &HydroModel, filaments: &[Filament]) -> Result<Coefficients> {
     let system = HydroSystem::new(model, filaments, MU, faer::Par::Seq)?;
-    let k = resistance_matrix(&system, &axis_midpoint());
+    let k = resistance_matrix(&system, &axis_midpoint())?;
     Ok(Coefficients {
         a: k.matrix[(2, 2)],
         b: -k.matrix[(2, 5)],
@@ -86,7 +86,7 @@ fn coefficients(model: &HydroModel, filaments: &[Filament]) -> Result<Coefficien
 /// The full resistance matrix of `filaments` about the axis midpoint.
 fn full_matrix(model: &HydroModel, filaments: &[Filament]) -> Result<Mat6> {
     let system = HydroSystem::new(model, filaments, MU, faer::Par::Seq)?;
-    Ok(resistance_matrix(&system, &axis_midpoint()).matrix)
+    Ok(resistance_matrix(&system, &axis_midpoint())?.matrix)
 }
 
 /// The Table I helix with its axis through `(x, 0, 0)`, discretised.
@@ -395,7 +395,9 @@ fn interaction() {
         .zip(&axes)
         .map(|(f, c)| f.nodes.iter().map(|x| Vec3::z().cross(&(x - c))).collect())
         .collect();
-    let densities = system.force_densities_multi(&[translate, spin]);
+    let densities = system
+        .force_densities_multi(&[translate, spin])
+        .expect("the Table I pair solves (dense LU)");
     let mut per_helix = [[0.0; 3]; 2];
     for i in 0..2 {
         let (ft, _) = system.filament_totals(i, &densities[0][i], &axes[i], &Vec3::zeros());

@@ -129,7 +129,7 @@ fn dense_pair_torque(design: &FlagellumDesign, spacing: f64, phases: usize) -> f
                     .collect()
             })
             .collect();
-        let density = system.force_densities(&velocities);
+        let density = system.force_densities(&velocities).unwrap();
         for j in 0..2 {
             torque -= totals::total_torque(&filaments[j], &density[j], &Vec3::zeros()).y;
         }

@@ -43,7 +43,7 @@
 //! let filaments = robot.flagella_at(&robot.initial_phases(), 5e-3)?;
 //! let model = HydroModel::Rss(RssOptions::default());
 //! let system = HydroSystem::new(&model, &filaments, 1.0, Par::Seq)?;
-//! let k = resistance_matrix(&system, &Vec3::zeros());
+//! let k = resistance_matrix(&system, &Vec3::zeros())?;
 //! println!("K about the head centre (SI): {}", k.matrix);
 //! assert!(k.matrix[(2, 2)] > 0.0); // axial drag
 //!

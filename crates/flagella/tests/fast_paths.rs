@@ -67,7 +67,7 @@ fn pair_solver_equals_the_direct_solve() {
                     .collect()
             })
             .collect();
-        let direct = system.force_densities(&velocities);
+        let direct = system.force_densities(&velocities).unwrap();
         for j in 0..2 {
             let err = max_relative(&density[j], &direct[j]);
             assert!(
@@ -92,7 +92,9 @@ fn pair_solver_equals_the_direct_solve() {
     )
     .unwrap();
     let spin = -Vec3::z();
-    let d = system.force_densities(&[f.nodes.iter().map(|x| spin.cross(x)).collect()]);
+    let d = system
+        .force_densities(&[f.nodes.iter().map(|x| spin.cross(x)).collect()])
+        .unwrap();
     let direct = -totals::total_force(&f, &d[0]).z;
     assert!((solver.isolated_thrust() - direct).abs() < 1e-12 * direct.abs());
 }

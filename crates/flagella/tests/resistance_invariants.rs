@@ -32,7 +32,7 @@ fn helix_filament(handedness: Handedness, segment_length: f64) -> Filament {
 
 fn k_of(model: &HydroModel, filaments: &[Filament], about: &Vec3) -> Mat6 {
     let system = HydroSystem::new(model, filaments, 1.0, faer::Par::Seq).unwrap();
-    resistance_matrix(&system, about).matrix
+    resistance_matrix(&system, about).unwrap().matrix
 }
 
 fn rel(a: &Mat6, b: &Mat6) -> f64 {
@@ -46,7 +46,9 @@ fn asymmetry_is_small_and_falls_under_refinement() {
     for segment_length in [10e-3, 5e-3, 2.5e-3] {
         let f = helix_filament(Handedness::Right, segment_length);
         let system = HydroSystem::new(&rss(1.031), &[f], 1.0, faer::Par::Seq).unwrap();
-        let asym = resistance_matrix(&system, &about).relative_asymmetry(0.0954);
+        let asym = resistance_matrix(&system, &about)
+            .unwrap()
+            .relative_asymmetry(0.0954);
         eprintln!("segment {segment_length}: relative asymmetry {asym:.3e}");
         assert!(asym < 0.05, "asymmetry {asym:.3e}");
         assert!(

@@ -27,7 +27,7 @@ fn rod_is_exact() {
             faer::Par::Seq,
         )
         .unwrap();
-        let k = resistance_matrix(&system, &Vec3::zeros()).matrix;
+        let k = resistance_matrix(&system, &Vec3::zeros()).unwrap().matrix;
         assert!((k[(2, 2)] / (c_t * 0.1) - 1.0).abs() < 1e-13);
         assert!((k[(0, 0)] / (c_n * 0.1) - 1.0).abs() < 1e-13);
         assert!((k[(4, 4)] / (c_n * 0.1f64.powi(3) / 12.0) - 1.0).abs() < 1e-13);
@@ -60,7 +60,7 @@ fn helix_converges_to_the_closed_form_at_second_order() {
             .discretize(segment_length, "filament[0]")
             .unwrap();
         let system = HydroSystem::new(&HydroModel::Rft(coefficients), &[f], 1.0, faer::Par::Seq).unwrap();
-        let k = resistance_matrix(&system, &Vec3::zeros()).matrix;
+        let k = resistance_matrix(&system, &Vec3::zeros()).unwrap().matrix;
         // A right-handed helix spun about +z pushes the fluid towards -z: K[2,5] = -B.
         let e = [
             k[(2, 2)] / a_exact - 1.0,

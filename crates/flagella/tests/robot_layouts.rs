@@ -164,7 +164,8 @@ omega = -20.94
     }
 }
 
-/// Largest relative difference between the numbers of two JSON values of the same shape.
+/// Largest relative difference between the numbers of two JSON values of the same shape
+/// (wall-clock timings, `timing_s`, excepted).
 fn worst_difference(a: &serde_json::Value, b: &serde_json::Value) -> f64 {
     use serde_json::Value;
     match (a, b) {
@@ -186,6 +187,7 @@ fn worst_difference(a: &serde_json::Value, b: &serde_json::Value) -> f64 {
         (Value::Object(x), Value::Object(y)) => {
             assert_eq!(x.len(), y.len(), "keys differ");
             x.iter()
+                .filter(|(k, _)| k.as_str() != "timing_s")
                 .map(|(k, v)| worst_difference(v, &y[k]))
                 .fold(0.0, f64::max)
         }

@@ -244,7 +244,7 @@ fn interaction_raises_counter_rotating_thrust_and_lowers_co_rotating() {
         .iter()
         .map(|x| spin.cross(&(x - axis)))
         .collect::<Vec<_>>()];
-    let density = system.force_densities(&velocities);
+    let density = system.force_densities(&velocities).unwrap();
     let isolated = -system.filament_totals(0, &density[0], &axis, &spin).0.z;
     for spacing in [0.016, 0.022, 0.044, 0.088] {
         let mut m = pivot(1.0, Coupling::Paper, Integrator::Bdf2, 0.01, 1.0);
@@ -311,7 +311,7 @@ fn coupled_resistance_equals_the_resistance_matrix_of_the_flagella() {
     };
     let response = phase_response(&robot, &model, 1.0, 0.005, &[0.4, -0.4], &request).unwrap();
     let system = HydroSystem::new(&model, &response.filaments, 1.0, faer::Par::Seq).unwrap();
-    let k = resistance_matrix(&system, &reference).matrix;
+    let k = resistance_matrix(&system, &reference).unwrap().matrix;
     let err = (response.resistance.unwrap() - k).norm() / k.norm();
     assert!(err < 1e-12, "resistance paths differ by {err:e}");
 }

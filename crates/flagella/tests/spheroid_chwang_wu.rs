@@ -28,7 +28,7 @@ fn spheroid_resistance(aspect: f64, segment_length: f64, spacing: SpheroidSpacin
         ..RssOptions::default()
     });
     let system = HydroSystem::new(&model, &[filament], 1.0, faer::Par::Seq).unwrap();
-    resistance_matrix(&system, &Vec3::zeros()).matrix
+    resistance_matrix(&system, &Vec3::zeros()).unwrap().matrix
 }
 
 /// Relative errors (axial translation, transverse translation, transverse rotation, axial

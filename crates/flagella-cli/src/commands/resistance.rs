@@ -18,7 +18,7 @@ pub fn run(path: &Path) -> miette::Result<()> {
         faer::Par::Seq,
     )
     .map_err(|e| report(e, path, &source))?;
-    let k = resistance_matrix(&system, &problem.reference_point);
+    let k = resistance_matrix(&system, &problem.reference_point).map_err(|e| report(e, path, &source))?;
     flagella::io::finite::check("the resistance matrix", &k.matrix).map_err(|e| miette::miette!("{e}"))?;
     let rows: Vec<Vec<f64>> = (0..6)
         .map(|i| (0..6).map(|j| k.matrix[(i, j)]).collect())
@@ -49,6 +49,10 @@ pub fn run(path: &Path) -> miette::Result<()> {
         "filaments": problem.filaments.len(),
         "rotlet_correction": problem.model.rotlet_correction(),
         "condition_estimate_1norm": system.condition_estimate(),
+        "unknowns": system.unknowns(),
+        "solver": system.solver().map(|s| s.name()),
+        "gmres_iterations": system.iterations(),
+        "timing_s": system.timing(),
     });
     let text = serde_json::to_string_pretty(&output).map_err(|e| miette::miette!("{e}"))?;
     crate::stdout::print(&(text + "\n"))

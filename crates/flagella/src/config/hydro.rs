@@ -3,6 +3,7 @@
 
 use crate::error::require_finite;
 use crate::geometry::{Filament, Handedness, Helix, Rod, Shape, Spheroid, SpheroidSpacing};
+use crate::hydro::solver::SolverChoice;
 use crate::hydro::{HydroModel, Regularization, RftCoefficients, RssOptions};
 use crate::{FlagellaError, Result, Vec3};
 use serde::{Deserialize, Serialize};
@@ -76,6 +77,12 @@ pub struct DiscretizationConfig {
     /// memory (or the CLI's `--max-memory`).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub max_memory_gb: Option<f64>,
+    /// The RSS linear solver: `auto` (by size, the default), `dense` (LU), `iterative`
+    /// (GMRES on the dense matrix) or `fast` (GMRES on a hierarchical matrix).
+    pub solver: SolverChoice,
+    /// Relative residual of the iterative solvers and accuracy of the fast operator's
+    /// compression. Default 1e-8.
+    pub tolerance: f64,
 }
 
 impl Default for DiscretizationConfig {
@@ -87,6 +94,8 @@ impl Default for DiscretizationConfig {
             rotlet_correction: false,
             max_condition: 1e10,
             max_memory_gb: None,
+            solver: SolverChoice::Auto,
+            tolerance: crate::hydro::system::DEFAULT_TOLERANCE,
         }
     }
 }
@@ -119,6 +128,13 @@ impl DiscretizationConfig {
         if let Some(gb) = self.max_memory_gb {
             crate::limits::require_in("discretization.max_memory_gb", gb, 1e-6, 1e6, "GB")?;
         }
+        crate::limits::require_in(
+            "discretization.tolerance",
+            self.tolerance,
+            1e-14,
+            1e-2,
+            "(relative residual)",
+        )?;
         if !(self.max_condition.is_finite() && self.max_condition > 1.0) {
             return Err(FlagellaError::invalid(
                 "discretization.max_condition",
@@ -138,6 +154,8 @@ impl DiscretizationConfig {
                 check_condition: true,
                 max_condition: self.max_condition,
                 max_memory: self.max_memory_gb.map(|gb| gb * 1e9),
+                solver: self.solver,
+                tolerance: self.tolerance,
             }),
             ModelName::RftGrayHancock => HydroModel::Rft(RftCoefficients::GrayHancock),
             ModelName::RftLighthill => HydroModel::Rft(RftCoefficients::Lighthill),

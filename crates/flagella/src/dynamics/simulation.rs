@@ -231,6 +231,14 @@ impl Simulation {
         )
     }
 
+    /// The run's info with the time its load provider spent in hydrodynamics.
+    fn info_after(&self, loads: &dyn LoadProvider) -> RunInfo {
+        RunInfo {
+            timing_s: loads.hydro_timing(),
+            ..self.info()
+        }
+    }
+
     /// The estimated cost of the run ([`ResourceEstimate`]).
     pub fn estimate(&self) -> Result<ResourceEstimate> {
         ResourceEstimate::new(&self.robot, self.segment_length, &self.time, self.frame_every)
@@ -254,8 +262,8 @@ impl Simulation {
                 let mut loads = self.loads(model.load_request())?;
                 let run = model.simulate(loads.as_mut(), self.frame_every, progress)?;
                 let mut direct = self.direct_loads(model.load_request());
-                let summary =
-                    summary::pivot_summary(self.info(), &model, &mut direct, &run, self.reynolds())?;
+                let info = self.info_after(loads.as_ref());
+                let summary = summary::pivot_summary(info, &model, &mut direct, &run, self.reynolds())?;
                 Ok(SimulationRun::Pivot { run, summary })
             }
             Setup::Free(setup) => {
@@ -263,7 +271,8 @@ impl Simulation {
                 model.validate()?;
                 let mut loads = self.loads(model.load_request())?;
                 let run = model.simulate(loads.as_mut(), self.frame_every, progress)?;
-                let summary = summary::free_summary(self.info(), &model, &run, self.reynolds());
+                let summary =
+                    summary::free_summary(self.info_after(loads.as_ref()), &model, &run, self.reynolds());
                 Ok(SimulationRun::Free { run, summary })
             }
             Setup::Clamped => {
@@ -274,7 +283,8 @@ impl Simulation {
                 };
                 let mut loads = self.loads(model.load_request())?;
                 let run = model.simulate(loads.as_mut(), self.frame_every, progress)?;
-                let summary = summary::clamped_summary(self.info(), &run, self.reynolds());
+                let summary =
+                    summary::clamped_summary(self.info_after(loads.as_ref()), &run, self.reynolds());
                 Ok(SimulationRun::Clamped { run, summary })
             }
         }

@@ -7,6 +7,7 @@ use super::free::{FreeModel, FreeRun};
 use super::loads::DirectLoads;
 use super::pivot::{PivotModel, PivotRun, PivotSample};
 use super::ReynoldsNumbers;
+use crate::hydro::solver::HydroTiming;
 use crate::hydro::HydroModel;
 use crate::{Result, Vec3};
 use serde::Serialize;
@@ -31,6 +32,8 @@ pub struct RunInfo {
     pub rotlet_correction: bool,
     /// Number of flagella.
     pub flagella: usize,
+    /// Wall-clock time of the hydrodynamic solves (s): assembly, factorisation, solves.
+    pub timing_s: HydroTiming,
 }
 
 impl RunInfo {
@@ -51,6 +54,7 @@ impl RunInfo {
             duration_s: time.duration,
             rotlet_correction: model.rotlet_correction(),
             flagella,
+            timing_s: HydroTiming::default(),
         }
     }
 }

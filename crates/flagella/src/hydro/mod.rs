@@ -13,12 +13,16 @@
 //! * [`pair`]: a fast solver for two identical helices on parallel axes (block-preconditioned
 //!   GMRES with one factorised, rotated self block).
 
+pub mod hmatrix;
 pub mod kernel;
+pub mod krylov;
 pub mod linear;
 pub mod pair;
+pub mod precondition;
 pub mod resistance;
 pub mod rft;
 pub mod rss;
+pub mod solver;
 pub mod system;
 pub mod totals;
 

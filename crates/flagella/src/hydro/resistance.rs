@@ -47,13 +47,13 @@ pub fn unit_motions() -> [(Vec3, Vec3); 6] {
 
 /// The 6x6 resistance matrix of every filament of `system`, moving as one rigid body, about
 /// `reference_point`.
-pub fn resistance_matrix(system: &HydroSystem, reference_point: &Vec3) -> ResistanceMatrix {
+pub fn resistance_matrix(system: &HydroSystem, reference_point: &Vec3) -> crate::Result<ResistanceMatrix> {
     let motions = unit_motions();
     let velocity_sets: Vec<_> = motions
         .iter()
         .map(|(u, w)| system.rigid_velocities(u, w, reference_point))
         .collect();
-    let densities = system.force_densities_multi(&velocity_sets);
+    let densities = system.force_densities_multi(&velocity_sets)?;
     let mut matrix = Mat6::zeros();
     for (col, (set, (_, w))) in densities.iter().zip(&motions).enumerate() {
         let (force, torque) = system.totals(set, reference_point, w);
@@ -62,8 +62,8 @@ pub fn resistance_matrix(system: &HydroSystem, reference_point: &Vec3) -> Resist
             matrix[(r + 3, col)] = torque[r];
         }
     }
-    ResistanceMatrix {
+    Ok(ResistanceMatrix {
         matrix,
         reference_point: *reference_point,
-    }
+    })
 }

@@ -68,7 +68,7 @@ pub fn assemble_block_into(
 /// Adds column `j` of the symmetric 3x3 blocks `entries` (one block per target, entries by
 /// [`batch::entry`]) into `column` (three rows per target).
 #[inline]
-fn add_block_column(column: &mut [f64], j: usize, entries: &[Vec<f64>; 6]) {
+pub(crate) fn add_block_column(column: &mut [f64], j: usize, entries: &[Vec<f64>; 6]) {
     let [e0, e1, e2] = [batch::entry(0, j), batch::entry(1, j), batch::entry(2, j)];
     for (m, node_rows) in column.chunks_exact_mut(3).enumerate() {
         node_rows[0] += entries[e0][m];

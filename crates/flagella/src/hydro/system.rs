@@ -6,13 +6,21 @@
 //! For RFT the preparation computes the local drag tensors. Either way the result is the
 //! force density on the fluid at every node, filament by filament.
 
+use super::hmatrix::entries::RssEntries;
+use super::hmatrix::{dense_block, HMatrix, HMatrixPlan, HMatrixStats};
+use super::krylov::{self, DenseOperator, GmresOptions, LinearOperator};
 use super::linear::LuFactor;
+use super::precondition::BlockJacobi;
 use super::rft::RftCoefficients;
+use super::solver::{self, HydroTiming, SolverChoice, SolverKind};
 use super::{rss, totals};
+use crate::error::SolveError;
 use crate::geometry::Filament;
 use crate::{FlagellaError, Mat3, Result, Vec3};
 use faer::{Mat, Par};
 use std::f64::consts::PI;
+use std::sync::Mutex;
+use std::time::Instant;
 
 /// The regularization parameter `eps` of RSS.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -51,13 +59,21 @@ pub struct RssOptions {
     pub regularization: Regularization,
     /// Add the rotlet torque of spin about the tangent (a local correction).
     pub rotlet_correction: bool,
-    /// Estimate the condition number after factorising and refuse above `max_condition`.
+    /// Estimate the condition number after factorising and refuse above `max_condition`
+    /// (dense solver only).
     pub check_condition: bool,
     /// Largest acceptable estimated 1-norm condition number.
     pub max_condition: f64,
-    /// Memory the dense system may take (bytes); `None`: [`crate::limits::memory_limit`].
+    /// Memory the system may take (bytes); `None`: [`crate::limits::memory_limit`].
     pub max_memory: Option<f64>,
+    /// The linear solver.
+    pub solver: SolverChoice,
+    /// Relative residual of the iterative solvers (and accuracy of the fast operator).
+    pub tolerance: f64,
 }
+
+/// The default relative tolerance of the iterative and fast solvers.
+pub const DEFAULT_TOLERANCE: f64 = 1e-8;
 
 impl Default for RssOptions {
     fn default() -> Self {
@@ -67,6 +83,8 @@ impl Default for RssOptions {
             check_condition: true,
             max_condition: 1e10,
             max_memory: None,
+            solver: SolverChoice::Auto,
+            tolerance: DEFAULT_TOLERANCE,
         }
     }
 }
@@ -97,8 +115,21 @@ impl HydroModel {
 }
 
 enum Solver {
-    Rss { lu: LuFactor, condition: Option<f64> },
-    Rft { drag: Vec<Mat3> },
+    Dense {
+        lu: LuFactor,
+        condition: Option<f64>,
+    },
+    Krylov {
+        kind: SolverKind,
+        condition: Option<f64>,
+        operator: Box<dyn LinearOperator + Send + Sync>,
+        preconditioner: BlockJacobi,
+        options: GmresOptions,
+        compression: Option<HMatrixStats>,
+    },
+    Rft {
+        drag: Vec<Mat3>,
+    },
 }
 
 /// A model prepared for one configuration of filaments.
@@ -108,6 +139,8 @@ pub struct HydroSystem {
     filaments: Vec<Filament>,
     offsets: Vec<usize>,
     solver: Solver,
+    timing: Mutex<HydroTiming>,
+    iterations: Mutex<usize>,
 }
 
 impl HydroSystem {
@@ -116,29 +149,23 @@ impl HydroSystem {
     pub fn new(model: &HydroModel, filaments: &[Filament], viscosity: f64, par: Par) -> Result<Self> {
         crate::error::require_positive("fluid.viscosity", viscosity)?;
         let offsets = rss::node_offsets(filaments);
+        let mut timing = HydroTiming::default();
         let solver = match model {
             HydroModel::Rss(options) => {
                 let epsilon = segment_epsilons(filaments, &options.regularization)?;
-                check_size(filaments, &epsilon, options)?;
-                let a = rss::assemble(filaments, &epsilon);
-                let lu = LuFactor::new(a, par)?;
-                let condition = if options.check_condition {
-                    let c = lu.condition_estimate();
-                    if c.is_nan() || c > options.max_condition {
-                        let ratio = min_length_over_epsilon(filaments, &epsilon);
-                        return Err(crate::error::SolveError::IllConditioned {
-                            condition: c,
-                            limit: options.max_condition,
-                            ratio,
-                            min_ratio: 0.5,
-                        }
-                        .into());
+                let nodes = *offsets.last().unwrap_or(&0);
+                let limit = options.max_memory.unwrap_or_else(crate::limits::memory_limit);
+                let dense_fits = 8.0 * (3.0 * nodes as f64).powi(2) <= limit;
+                let ratio = min_length_over_epsilon(filaments, &epsilon);
+                let kind = options.solver.resolve(nodes, ratio, dense_fits);
+                check_size(filaments, &epsilon, options, kind)?;
+                match kind {
+                    SolverKind::Dense => dense_solver(filaments, &epsilon, options, par, &mut timing)?,
+                    SolverKind::Iterative => {
+                        iterative_solver(filaments, &epsilon, &offsets, options, &mut timing)?
                     }
-                    Some(c)
-                } else {
-                    None
-                };
-                Solver::Rss { lu, condition }
+                    SolverKind::Fast => fast_solver(filaments, &epsilon, options, &mut timing)?,
+                }
             }
             HydroModel::Rft(coefficients) => {
                 let mut drag = Vec::with_capacity(*offsets.last().unwrap_or(&0));
@@ -148,12 +175,15 @@ impl HydroSystem {
                 Solver::Rft { drag }
             }
         };
+        timing.total = timing.assemble + timing.factor;
         Ok(HydroSystem {
             model: *model,
             viscosity,
             filaments: filaments.to_vec(),
             offsets,
             solver,
+            timing: Mutex::new(timing),
+            iterations: Mutex::new(0),
         })
     }
 
@@ -177,51 +207,65 @@ impl HydroSystem {
         *self.offsets.last().unwrap_or(&0)
     }
 
-    /// Estimated 1-norm condition number of the RSS matrix (None for RFT or if not checked).
+    /// Estimated 1-norm condition number of the RSS matrix (dense solver), or the largest
+    /// of its preconditioner blocks (iterative solvers: a lower bound); None for RFT or if
+    /// not checked.
     pub fn condition_estimate(&self) -> Option<f64> {
         match &self.solver {
-            Solver::Rss { condition, .. } => *condition,
+            Solver::Dense { condition, .. } | Solver::Krylov { condition, .. } => *condition,
             Solver::Rft { .. } => None,
         }
     }
 
+    /// The linear solver in use (None for RFT).
+    pub fn solver(&self) -> Option<SolverKind> {
+        match &self.solver {
+            Solver::Dense { .. } => Some(SolverKind::Dense),
+            Solver::Krylov { kind, .. } => Some(*kind),
+            Solver::Rft { .. } => None,
+        }
+    }
+
+    /// What the fast solver's hierarchical matrix holds (None for the other solvers).
+    pub fn compression(&self) -> Option<HMatrixStats> {
+        match &self.solver {
+            Solver::Krylov { compression, .. } => *compression,
+            _ => None,
+        }
+    }
+
+    /// Number of unknowns (three per node).
+    pub fn unknowns(&self) -> usize {
+        3 * self.node_count()
+    }
+
+    /// Time spent so far: preparing the system, and all solves.
+    pub fn timing(&self) -> HydroTiming {
+        self.timing.lock().map(|t| *t).unwrap_or_default()
+    }
+
+    /// GMRES iterations of all solves so far (0 for the dense solver).
+    pub fn iterations(&self) -> usize {
+        self.iterations.lock().map(|i| *i).unwrap_or(0)
+    }
+
     /// Force densities on the fluid (N/m) for each of several sets of node velocities
     /// (m/s), each given filament by filament. One factorisation serves all of them.
-    pub fn force_densities_multi(&self, velocities: &[Vec<Vec<Vec3>>]) -> Vec<Vec<Vec<Vec3>>> {
-        let n = self.node_count();
-        match &self.solver {
-            Solver::Rss { lu, .. } => {
-                let scale = 8.0 * PI * self.viscosity;
-                let mut rhs = Mat::<f64>::zeros(3 * n, velocities.len());
-                for (col, set) in velocities.iter().enumerate() {
-                    for (fi, filament_velocities) in set.iter().enumerate() {
-                        for (k, u) in filament_velocities.iter().enumerate() {
-                            let row = 3 * (self.offsets[fi] + k);
-                            for c in 0..3 {
-                                rhs[(row + c, col)] = scale * u[c];
-                            }
-                        }
-                    }
-                }
-                lu.solve_in_place(rhs.as_mut());
-                (0..velocities.len())
-                    .map(|col| {
-                        self.filaments
-                            .iter()
-                            .enumerate()
-                            .map(|(fi, f)| {
-                                (0..f.node_count())
-                                    .map(|k| {
-                                        let row = 3 * (self.offsets[fi] + k);
-                                        Vec3::new(rhs[(row, col)], rhs[(row + 1, col)], rhs[(row + 2, col)])
-                                    })
-                                    .collect()
-                            })
-                            .collect()
-                    })
-                    .collect()
-            }
-            Solver::Rft { drag } => velocities
+    pub fn force_densities_multi(&self, velocities: &[Vec<Vec<Vec3>>]) -> Result<Vec<Vec<Vec<Vec3>>>> {
+        self.force_densities_from(velocities, None)
+    }
+
+    /// [`Self::force_densities_multi`] with initial guesses for the iterative solvers (the
+    /// previous time step's densities, one set per velocity set; missing sets start from
+    /// zero). The dense solver ignores them.
+    pub fn force_densities_from(
+        &self,
+        velocities: &[Vec<Vec<Vec3>>],
+        initial: Option<&[Vec<Vec<Vec3>>]>,
+    ) -> Result<Vec<Vec<Vec<Vec3>>>> {
+        let start = Instant::now();
+        let result = match &self.solver {
+            Solver::Rft { drag } => Ok(velocities
                 .iter()
                 .map(|set| {
                     set.iter()
@@ -235,15 +279,116 @@ impl HydroSystem {
                         })
                         .collect()
                 })
-                .collect(),
+                .collect()),
+            Solver::Dense { lu, .. } => {
+                let mut rhs = self.stack(velocities, 8.0 * PI * self.viscosity);
+                lu.solve_in_place(rhs.as_mut());
+                Ok(self.unstack(&rhs))
+            }
+            Solver::Krylov {
+                kind,
+                operator,
+                preconditioner,
+                options,
+                ..
+            } => {
+                let rhs = self.stack(velocities, 8.0 * PI * self.viscosity);
+                let mut x = Mat::<f64>::zeros(rhs.nrows(), rhs.ncols());
+                if let Some(initial) = initial {
+                    let guess = self.stack(initial, 1.0);
+                    let columns = guess.ncols().min(x.ncols());
+                    x.as_mut()
+                        .subcols_mut(0, columns)
+                        .copy_from(guess.as_ref().subcols(0, columns));
+                }
+                let stats = krylov::gmres(
+                    operator.as_ref(),
+                    preconditioner,
+                    rhs.as_ref(),
+                    x.as_mut(),
+                    options,
+                )
+                .map_err(|e| match e {
+                    FlagellaError::Solve(SolveError::NotConverged {
+                        iterations,
+                        residual,
+                        tolerance,
+                        ..
+                    }) => SolveError::NotConverged {
+                        method: format!(
+                            "GMRES of the {} RSS solver (discretization.solver; try \"dense\", a larger \
+                                 discretization.tolerance, or segments at least as long as epsilon)",
+                            kind.name()
+                        ),
+                        iterations,
+                        residual,
+                        tolerance,
+                    }
+                    .into(),
+                    other => other,
+                })?;
+                if let Ok(mut i) = self.iterations.lock() {
+                    *i += stats.iterations;
+                }
+                Ok(self.unstack(&x))
+            }
+        };
+        let elapsed = solver::seconds_since(start);
+        if let Ok(mut t) = self.timing.lock() {
+            t.solve += elapsed;
+            t.total += elapsed;
         }
+        result
+    }
+
+    /// Node vectors, set by set and filament by filament, as the columns of a matrix (times
+    /// `scale`).
+    fn stack(&self, sets: &[Vec<Vec<Vec3>>], scale: f64) -> Mat<f64> {
+        let n = self.node_count();
+        let mut out = Mat::<f64>::zeros(3 * n, sets.len());
+        for (col, set) in sets.iter().enumerate() {
+            for (fi, filament_vectors) in set.iter().enumerate().take(self.filaments.len()) {
+                for (k, u) in filament_vectors
+                    .iter()
+                    .enumerate()
+                    .take(self.filaments[fi].node_count())
+                {
+                    let row = 3 * (self.offsets[fi] + k);
+                    for c in 0..3 {
+                        out[(row + c, col)] = scale * u[c];
+                    }
+                }
+            }
+        }
+        out
+    }
+
+    /// The inverse of [`Self::stack`] (scale 1).
+    fn unstack(&self, m: &Mat<f64>) -> Vec<Vec<Vec<Vec3>>> {
+        (0..m.ncols())
+            .map(|col| {
+                self.filaments
+                    .iter()
+                    .enumerate()
+                    .map(|(fi, f)| {
+                        (0..f.node_count())
+                            .map(|k| {
+                                let row = 3 * (self.offsets[fi] + k);
+                                Vec3::new(m[(row, col)], m[(row + 1, col)], m[(row + 2, col)])
+                            })
+                            .collect()
+                    })
+                    .collect()
+            })
+            .collect()
     }
 
     /// Force densities on the fluid for one set of node velocities.
-    pub fn force_densities(&self, velocities: &[Vec<Vec3>]) -> Vec<Vec<Vec3>> {
-        self.force_densities_multi(&[velocities.to_vec()])
+    pub fn force_densities(&self, velocities: &[Vec<Vec3>]) -> Result<Vec<Vec<Vec3>>> {
+        Ok(self
+            .force_densities_multi(&[velocities.to_vec()])?
             .pop()
-            .unwrap_or_default()
+            .unwrap_or_default())
     }
 
     /// Node velocities of a rigid motion `u = U + Omega x (x - about)` of every filament.
@@ -293,6 +438,219 @@ impl HydroSystem {
     }
 }
 
+/// Assembles and factorises the dense matrix, estimating its condition when asked.
+fn dense_solver(
+    filaments: &[Filament],
+    epsilon: &[Vec<f64>],
+    options: &RssOptions,
+    par: Par,
+    timing: &mut HydroTiming,
+) -> Result<Solver> {
+    let start = Instant::now();
+    let a = rss::assemble(filaments, epsilon);
+    timing.assemble = solver::seconds_since(start);
+    let start = Instant::now();
+    let lu = LuFactor::new(a, par)?;
+    let condition = if options.check_condition {
+        Some(check_condition(
+            lu.condition_estimate(),
+            filaments,
+            epsilon,
+            options,
+        )?)
+    } else {
+        None
+    };
+    timing.factor = solver::seconds_since(start);
+    Ok(Solver::Dense { lu, condition })
+}
+
+/// Refuses an estimated condition number above `options.max_condition`.
+fn check_condition(
+    c: f64,
+    filaments: &[Filament],
+    epsilon: &[Vec<f64>],
+    options: &RssOptions,
+) -> Result<f64> {
+    if c.is_nan() || c > options.max_condition {
+        let ratio = min_length_over_epsilon(filaments, epsilon);
+        return Err(SolveError::IllConditioned {
+            condition: c,
+            limit: options.max_condition,
+            ratio,
+            min_ratio: 0.5,
+        }
+        .into());
+    }
+    Ok(c)
+}
+
+/// Filaments longer than this many nodes are split into stretches of about this many nodes
+/// for the block preconditioner (each block is factorised, `O(n^3)`).
+pub const MAX_PRECONDITIONER_BLOCK_NODES: usize = 1024;
+
+/// The unknown ranges of the block preconditioner: one block per filament, long filaments
+/// split into near-equal stretches of at most [`MAX_PRECONDITIONER_BLOCK_NODES`] nodes.
+fn filament_blocks(filaments: &[Filament], offsets: &[usize]) -> Vec<std::ops::Range<usize>> {
+    let mut ranges = Vec::new();
+    for (fi, f) in filaments.iter().enumerate() {
+        let n = f.node_count();
+        let pieces = n.div_ceil(MAX_PRECONDITIONER_BLOCK_NODES).max(1);
+        for p in 0..pieces {
+            let (first, last) = (offsets[fi] + p * n / pieces, offsets[fi] + (p + 1) * n / pieces);
+            if last > first {
+                ranges.push(3 * first..3 * last);
+            }
+        }
+    }
+    ranges
+}
+
+/// The dense matrix as an operator, preconditioned by its per-filament diagonal blocks.
+fn iterative_solver(
+    filaments: &[Filament],
+    epsilon: &[Vec<f64>],
+    offsets: &[usize],
+    options: &RssOptions,
+    timing: &mut HydroTiming,
+) -> Result<Solver> {
+    let start = Instant::now();
+    let a = rss::assemble(filaments, epsilon);
+    timing.assemble = solver::seconds_since(start);
+    let start = Instant::now();
+    let preconditioner = BlockJacobi::from_dense(&a, &filament_blocks(filaments, offsets))?;
+    let condition = block_condition(&preconditioner, filaments, epsilon, options)?;
+    timing.factor = solver::seconds_since(start);
+    Ok(Solver::Krylov {
+        kind: SolverKind::Iterative,
+        condition,
+        operator: Box::new(DenseOperator::new(a)),
+        preconditioner,
+        options: gmres_options(options),
+        compression: None,
+    })
+}
+
+/// Below this segment length over regularization the fast path's preconditioner takes whole
+/// filaments (up to [`MAX_PRECONDITIONER_BLOCK_NODES`] nodes) instead of clusters: such
+/// over-resolved filaments are ill-conditioned along their whole length, and cluster blocks
+/// leave GMRES hundreds of iterations.
+pub const OVER_RESOLVED_LENGTH_OVER_EPSILON: f64 = 1.0;
+
+/// Nodes per block of the fast path's preconditioner: the largest clusters of at most this
+/// many nodes, each block factorised.
+pub const FAST_PRECONDITIONER_NODES: usize = 256;
+
+/// The hierarchical matrix as an operator, preconditioned by the dense diagonal blocks of
+/// clusters of about [`FAST_PRECONDITIONER_NODES`] nodes. The memory of the dense parts is
+/// checked before any entry is computed.
+fn fast_solver(
+    filaments: &[Filament],
+    epsilon: &[Vec<f64>],
+    options: &RssOptions,
+    timing: &mut HydroTiming,
+) -> Result<Solver> {
+    let start = Instant::now();
+    let plan = HMatrixPlan::new(filaments);
+    let tree = plan.tree();
+    let cut = tree.cut(FAST_PRECONDITIONER_NODES);
+    let preconditioner_bytes: f64 = cut
+        .iter()
+        .map(|&c| 72.0 * (tree.clusters[c].len() as f64).powi(2))
+        .sum::<f64>()
+        .max(
+            filament_blocks(filaments, &rss::node_offsets(filaments))
+                .iter()
+                .map(|r| 8.0 * (r.len() as f64).powi(2))
+                .sum(),
+        );
+    let bytes = plan.dense_bytes() + preconditioner_bytes;
+    let limit = options.max_memory.unwrap_or_else(crate::limits::memory_limit);
+    crate::limits::require_memory(
+        "the near-field blocks of the hierarchical RSS matrix",
+        bytes,
+        limit,
+        "discretization.segment_length",
+        "use longer segments, or fewer or shorter filaments",
+    )?;
+    let entries = RssEntries::new(filaments, epsilon);
+    let over_resolved = min_length_over_epsilon(filaments, epsilon) < OVER_RESOLVED_LENGTH_OVER_EPSILON;
+    let (blocks, order): (Vec<_>, Option<Vec<usize>>) = if over_resolved {
+        // Segments much shorter than the regularization make the system ill-conditioned
+        // over whole filaments: block the preconditioner by filament (or long stretches).
+        let offsets = rss::node_offsets(filaments);
+        let blocks = filament_blocks(filaments, &offsets)
+            .into_iter()
+            .map(|r| {
+                let nodes = r.start / 3..r.end / 3;
+                let block = entries.self_block(nodes);
+                (r, block)
+            })
+            .collect();
+        (blocks, None)
+    } else {
+        let blocks = cut
+            .iter()
+            .map(|&c| {
+                let range = tree.clusters[c].range.clone();
+                (3 * range.start..3 * range.end, dense_block(&entries, tree, c, c))
+            })
+            .collect();
+        let order = tree
+            .order
+            .iter()
+            .flat_map(|&node| (0..3).map(move |c| 3 * node + c))
+            .collect();
+        (blocks, Some(order))
+    };
+    let operator = HMatrix::new(plan, filaments, epsilon, options.tolerance)?;
+    let compression = Some(operator.stats());
+    timing.assemble = solver::seconds_since(start);
+    let start = Instant::now();
+    let preconditioner = match order {
+        Some(order) => BlockJacobi::new(blocks)?.with_permutation(order),
+        None => BlockJacobi::new(blocks)?,
+    };
+    let condition = block_condition(&preconditioner, filaments, epsilon, options)?;
+    timing.factor = solver::seconds_since(start);
+    Ok(Solver::Krylov {
+        kind: SolverKind::Fast,
+        condition,
+        operator: Box::new(operator),
+        preconditioner,
+        options: gmres_options(options),
+        compression,
+    })
+}
+
+/// The iterative solvers' condition check: the largest block condition of the
+/// preconditioner (a lower bound of the system's), refused above `max_condition`.
+fn block_condition(
+    preconditioner: &BlockJacobi,
+    filaments: &[Filament],
+    epsilon: &[Vec<f64>],
+    options: &RssOptions,
+) -> Result<Option<f64>> {
+    if !options.check_condition {
+        return Ok(None);
+    }
+    check_condition(
+        preconditioner.max_condition_estimate(),
+        filaments,
+        epsilon,
+        options,
+    )
+    .map(Some)
+}
+
+/// GMRES options for a tolerance.
+fn gmres_options(options: &RssOptions) -> GmresOptions {
+    GmresOptions {
+        tolerance: options.tolerance,
+        ..GmresOptions::default()
+    }
+}
+
 /// Regularization of every segment of every filament, validated.
 pub fn segment_epsilons(filaments: &[Filament], regularization: &Regularization) -> Result<Vec<Vec<f64>>> {
     match *regularization {
@@ -322,7 +680,12 @@ pub const MIN_LENGTH_OVER_EPSILON: f64 = 0.1;
 /// The size checks made before assembling: the node count, the memory of the dense matrix
 /// (`8 (3N)^2` bytes, factorised in place) and, when the condition is checked, the
 /// segment length over the regularization.
-fn check_size(filaments: &[Filament], epsilon: &[Vec<f64>], options: &RssOptions) -> Result<()> {
+fn check_size(
+    filaments: &[Filament],
+    epsilon: &[Vec<f64>],
+    options: &RssOptions,
+    kind: SolverKind,
+) -> Result<()> {
     let nodes: usize = filaments.iter().map(Filament::node_count).sum();
     if nodes > crate::limits::MAX_NODES {
         return Err(FlagellaError::invalid(
@@ -334,17 +697,22 @@ fn check_size(filaments: &[Filament], epsilon: &[Vec<f64>], options: &RssOptions
             ),
         ));
     }
-    let bytes = 8.0 * (3.0 * nodes as f64).powi(2);
-    let limit = options.max_memory.unwrap_or_else(crate::limits::memory_limit);
-    // The matrix grows like 1/segment_length^2: the longest segment that fits.
-    let scale = (bytes / limit).sqrt();
-    crate::limits::require_memory(
-        &format!("the dense RSS matrix of {nodes} nodes"),
-        bytes,
-        limit,
-        "discretization.segment_length",
-        &format!("use segments about {scale:.2} times longer, or fewer or shorter filaments"),
-    )?;
+    if kind != SolverKind::Fast {
+        let bytes = 8.0 * (3.0 * nodes as f64).powi(2);
+        let limit = options.max_memory.unwrap_or_else(crate::limits::memory_limit);
+        // The matrix grows like 1/segment_length^2: the longest segment that fits.
+        let scale = (bytes / limit).sqrt();
+        crate::limits::require_memory(
+            &format!("the dense RSS matrix of {nodes} nodes"),
+            bytes,
+            limit,
+            "discretization.segment_length",
+            &format!(
+                "use segments about {scale:.2} times longer, fewer or shorter filaments, or \
+                 `discretization.solver = \"fast\"`"
+            ),
+        )?;
+    }
     if options.check_condition {
         let ratio = min_length_over_epsilon(filaments, epsilon);
         if ratio < MIN_LENGTH_OVER_EPSILON {

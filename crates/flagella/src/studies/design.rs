@@ -89,7 +89,7 @@ fn isolated_spin_loads(
         .iter()
         .map(|p| spin.cross(&(p - axis)))
         .collect::<Vec<_>>()];
-    let d = system.force_densities(&v);
+    let d = system.force_densities(&v)?;
     Ok((
         -totals::total_force(&f, &d[0]),
         -totals::total_torque(&f, &d[0], &Vec3::zeros()),

@@ -1,7 +1,8 @@
 //! The direct load provider: discretise, assemble and factorise at the requested phases.
 
-use super::{phase_response, LoadProvider, LoadRequest, PhaseResponse};
+use super::{phase_response_from, LoadProvider, LoadRequest, PhaseResponse};
 use crate::body::Robot;
+use crate::hydro::solver::HydroTiming;
 use crate::hydro::HydroModel;
 use crate::Result;
 
@@ -21,6 +22,7 @@ pub struct DirectLoads {
     pub request: LoadRequest,
     checked: bool,
     last: Option<(Vec<f64>, PhaseResponse)>,
+    timing: HydroTiming,
 }
 
 impl DirectLoads {
@@ -41,6 +43,7 @@ impl DirectLoads {
             request,
             checked: !request.check_condition,
             last: None,
+            timing: HydroTiming::default(),
         }
     }
 
@@ -49,19 +52,21 @@ impl DirectLoads {
         self.solve(phase, true)
     }
 
-    /// A fresh solve at `phase`, estimating the condition number if `check`.
+    /// A fresh solve at `phase`, estimating the condition number if `check`; the iterative
+    /// solvers start from the last response (the previous time step's).
     fn solve(&self, phase: &[f64], check: bool) -> Result<PhaseResponse> {
         let request = LoadRequest {
             check_condition: check,
             ..self.request
         };
-        phase_response(
+        phase_response_from(
             &self.robot,
             &self.model,
             self.viscosity,
             self.segment_length,
             phase,
             &request,
+            self.last.as_ref().map(|(_, r)| r),
         )
     }
 }
@@ -74,8 +79,13 @@ impl LoadProvider for DirectLoads {
             }
         }
         let r = self.solve(phase, !self.checked)?;
+        self.timing.accumulate(&r.timing);
         self.checked = true;
         self.last = Some((phase.to_vec(), r.clone()));
         Ok(r)
+    }
+
+    fn hydro_timing(&self) -> HydroTiming {
+        self.timing
     }
 }

@@ -24,6 +24,7 @@ pub use tabulated::{provider_for, PhaseLine, TabulatedLoads};
 
 use crate::body::Robot;
 use crate::geometry::Filament;
+use crate::hydro::solver::HydroTiming;
 use crate::hydro::{HydroModel, HydroSystem};
 use crate::{Mat6, Result, Vec3};
 
@@ -55,6 +56,8 @@ pub struct PhaseResponse {
     pub filaments: Vec<Filament>,
     /// Estimated condition number of the RSS matrix.
     pub condition: Option<f64>,
+    /// Time the hydrodynamic solve took (zero for interpolated responses).
+    pub timing: HydroTiming,
 }
 
 /// The loads of every flagellum for given spin rates.
@@ -122,6 +125,19 @@ pub fn phase_response(
     phase: &[f64],
     request: &LoadRequest,
 ) -> Result<PhaseResponse> {
+    phase_response_from(robot, model, viscosity, segment_length, phase, request, None)
+}
+
+/// [`phase_response`] with the iterative solvers started from `initial` (warm start).
+pub fn phase_response_from(
+    robot: &Robot,
+    model: &HydroModel,
+    viscosity: f64,
+    segment_length: f64,
+    phase: &[f64],
+    request: &LoadRequest,
+    initial: Option<&PhaseResponse>,
+) -> Result<PhaseResponse> {
     let filaments = robot.flagella_at(phase, segment_length)?;
     let model = match *model {
         HydroModel::Rss(mut options) => {
@@ -131,14 +147,16 @@ pub fn phase_response(
         other => other,
     };
     let system = HydroSystem::new(&model, &filaments, viscosity, faer::Par::Seq)?;
-    response_from_system(robot, &system, request)
+    response_from_system(robot, &system, request, initial)
 }
 
-/// Computes the loads from a prepared hydrodynamic system of the robot's flagella.
+/// Computes the loads from a prepared hydrodynamic system of the robot's flagella;
+/// `initial` (a nearby response, e.g. the previous time step's) starts the iterative solvers.
 pub fn response_from_system(
     robot: &Robot,
     system: &HydroSystem,
     request: &LoadRequest,
+    initial: Option<&PhaseResponse>,
 ) -> Result<PhaseResponse> {
     let filaments = system.filaments().to_vec();
     let n = filaments.len();
@@ -171,7 +189,7 @@ pub fn response_from_system(
     for (u, w) in &motions {
         sets.push(system.rigid_velocities(u, w, &request.reference));
     }
-    let mut densities = system.force_densities_multi(&sets);
+    let mut densities = system.force_densities_from(&sets, initial.map(|r| r.density.as_slice()))?;
     let mut force = vec![vec![Vec3::zeros(); n]; n];
     let mut torque = vec![vec![Vec3::zeros(); n]; n];
     for j in 0..n {
@@ -202,6 +220,7 @@ pub fn response_from_system(
         density: densities,
         filaments,
         condition: system.condition_estimate(),
+        timing: system.timing(),
     })
 }
 
@@ -209,4 +228,9 @@ pub fn response_from_system(
 pub trait LoadProvider {
     /// The response at `phase` (one phase per flagellum).
     fn response(&mut self, phase: &[f64]) -> Result<PhaseResponse>;
+
+    /// Time spent in hydrodynamic solves so far.
+    fn hydro_timing(&self) -> HydroTiming {
+        HydroTiming::default()
+    }
 }

@@ -161,6 +161,7 @@ impl TabulatedLoads {
             density,
             filaments: self.direct.robot.flagella_at(phase, self.direct.segment_length)?,
             condition: first.condition,
+            timing: Default::default(),
         })
     }
 }
@@ -174,6 +175,10 @@ impl LoadProvider for TabulatedLoads {
                 self.direct.response(phase)
             }
         }
+    }
+
+    fn hydro_timing(&self) -> crate::hydro::solver::HydroTiming {
+        self.direct.hydro_timing()
     }
 }
 

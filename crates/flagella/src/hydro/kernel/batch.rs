@@ -9,7 +9,7 @@
 //! logarithm, and these are `O(1)` targets per segment). Both blocks are symmetric (the
 //! Stokeslet is), so six entries each are kept: `xx, yy, zz, xy, xz, yz`.
 
-use super::{FAR_FIELD_RATIO, FAR_FIELD_RATIO_3, FAR_FIELD_RATIO_4, GAUSS_3, GAUSS_4, GAUSS_6};
+use super::lanes::{lane_blocks, lanes, Acc, Segment};
 use crate::Vec3;
 use pulp::{Simd, WithSimd};
 
@@ -121,12 +121,6 @@ struct Batch<'a> {
     out: &'a mut BlockEntries,
 }
 
-/// Twelve accumulators: `A1` then `A2`, entries by [`entry`].
-type Acc<S> = [<S as Simd>::f64s; 12];
-
-/// The `(row, column)` of each entry index, in [`entry`] order.
-const ENTRY_INDICES: [(usize, usize); 6] = [(0, 0), (1, 1), (2, 2), (0, 1), (0, 2), (1, 2)];
-
 impl WithSimd for Batch<'_> {
     type Output = ();
 
@@ -142,14 +136,9 @@ impl WithSimd for Batch<'_> {
         let n = targets.len();
         out.resize(n);
         let v = start - end;
-        let length_sq = v.norm_squared();
         let mid = 0.5 * (start + end);
-        let lanes = core::mem::size_of::<S::f64s>() / core::mem::size_of::<f64>();
-        let limit3 = simd.splat_f64s(FAR_FIELD_RATIO_3 * FAR_FIELD_RATIO_3 * length_sq);
-        let limit4 = simd.splat_f64s(FAR_FIELD_RATIO_4 * FAR_FIELD_RATIO_4 * length_sq);
-        let limit6 = simd.splat_f64s(FAR_FIELD_RATIO * FAR_FIELD_RATIO * length_sq);
-        let segment = Segment::new(simd, start, &mid, &v, epsilon);
-        let zero: Acc<S> = [simd.splat_f64s(0.0); 12];
+        let lanes = lanes::<S>();
+        let segment = Segment::splat(simd, start, &mid, &v, epsilon);
         let mut i = 0;
         while i < n {
             let len = (n - i).min(lanes);
@@ -158,249 +147,121 @@ impl WithSimd for Batch<'_> {
                 simd.partial_load_f64s(&targets.y[i..i + len]),
                 simd.partial_load_f64s(&targets.z[i..i + len]),
             ];
-            let d = [
-                simd.sub_f64s(t[0], segment.mid[0]),
-                simd.sub_f64s(t[1], segment.mid[1]),
-                simd.sub_f64s(t[2], segment.mid[2]),
-            ];
-            let d2 = simd.mul_add_f64s(
-                d[0],
-                d[0],
-                simd.mul_add_f64s(d[1], d[1], simd.mul_f64s(d[2], d[2])),
-            );
-            // The distance tiers of `segment_kernel`; only the rules some lane needs are
-            // evaluated (`any` looks at the `len` lanes that hold targets).
-            let far3 = simd.greater_than_f64s(d2, limit3);
-            let far4 = simd.greater_than_f64s(d2, limit4);
-            let far6 = simd.greater_than_f64s(d2, limit6);
-            let any = |mask: S::m64s| any_lane(simd, mask, len, lanes);
-            let tier4 = simd.and_m64s(far4, simd.not_m64s(far3));
-            let tier6 = simd.and_m64s(far6, simd.not_m64s(far4));
-            let g3 = if any(far3) {
-                gauss(simd, &segment, &t, &GAUSS_3)
-            } else {
-                zero
-            };
-            let g4 = if any(tier4) {
-                gauss(simd, &segment, &t, &GAUSS_4)
-            } else {
-                zero
-            };
-            let g6 = if any(tier6) {
-                gauss(simd, &segment, &t, &GAUSS_6)
-            } else {
-                zero
-            };
-            let near = if any(simd.not_m64s(far6)) {
-                closed_form(simd, &segment, &t, lanes)
-            } else {
-                zero
-            };
-            for e in 0..12 {
-                let value = simd.select_f64s(
-                    far3,
-                    g3[e],
-                    simd.select_f64s(far4, g4[e], simd.select_f64s(far6, g6[e], near[e])),
-                );
-                let slot = if e < 6 { &mut out.a1[e] } else { &mut out.a2[e - 6] };
-                simd.partial_store_f64s(&mut slot[i..i + len], value);
-            }
+            let acc = lane_blocks(simd, &segment, &t, len);
+            store(simd, &acc, out, i, len);
             i += lanes;
         }
     }
 }
 
-/// Whether any of the first `len` lanes of `mask` is set. (Through a select rather than
-/// `first_true_m64s`, which pulp 0.22 computes from the wrong end of AVX-512 bit masks.)
+/// Stores the lanes' blocks at `out[i..i + len]`.
 #[inline(always)]
-fn any_lane<S: Simd>(simd: S, mask: S::m64s, len: usize, lanes: usize) -> bool {
-    let set = simd.select_f64s(mask, simd.splat_f64s(1.0), simd.splat_f64s(0.0));
-    if len == lanes {
-        simd.reduce_max_f64s(set) > 0.0
-    } else {
-        let mut values = [0.0f64; 16];
-        simd.partial_store_f64s(&mut values[..lanes], set);
-        values[..len].iter().any(|&v| v > 0.0)
+fn store<S: Simd>(simd: S, acc: &Acc<S>, out: &mut BlockEntries, i: usize, len: usize) {
+    for (e, value) in acc.iter().enumerate() {
+        let slot = if e < 6 { &mut out.a1[e] } else { &mut out.a2[e - 6] };
+        simd.partial_store_f64s(&mut slot[i..i + len], *value);
     }
 }
 
-/// The segment's data splatted to vectors.
-struct Segment<V> {
-    start: [V; 3],
-    mid: [V; 3],
-    v: [V; 3],
-    eps_sq: V,
-    length: V,
-    length_sq: V,
-    inv_length_sq: V,
+/// Segments in structure-of-arrays form (for one target and many segments).
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Segments {
+    start: [Vec<f64>; 3],
+    end: [Vec<f64>; 3],
+    epsilon: Vec<f64>,
 }
 
-impl<V: Copy> Segment<V> {
-    fn new<S: Simd<f64s = V>>(simd: S, start: &Vec3, mid: &Vec3, v: &Vec3, epsilon: f64) -> Self {
-        let splat = |p: &Vec3| [simd.splat_f64s(p.x), simd.splat_f64s(p.y), simd.splat_f64s(p.z)];
-        let length_sq = v.norm_squared();
-        Segment {
-            start: splat(start),
-            mid: splat(mid),
-            v: splat(v),
-            eps_sq: simd.splat_f64s(epsilon * epsilon),
-            length: simd.splat_f64s(length_sq.sqrt()),
-            length_sq: simd.splat_f64s(length_sq),
-            inv_length_sq: simd.splat_f64s(1.0 / length_sq),
+impl Segments {
+    /// The segments `start -> end` with regularizations `epsilon`.
+    pub fn new(segments: impl IntoIterator<Item = (Vec3, Vec3, f64)>) -> Self {
+        let mut out = Segments::default();
+        for (start, end, epsilon) in segments {
+            for c in 0..3 {
+                out.start[c].push(start[c]);
+                out.end[c].push(end[c]);
+            }
+            out.epsilon.push(epsilon);
+        }
+        out
+    }
+
+    /// Number of segments.
+    pub fn len(&self) -> usize {
+        self.epsilon.len()
+    }
+
+    /// Whether there are none.
+    pub fn is_empty(&self) -> bool {
+        self.epsilon.is_empty()
+    }
+}
+
+/// The blocks of every segment of `segments` at one `target` (entry `k` of `out` for segment
+/// `k`): the same rules as [`segment_blocks`], SIMD over the segments.
+pub fn target_blocks(target: &Vec3, segments: &Segments, out: &mut BlockEntries) {
+    pulp::Arch::new().dispatch(RowBatch {
+        target,
+        segments,
+        out,
+    });
+}
+
+/// [`target_blocks`] with the given instruction set (tests compare every level).
+pub fn target_blocks_with<S: Simd>(simd: S, target: &Vec3, segments: &Segments, out: &mut BlockEntries) {
+    RowBatch {
+        target,
+        segments,
+        out,
+    }
+    .with_simd(simd);
+}
+
+struct RowBatch<'a> {
+    target: &'a Vec3,
+    segments: &'a Segments,
+    out: &'a mut BlockEntries,
+}
+
+impl WithSimd for RowBatch<'_> {
+    type Output = ();
+
+    #[inline(always)]
+    fn with_simd<S: Simd>(self, simd: S) -> Self::Output {
+        let RowBatch {
+            target,
+            segments,
+            out,
+        } = self;
+        let n = segments.len();
+        out.resize(n);
+        let lanes = lanes::<S>();
+        let t = [
+            simd.splat_f64s(target.x),
+            simd.splat_f64s(target.y),
+            simd.splat_f64s(target.z),
+        ];
+        let mut i = 0;
+        while i < n {
+            let len = (n - i).min(lanes);
+            let load = |v: &[f64]| simd.partial_load_f64s(&v[i..i + len]);
+            let start = [
+                load(&segments.start[0]),
+                load(&segments.start[1]),
+                load(&segments.start[2]),
+            ];
+            let end = [
+                load(&segments.end[0]),
+                load(&segments.end[1]),
+                load(&segments.end[2]),
+            ];
+            // Padding lanes get a unit segment (their values are never stored).
+            let epsilon = load(&segments.epsilon);
+            let segment = Segment::from_lanes(simd, start, end, epsilon, len);
+            let acc = lane_blocks(simd, &segment, &t, len);
+            store(simd, &acc, out, i, len);
+            i += lanes;
         }
     }
-}
-
-/// `a . b` of two vectors of 3-vectors.
-#[inline(always)]
-fn dot<S: Simd>(simd: S, a: &[S::f64s; 3], b: &[S::f64s; 3]) -> S::f64s {
-    simd.mul_add_f64s(
-        a[0],
-        b[0],
-        simd.mul_add_f64s(a[1], b[1], simd.mul_f64s(a[2], b[2])),
-    )
-}
-
-/// `L sum_q w_q ((1 - a_q), a_q) S(x0 + a_q v)` for the lanes' targets `t`.
-#[inline(always)]
-fn gauss<S: Simd>(simd: S, c: &Segment<S::f64s>, t: &[S::f64s; 3], rule: &[(f64, f64)]) -> Acc<S> {
-    let x0 = [
-        simd.sub_f64s(t[0], c.start[0]),
-        simd.sub_f64s(t[1], c.start[1]),
-        simd.sub_f64s(t[2], c.start[2]),
-    ];
-    let one = simd.splat_f64s(1.0);
-    let mut acc: Acc<S> = [simd.splat_f64s(0.0); 12];
-    for &(a, w) in rule {
-        let av = simd.splat_f64s(a);
-        let x = [
-            simd.mul_add_f64s(av, c.v[0], x0[0]),
-            simd.mul_add_f64s(av, c.v[1], x0[1]),
-            simd.mul_add_f64s(av, c.v[2], x0[2]),
-        ];
-        let r_sq = simd.add_f64s(dot(simd, &x, &x), c.eps_sq);
-        let inv_r = simd.div_f64s(one, simd.sqrt_f64s(r_sq));
-        let inv_r3 = simd.mul_f64s(inv_r, simd.mul_f64s(inv_r, inv_r));
-        let diag = simd.mul_add_f64s(c.eps_sq, inv_r3, inv_r);
-        let xr = [
-            simd.mul_f64s(x[0], inv_r3),
-            simd.mul_f64s(x[1], inv_r3),
-            simd.mul_f64s(x[2], inv_r3),
-        ];
-        let s = [
-            simd.mul_add_f64s(x[0], xr[0], diag),
-            simd.mul_add_f64s(x[1], xr[1], diag),
-            simd.mul_add_f64s(x[2], xr[2], diag),
-            simd.mul_f64s(x[0], xr[1]),
-            simd.mul_f64s(x[0], xr[2]),
-            simd.mul_f64s(x[1], xr[2]),
-        ];
-        let w1 = simd.splat_f64s(w * (1.0 - a));
-        let w2 = simd.splat_f64s(w * a);
-        for e in 0..6 {
-            acc[e] = simd.mul_add_f64s(w1, s[e], acc[e]);
-            acc[6 + e] = simd.mul_add_f64s(w2, s[e], acc[6 + e]);
-        }
-    }
-    for value in acc.iter_mut() {
-        *value = simd.mul_f64s(*value, c.length);
-    }
-    acc
-}
-
-/// `L R + x.v` without cancellation (docs/model.md section 2): where `x.v < 0` the form
-/// `(L^2 eps^2 + |x x v|^2) / (L R - x.v)`.
-#[inline(always)]
-fn log_argument<S: Simd>(
-    simd: S,
-    c: &Segment<S::f64s>,
-    x: &[S::f64s; 3],
-    big_r: S::f64s,
-    x_dot_v: S::f64s,
-) -> S::f64s {
-    let direct = simd.mul_add_f64s(c.length, big_r, x_dot_v);
-    let cross = [
-        simd.sub_f64s(simd.mul_f64s(x[1], c.v[2]), simd.mul_f64s(x[2], c.v[1])),
-        simd.sub_f64s(simd.mul_f64s(x[2], c.v[0]), simd.mul_f64s(x[0], c.v[2])),
-        simd.sub_f64s(simd.mul_f64s(x[0], c.v[1]), simd.mul_f64s(x[1], c.v[0])),
-    ];
-    let numerator = simd.mul_add_f64s(c.length_sq, c.eps_sq, dot(simd, &cross, &cross));
-    let denominator = simd.sub_f64s(simd.mul_f64s(c.length, big_r), x_dot_v);
-    let stable = simd.div_f64s(numerator, denominator);
-    let positive = simd.greater_than_or_equal_f64s(x_dot_v, simd.splat_f64s(0.0));
-    simd.select_f64s(positive, direct, stable)
-}
-
-/// The closed form of [`super::segment_kernel_analytic`] (the `T_nm` recursions) for the
-/// lanes' targets `t`; the logarithm is taken lane by lane with the standard library's `ln`.
-#[inline(always)]
-fn closed_form<S: Simd>(simd: S, c: &Segment<S::f64s>, t: &[S::f64s; 3], lanes: usize) -> Acc<S> {
-    let one = simd.splat_f64s(1.0);
-    let two = simd.splat_f64s(2.0);
-    let x0 = [
-        simd.sub_f64s(t[0], c.start[0]),
-        simd.sub_f64s(t[1], c.start[1]),
-        simd.sub_f64s(t[2], c.start[2]),
-    ];
-    let x1 = [
-        simd.add_f64s(x0[0], c.v[0]),
-        simd.add_f64s(x0[1], c.v[1]),
-        simd.add_f64s(x0[2], c.v[2]),
-    ];
-    let x0_dot_v = dot(simd, &x0, &c.v);
-    let x1_dot_v = dot(simd, &x1, &c.v);
-    let r0 = simd.sqrt_f64s(simd.add_f64s(dot(simd, &x0, &x0), c.eps_sq));
-    let r1 = simd.sqrt_f64s(simd.add_f64s(dot(simd, &x1, &x1), c.eps_sq));
-    let q0 = log_argument(simd, c, &x0, r0, x0_dot_v);
-    let q1 = log_argument(simd, c, &x1, r1, x1_dot_v);
-    // ln(q1 / q0), lane by lane.
-    let mut ratio = [0.0f64; 16];
-    simd.partial_store_f64s(&mut ratio[..lanes], simd.div_f64s(q1, q0));
-    for value in ratio[..lanes].iter_mut() {
-        *value = value.ln();
-    }
-    let log_ratio = simd.partial_load_f64s(&ratio[..lanes]);
-    // [R]: r1 - r0 = (2 x0.v + L^2) / (r0 + r1).
-    let delta_r = simd.div_f64s(
-        simd.mul_add_f64s(two, x0_dot_v, c.length_sq),
-        simd.add_f64s(r0, r1),
-    );
-    let inv_r0 = simd.div_f64s(one, r0);
-    let inv_r1 = simd.div_f64s(one, r1);
-    let t01 = simd.div_f64s(log_ratio, c.length);
-    let t03 = simd.sub_f64s(
-        simd.div_f64s(one, simd.mul_f64s(r0, q0)),
-        simd.div_f64s(one, simd.mul_f64s(r1, q1)),
-    );
-    // T = (p - x0.v T') / L^2 for each recursion step.
-    let step = |p: S::f64s, previous: S::f64s| {
-        simd.mul_f64s(simd.negate_mul_add_f64s(x0_dot_v, previous, p), c.inv_length_sq)
-    };
-    let t11 = step(delta_r, t01);
-    let t13 = step(simd.sub_f64s(inv_r0, inv_r1), t03);
-    let t23 = step(simd.sub_f64s(t01, inv_r1), t13);
-    let t33 = step(simd.mul_add_f64s(two, t11, simd.neg_f64s(inv_r1)), t23);
-    // a2 = L ((t11 + e^2 t13) I + t13 x0 x0^T + t23 (x0 v^T + v x0^T) + t33 v v^T),
-    // a_full = L ((t01 + e^2 t03) I + t03 x0 x0^T + t13 (x0 v^T + v x0^T) + t23 v v^T).
-    let diag2 = simd.mul_add_f64s(c.eps_sq, t13, t11);
-    let diag_full = simd.mul_add_f64s(c.eps_sq, t03, t01);
-    let mut acc: Acc<S> = [simd.splat_f64s(0.0); 12];
-    for (e, &(i, j)) in ENTRY_INDICES.iter().enumerate() {
-        let xx = simd.mul_f64s(x0[i], x0[j]);
-        let sym = simd.mul_add_f64s(x0[i], c.v[j], simd.mul_f64s(c.v[i], x0[j]));
-        let vv = simd.mul_f64s(c.v[i], c.v[j]);
-        let mut a2 = simd.mul_add_f64s(t13, xx, simd.mul_add_f64s(t23, sym, simd.mul_f64s(t33, vv)));
-        let mut full = simd.mul_add_f64s(t03, xx, simd.mul_add_f64s(t13, sym, simd.mul_f64s(t23, vv)));
-        if i == j {
-            a2 = simd.add_f64s(a2, diag2);
-            full = simd.add_f64s(full, diag_full);
-        }
-        let a2 = simd.mul_f64s(c.length, a2);
-        let full = simd.mul_f64s(c.length, full);
-        acc[e] = simd.sub_f64s(full, a2);
-        acc[6 + e] = a2;
-    }
-    acc
 }
 
 #[cfg(test)]
@@ -450,6 +311,57 @@ mod tests {
                         );
                     }
                 }
+            }
+        }
+    }
+
+    /// One target, segments of every length and distance tier, every batch length.
+    fn check_rows<S: Simd>(simd: S, name: &str) {
+        let target = Vec3::new(0.002, -0.001, 0.004);
+        let all: Vec<(Vec3, Vec3, f64)> = targets()
+            .iter()
+            .enumerate()
+            .map(|(k, p)| {
+                let direction = Vec3::new((k as f64).cos(), (k as f64).sin(), 0.5).normalize();
+                let length = 1e-3 * (1.0 + (k % 5) as f64);
+                (
+                    p + target,
+                    p + target + length * direction,
+                    1e-3 * (1.0 + (k % 3) as f64),
+                )
+            })
+            .collect();
+        for count in 1..=all.len() {
+            let segments = Segments::new(all[..count].iter().copied());
+            let mut out = BlockEntries::default();
+            target_blocks_with(simd, &target, &segments, &mut out);
+            for (k, (start, end, eps)) in all[..count].iter().enumerate() {
+                let reference = segment_kernel(&target, start, end, *eps);
+                let scale = reference.a1.abs().max().max(reference.a2.abs().max());
+                for i in 0..3 {
+                    for j in 0..3 {
+                        let (a1, a2) = (out.a1[entry(i, j)][k], out.a2[entry(i, j)][k]);
+                        assert!(
+                            (a1 - reference.a1[(i, j)]).abs() <= 1e-14 * scale
+                                && (a2 - reference.a2[(i, j)]).abs() <= 1e-14 * scale,
+                            "{name}: segment {k} of {count}, entry ({i}, {j})"
+                        );
+                    }
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn the_batch_over_segments_equals_the_scalar_kernel_on_every_dispatch_level() {
+        check_rows(pulp::Scalar::new(), "scalar");
+        #[cfg(target_arch = "x86_64")]
+        {
+            if let Some(v3) = pulp::x86::V3::try_new() {
+                check_rows(v3, "AVX2");
+            }
+            if let Some(v4) = pulp::x86::V4::try_new() {
+                check_rows(v4, "AVX-512");
             }
         }
     }

@@ -22,6 +22,7 @@
 //! 5 segment lengths (`< 3e-16`), 4 beyond 12 (`< 4e-14`) and 3 beyond 40 (`< 6e-14`).
 
 pub mod batch;
+mod lanes;
 
 use crate::{Mat3, Vec3};
 

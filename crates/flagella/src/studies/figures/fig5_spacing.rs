@@ -132,7 +132,7 @@ pub fn isolated_force(design: &FlagellumDesign, ctx: &FigureContext) -> Result<V
     // A flagellum along +z_B spinning at unit rate (angular velocity -z_B).
     let spin = -Vec3::z();
     let velocities: Vec<Vec3> = filament.nodes.iter().map(|x| spin.cross(&(x - origin))).collect();
-    let density = system.force_densities(&[velocities]);
+    let density = system.force_densities(&[velocities])?;
     let (f, _) = system.filament_totals(0, &density[0], &origin, &spin);
     Ok(-f)
 }

@@ -317,11 +317,11 @@ mod tests {
 "#
         .replace("HASH", plan.hash());
         // The checksum is the SHA-256 of the same text without its line (computed
-        // independently: Python's hashlib gives 349fe9b7... for the plan hash 3c46e8cca1f6bbb5).
+        // independently: Python's hashlib gives 5bc38992... for the plan hash 01fcbfaa275fcd03).
         let body = expected.replace(",\n  \"checksum\": \"CHECKSUM\"", "");
         let expected = expected.replace("CHECKSUM", &crate::io::output::sha256_hex(body.as_bytes()));
-        assert_eq!(plan.hash(), "3c46e8cca1f6bbb5");
-        assert!(expected.contains("349fe9b72148c93fea4335dc467d4cc986c49aaaf27f1838dafbff70dc5f2bce"));
+        assert_eq!(plan.hash(), "01fcbfaa275fcd03");
+        assert!(expected.contains("5bc38992af20531c3205e824f302d37cceef2bb7879053529d3af05eeadc2348"));
         assert_eq!(text, expected);
         assert_eq!(names(&dir.join("points")), ["point_000001.json"]);
         assert_eq!(read_point(&dir, plan.hash(), 1), Some(result));
