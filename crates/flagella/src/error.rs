@@ -2,7 +2,8 @@
 //! source, for I/O): [`ConfigError`] (parsing with its location, invalid parameters naming the
 //! field and the allowed range), [`SolveError`] (singular, ill-conditioned, not converged,
 //! diverged, non-finite), [`ControlError`] (unreachable, with the achievable maximum) and
-//! [`IoError`] (the path and the underlying error). [`FlagellaError`] wraps them.
+//! [`IoError`] (the path and the underlying error). [`FlagellaError`] wraps them, beside
+//! `Interrupted` (a computation stopped on request, [`crate::interrupt`]).
 
 use std::sync::Arc;
 use thiserror::Error;
@@ -25,6 +26,9 @@ pub enum FlagellaError {
     /// Reading or writing a file failed.
     #[error(transparent)]
     Io(#[from] IoError),
+    /// The computation was interrupted on request ([`crate::interrupt`], Ctrl-C).
+    #[error("interrupted")]
+    Interrupted,
 }
 
 /// Errors in the input (configuration files, arguments).
@@ -190,6 +194,7 @@ impl PartialEq for FlagellaError {
             (FlagellaError::Control(a), FlagellaError::Control(b)) => a == b,
             // The underlying OS error is compared by its text.
             (FlagellaError::Io(a), FlagellaError::Io(b)) => a.path == b.path && a.message == b.message,
+            (FlagellaError::Interrupted, FlagellaError::Interrupted) => true,
             _ => false,
         }
     }

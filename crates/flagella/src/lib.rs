@@ -19,7 +19,8 @@
 //!   free-swimming steering.
 //! * [`studies`]: parameter sweeps and the paper's figures.
 //! * [`config`]: typed, validated TOML inputs (units in SI throughout); [`io`]: atomic
-//!   writes, tables (CSV), VTK for ParaView; [`error`]: the errors of every layer.
+//!   writes, tables (CSV), VTK for ParaView; [`error`]: the errors of every layer;
+//!   [`interrupt`]: cooperative interruption of long computations (Ctrl-C).
 //!
 //! Fluid inertia is neglected everywhere (Stokes flow); each run reports its Reynolds number.
 //!
@@ -65,6 +66,7 @@ pub mod dynamics;
 pub mod error;
 pub mod geometry;
 pub mod hydro;
+pub mod interrupt;
 pub mod io;
 pub mod limits;
 pub mod studies;

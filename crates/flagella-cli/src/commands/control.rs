@@ -9,7 +9,7 @@ use crate::progress::bar;
 use flagella::config::{ControlConfig, ControlProblem};
 use flagella::control::session::{self, ControlOutcome};
 use flagella::io::output::OutputDir;
-use flagella::io::{atomic, Table};
+use flagella::io::{run_files, Table};
 use flagella_plot::{line_plot, LinePlot, Series, Style};
 use std::path::Path;
 
@@ -24,8 +24,7 @@ pub fn run(path: Option<&Path>, out: &Path) -> miette::Result<()> {
     let dir = OutputDir::create(out).map_err(|e| miette::miette!("{e}"))?;
     write_outcome(&problem, dir.path()).map_err(|e| miette::miette!("{e:#}"))?;
     let text = config.to_toml_string().map_err(|e| miette::miette!("{e}"))?;
-    atomic::write(&dir.path().join("config_used.toml"), text.as_bytes())
-        .map_err(|e| miette::miette!("{e}"))?;
+    run_files::write_config_used(dir.path(), &text).map_err(|e| miette::miette!("{e}"))?;
     dir.commit().map_err(|e| miette::miette!("{e}"))?;
     eprintln!("wrote {}", out.display());
     Ok(())
@@ -37,16 +36,13 @@ fn write_outcome(problem: &ControlProblem, out: &Path) -> anyhow::Result<()> {
         session::run(problem, &mut |n, _| progress.set_position(n as u64)).map_err(anyhow::Error::msg)?;
     progress.finish_and_clear();
     let table = outcome.timeseries();
-    table.write_csv(&out.join("timeseries.csv"))?;
-    atomic::write_json(&out.join("summary.json"), outcome.summary())?;
-    if !outcome.frames().is_empty() {
-        flagella::io::frames::write_frames(
-            &out.join("paraview"),
-            "robot",
-            &problem.run.robot,
-            outcome.frames(),
-        )?;
-    }
+    run_files::write_run_data(
+        out,
+        &table,
+        outcome.summary(),
+        &problem.run.robot,
+        outcome.frames(),
+    )?;
     let n = problem.run.robot.count();
     match &outcome {
         ControlOutcome::Pivot { summary, .. } => {

@@ -636,11 +636,9 @@ fn fig5_map(
 }
 
 fn fig5_spacing(ctx: &FigureContext, out: &Path) -> Result<Produced> {
-    let design = figs::normalised_design(6.4e-3, 1.0 / 3.0, 0.2, 0.0);
-    let min = (2.0 * design.helix_radius + design.filament_radius) / design.helix_radius;
-    let mut d_over_r = figs::logspace(2.3_f64.max(min * 1.01), 20.0, 24);
-    d_over_r.push(22e-3 / design.helix_radius);
-    d_over_r.sort_by(|a, b| a.total_cmp(b));
+    let design = figs::fig5_spacing_design();
+    let d_over_r = figs::fig5_spacing_grid(&design);
+    let min = figs::contact_d_over_r(&design);
     let f = figs::fig5_spacing(ctx, &design, &d_over_r).map_err(anyhow::Error::msg)?;
     let n = f.d_over_r.len();
     let ratio_c: Vec<f64> = f

@@ -3,8 +3,6 @@
 
 use crate::diagnostics::load_config;
 use flagella::config::RunConfig;
-use flagella::dynamics::free::FreeSetup;
-use flagella::dynamics::modes::modes;
 use std::path::Path;
 
 /// Runs the verb.
@@ -14,20 +12,13 @@ pub fn run(path: Option<&Path>, json: bool) -> miette::Result<()> {
         let spec = c.modes_spec(&problem.robot)?;
         Ok((problem, spec))
     })?;
-    let simulation = problem.simulation();
-    let model = simulation.free_model(&FreeSetup::default());
-    let mut loads = simulation.direct_loads(model.load_request());
-    let results = modes(&model, &mut loads, spec.omega, &spec.patterns, spec.samples)
+    let report = problem
+        .simulation()
+        .modes(spec.omega, &spec.patterns, spec.samples)
         .map_err(|e| miette::miette!("{e}"))?;
+    let results = &report.modes;
     if json {
-        let value = serde_json::json!({
-            "model": problem.model.name(),
-            "coupling": problem.coupling.name(),
-            "omega_rad_s": spec.omega,
-            "frame": "body frame, about the head centre; force/torque on the body, period-averaged; motion = overdamped free rigid motion",
-            "modes": results,
-        });
-        let text = serde_json::to_string_pretty(&value).map_err(|e| miette::miette!("{e}"))?;
+        let text = serde_json::to_string_pretty(&report.json()).map_err(|e| miette::miette!("{e}"))?;
         crate::stdout::print(&(text + "\n"))?;
     } else {
         let mut text = String::new();
@@ -54,7 +45,7 @@ pub fn run(path: Option<&Path>, json: bool) -> miette::Result<()> {
             "Wx (rad/s)",
             "Wy (rad/s)"
         );
-        for m in &results {
+        for m in results {
             let signs: String = m
                 .omega
                 .iter()

@@ -7,7 +7,7 @@ use crate::progress::bar;
 use flagella::config::{RunConfig, RunProblem};
 use flagella::dynamics::simulation::{Simulation, SimulationRun};
 use flagella::io::output::OutputDir;
-use flagella::io::{atomic, Table};
+use flagella::io::{run_files, Table};
 use flagella_plot::{line_plot, LinePlot, Series, Style};
 use std::path::Path;
 
@@ -23,9 +23,8 @@ pub fn run(path: Option<&Path>, out: &Path) -> miette::Result<()> {
     // Everything goes to a staging directory that replaces `out` only when complete.
     let dir = OutputDir::create(out).map_err(|e| miette::miette!("{e}"))?;
     simulate_and_write(&simulation, dir.path()).map_err(|e| miette::miette!("{e:#}"))?;
-    let config_copy = toml::to_string_pretty(&config).map_err(|e| miette::miette!("{e}"))?;
-    atomic::write(&dir.path().join("config_used.toml"), config_copy.as_bytes())
-        .map_err(|e| miette::miette!("{e}"))?;
+    let config_copy = config.to_toml_string().map_err(|e| miette::miette!("{e}"))?;
+    run_files::write_config_used(dir.path(), &config_copy).map_err(|e| miette::miette!("{e}"))?;
     dir.commit().map_err(|e| miette::miette!("{e}"))?;
     eprintln!("wrote {}", out.display());
     Ok(())
@@ -39,22 +38,19 @@ pub fn simulate_and_write(simulation: &Simulation, out: &Path) -> anyhow::Result
         .map_err(anyhow::Error::msg)?;
     progress.finish_and_clear();
     let table = result.timeseries();
-    table.write_csv(&out.join("timeseries.csv"))?;
-    atomic::write_json(&out.join("summary.json"), &result.summary_json())?;
+    run_files::write_run_data(
+        out,
+        &table,
+        &result.summary_json(),
+        &simulation.robot,
+        result.frames(),
+    )?;
     match &result {
         SimulationRun::Pivot { summary, .. } => {
             pivot_plots(out, simulation, &table, summary.steady_pitch_analytic_rad)?
         }
         SimulationRun::Free { .. } => free_plots(out, simulation, &table)?,
         SimulationRun::Clamped { .. } => force_plot(out, simulation, &table)?,
-    }
-    if !result.frames().is_empty() {
-        flagella::io::frames::write_frames(
-            &out.join("paraview"),
-            "robot",
-            &simulation.robot,
-            result.frames(),
-        )?;
     }
     Ok(result)
 }

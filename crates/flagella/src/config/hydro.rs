@@ -344,3 +344,15 @@ impl ResistanceConfig {
         })
     }
 }
+
+impl ResistanceProblem {
+    /// The resistance report of this problem ([`crate::hydro::ResistanceReport`]).
+    pub fn report(&self) -> Result<crate::hydro::ResistanceReport> {
+        crate::hydro::ResistanceReport::compute(
+            &self.model,
+            &self.filaments,
+            self.viscosity,
+            &self.reference_point,
+        )
+    }
+}

@@ -1,5 +1,6 @@
 //! Maps a dotted field path such as `filament[1].helix_radius` to its place in the TOML
-//! source, so range errors found after parsing can point at the offending line.
+//! source, so range errors found after parsing can point at the offending line, and a place
+//! back to the field ([`field_at`], for parse errors).
 
 use toml::de::{DeTable, DeValue};
 
@@ -69,6 +70,52 @@ pub fn field_location(source: &str, field: &str) -> Option<FieldLocation> {
     })
 }
 
+/// The dotted path (with `[i]` indices into arrays of tables) of the deepest key or value of
+/// `source` that covers the 1-based `line` and `column`: the key a parse error at that place
+/// is about.
+pub fn field_at(source: &str, line: usize, column: usize) -> Option<String> {
+    let start: usize = source
+        .split_inclusive('\n')
+        .take(line.saturating_sub(1))
+        .map(str::len)
+        .sum();
+    let offset = (start + column.saturating_sub(1)).min(source.len());
+    let root = DeTable::parse(source).ok()?;
+    deepest(root.get_ref(), offset)
+}
+
+/// The path under `table` of the deepest entry covering `offset`.
+fn deepest(table: &DeTable, offset: usize) -> Option<String> {
+    let covers = |span: std::ops::Range<usize>| span.start <= offset && offset < span.end.max(span.start + 1);
+    for (key, value) in table.iter() {
+        let name: &str = key.get_ref().as_ref();
+        match value.get_ref() {
+            DeValue::Table(t) => {
+                if let Some(rest) = deepest(t, offset) {
+                    return Some(format!("{name}.{rest}"));
+                }
+            }
+            DeValue::Array(items) => {
+                for (i, item) in items.iter().enumerate() {
+                    if let DeValue::Table(t) = item.get_ref() {
+                        if let Some(rest) = deepest(t, offset) {
+                            return Some(format!("{name}[{i}].{rest}"));
+                        }
+                        if covers(item.span()) {
+                            return Some(format!("{name}[{i}]"));
+                        }
+                    }
+                }
+            }
+            _ => {}
+        }
+        if covers(key.span()) || covers(value.span()) {
+            return Some(name.to_string());
+        }
+    }
+    None
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -83,5 +130,15 @@ mod tests {
         // An absent key points at its parent.
         let loc = field_location(src, "filament[1].helix_radius").unwrap();
         assert_eq!(loc.line, 6);
+    }
+
+    #[test]
+    fn finds_the_field_at_a_place() {
+        let src = "model = \"rss\"\n[fluid]\nviscosty = 1.0\n[[filament]]\nshape = \"rod\"\n[[filament]]\npitch = 0.0\n";
+        assert_eq!(field_at(src, 1, 1).as_deref(), Some("model"));
+        assert_eq!(field_at(src, 3, 1).as_deref(), Some("fluid.viscosty"));
+        assert_eq!(field_at(src, 3, 12).as_deref(), Some("fluid.viscosty"));
+        assert_eq!(field_at(src, 7, 1).as_deref(), Some("filament[1].pitch"));
+        assert_eq!(field_at(src, 40, 1), None);
     }
 }

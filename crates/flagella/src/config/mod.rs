@@ -16,7 +16,7 @@ pub use control::{ControlConfig, ControlProblem, ControlSection, ControllerName}
 pub use hydro::{
     DiscretizationConfig, FilamentConfig, FluidConfig, ModelName, ResistanceConfig, ResistanceProblem,
 };
-pub use locate::{field_location, FieldLocation};
+pub use locate::{field_at, field_location, FieldLocation};
 pub use robot::{FlagellaConfig, FlagellumConfig, HeadConfig, HeadShapeName, SpinConfig, DEFAULT_OMEGA};
 pub use run::{
     FreeConfig, ModesConfig, ModesSpec, PivotConfig, RunConfig, RunProblem, Setup, SetupName, TimeConfig,

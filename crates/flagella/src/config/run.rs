@@ -186,6 +186,11 @@ impl RunConfig {
         super::from_toml_str(source)
     }
 
+    /// The configuration as TOML (`config_used.toml`).
+    pub fn to_toml_string(&self) -> Result<String> {
+        toml::to_string_pretty(self).map_err(|e| FlagellaError::parse(e.to_string()))
+    }
+
     /// The robot described by `[head]` and the flagella.
     pub fn robot(&self) -> Result<Robot> {
         super::robot::robot(

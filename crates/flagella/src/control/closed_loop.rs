@@ -419,6 +419,7 @@ pub fn simulate_pivot(
             frames.push(model.frame(t, state.beta, &response, &omega));
         }
         progress(n, steps);
+        crate::interrupt::check()?;
     }
     let peak = all.iter().fold(0.0f64, |m, s| m.max(s.3));
     let metrics = TrackingMetrics {

@@ -321,6 +321,7 @@ pub fn simulate_free(
             });
         }
         progress(step_index, steps);
+        crate::interrupt::check()?;
     }
     let _ = theta;
     let final_angle = (state.orientation * z).dot(&target).clamp(-1.0, 1.0).acos();

@@ -86,6 +86,7 @@ impl ClampedModel {
             }
             if n > 0 {
                 progress(n, steps);
+                crate::interrupt::check()?;
             }
         }
         Ok(ClampedRun { samples, frames })

@@ -213,6 +213,7 @@ impl FreeModel {
                 frames.push(self.frame(t, &state, &response, &omega));
             }
             progress(n, steps);
+            crate::interrupt::check()?;
         }
         Ok(FreeRun { samples, frames })
     }

@@ -5,7 +5,8 @@
 //!   flagellum per unit spin rate of each flagellum (linearity of Stokes flow), and, for the
 //!   rigorous `coupled` model, the flagella's resistance to the body's own motion; the load
 //!   providers (direct, phase-tabulated).
-//! * [`pivot`]: the 1-DOF pitch about `y_B` through a pivot (the paper's steering joint).
+//! * [`pivot`]: the 1-DOF pitch about `y_B` through a pivot (the paper's steering joint);
+//!   [`pivot_stepper`]: the same advanced step by step by a caller choosing the rates.
 //! * [`free`]: the 6-DOF free swimmer with a unit quaternion.
 //! * [`integrator`]: the time-stepping schemes (BDF2, explicit Euler, overdamped limit).
 //! * [`modes`]: the locomotion modes of the sign combinations of the spins.
@@ -23,6 +24,7 @@ pub mod integrator;
 pub mod loads;
 pub mod modes;
 pub mod pivot;
+pub mod pivot_stepper;
 pub mod resources;
 pub mod simulation;
 pub mod summary;

@@ -155,6 +155,7 @@ pub fn modes(
             let mut torque = Vec3::zeros();
             let mut drag = nalgebra::Matrix6::<f64>::zeros();
             for m in 0..samples {
+                crate::interrupt::check()?;
                 let t = period * m as f64 / samples as f64;
                 let turned: Vec<f64> = rates.iter().map(|r| r * t).collect();
                 let response = loads.response(&model.robot.phase_after(&turned))?;
@@ -196,6 +197,31 @@ pub fn modes(
             })
         })
         .collect()
+}
+
+/// The modes as `flagella modes --json` (and Python's `flagella.modes`) report them.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ModesReport {
+    /// The hydrodynamic model's config word.
+    pub model: &'static str,
+    /// The coupling's config word.
+    pub coupling: &'static str,
+    /// Spin magnitude of the patterns (rad/s).
+    pub omega_rad_s: f64,
+    /// Frame and meaning of the reported loads and motions.
+    pub frame: &'static str,
+    /// One result per pattern.
+    pub modes: Vec<ModeResult>,
+}
+
+/// [`ModesReport::frame`].
+pub const MODES_FRAME: &str = "body frame, about the head centre; force/torque on the body, period-averaged; motion = overdamped free rigid motion";
+
+impl ModesReport {
+    /// The report as a JSON value (keys sorted).
+    pub fn json(&self) -> serde_json::Value {
+        serde_json::to_value(self).unwrap_or(serde_json::Value::Null)
+    }
 }
 
 /// The paper's four modes of a two-flagella robot (or every pattern of `N` flagella).

@@ -289,6 +289,7 @@ impl PivotModel {
                 frames.push(self.frame(t, state.beta, &response, &omega));
             }
             progress(n, steps);
+            crate::interrupt::check()?;
         }
         Ok(PivotRun { samples, frames })
     }

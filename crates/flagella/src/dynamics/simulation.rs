@@ -10,13 +10,15 @@ use super::clamped::{ClampedModel, ClampedRun};
 use super::free::{FreeModel, FreeRun, FreeSetup};
 use super::integrator::{Integrator, TimeStepping};
 use super::loads::{provider_for, DirectLoads, LoadProvider, LoadRequest};
+use super::modes::ModesReport;
 use super::pivot::{PivotModel, PivotRun, PivotSetup};
+use super::pivot_stepper::PivotStepper;
 use super::resources::ResourceEstimate;
 use super::summary::{self, ClampedSummary, FreeSummary, PivotSummary, RunInfo};
 use super::{Coupling, ReynoldsNumbers};
 use crate::body::{Robot, SpinSchedule};
-use crate::hydro::{HydroModel, RssOptions};
-use crate::Result;
+use crate::hydro::{HydroModel, ResistanceReport, RssOptions};
+use crate::{Result, Vec3};
 
 /// Samples of the phase table (spectral interpolation: 64 reproduce the direct solve to
 /// rounding for the paper's robot, tests/fast_paths.rs).
@@ -211,6 +213,58 @@ impl Simulation {
     /// The fastest exact load provider of this simulation's motor schedule for `request`.
     pub fn loads(&self, request: LoadRequest) -> Result<Box<dyn LoadProvider>> {
         provider_for(self.direct_loads(request), &self.spin, PHASE_TABLE_SAMPLES)
+    }
+
+    /// The locomotion modes of the sign `patterns` at magnitude `omega` (rad/s), averaged
+    /// over `samples` phases per period, with the direct loads of the free swimmer at its
+    /// default set-up ([`super::modes::modes`]).
+    pub fn modes(&self, omega: f64, patterns: &[Vec<f64>], samples: usize) -> Result<ModesReport> {
+        let model = self.free_model(&FreeSetup::default());
+        let mut loads = self.direct_loads(model.load_request());
+        let modes = super::modes::modes(&model, &mut loads, omega, patterns, samples)?;
+        Ok(ModesReport {
+            model: self.model.name(),
+            coupling: self.coupling.name(),
+            omega_rad_s: omega,
+            frame: super::modes::MODES_FRAME,
+            modes,
+        })
+    }
+
+    /// A pivot simulation stepped by the caller ([`PivotStepper`]) with the motors starting at
+    /// `omega` (rad/s; the motors' rates at `t = 0` when `None`); the set-up must be the pivot.
+    pub fn pivot_stepper(&self, omega: Option<&[f64]>) -> Result<PivotStepper> {
+        let Setup::Pivot(setup) = &self.setup else {
+            return Err(crate::FlagellaError::invalid(
+                "setup",
+                self.setup.name(),
+                "stepping is offered for setup = \"pivot\"",
+            ));
+        };
+        let model = self.pivot_model(setup);
+        let loads = self.direct_loads(model.load_request());
+        let initial = omega.map_or_else(|| self.spin.omega(0.0), <[f64]>::to_vec);
+        PivotStepper::new(model, loads, &initial)
+    }
+
+    /// The grand resistance matrix of the robot's flagella held rigid at `phases` (rad, one
+    /// per flagellum), about `reference` (body frame, m), with this simulation's model,
+    /// viscosity and segment length.
+    pub fn resistance_at(&self, phases: &[f64], reference: &Vec3) -> Result<ResistanceReport> {
+        if phases.len() != self.robot.count() {
+            return Err(crate::FlagellaError::invalid(
+                "phase",
+                format!("{} phases", phases.len()),
+                format!("give one phase (rad) per flagellum ({})", self.robot.count()),
+            ));
+        }
+        for (j, p) in phases.iter().enumerate() {
+            crate::limits::require_angle(&format!("phase[{j}]"), *p)?;
+        }
+        crate::limits::require_point("reference_point", reference)?;
+        self.robot.validate()?;
+        let filaments = self.robot.flagella_at(phases, self.segment_length)?;
+        ResistanceReport::compute(&self.model, &filaments, self.viscosity, reference)
     }
 
     /// Reynolds numbers of the run (largest spin rate, helix and filament radius).

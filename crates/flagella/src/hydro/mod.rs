@@ -8,7 +8,7 @@
 //! * [`system`]: one interface over both ([`HydroModel`], [`HydroSystem`]).
 //! * [`totals`]: exact integrals of linear force densities (force, torque) and the rotlet
 //!   correction for spin about the tangent.
-//! * [`resistance`]: the 6x6 grand resistance matrix `[F; T] = -K [U; Omega]`.
+//! * [`resistance`]: the 6x6 grand resistance matrix `[F; T] = -K [U; Omega]` and its report.
 //! * [`linear`]: LU with partial pivoting and a condition estimate.
 //! * [`pair`]: a fast solver for two identical helices on parallel axes (block-preconditioned
 //!   GMRES with one factorised, rotated self block).
@@ -24,6 +24,6 @@ pub mod totals;
 
 pub use faer::Par;
 pub use kernel::{segment_kernel, SegmentKernel};
-pub use resistance::{resistance_matrix, ResistanceMatrix};
+pub use resistance::{resistance_matrix, ResistanceMatrix, ResistanceReport};
 pub use rft::RftCoefficients;
 pub use system::{HydroModel, HydroSystem, Regularization, RssOptions};

@@ -7,9 +7,13 @@
 //! `e_i`. For an axial helix `A_zz = F/U` is the drag, `B_zz = F/Omega` the thrust
 //! coefficient and `D_zz = T/Omega` the torque coefficient. Reciprocity makes the exact `K`
 //! symmetric; a discretisation is symmetric only up to its error.
+//!
+//! [`ResistanceReport`] is the matrix as `flagella resistance` (and Python's
+//! `flagella.resistance`) report it, with its units, axial coefficients and diagnostics.
 
-use super::system::HydroSystem;
-use crate::{Mat6, Vec3};
+use super::system::{HydroModel, HydroSystem};
+use crate::geometry::Filament;
+use crate::{Mat6, Result, Vec3};
 use serde::Serialize;
 
 /// A resistance matrix with the point it refers to.
@@ -65,5 +69,115 @@ pub fn resistance_matrix(system: &HydroSystem, reference_point: &Vec3) -> Resist
     ResistanceMatrix {
         matrix,
         reference_point: *reference_point,
+    }
+}
+
+/// The units of the blocks of `K`.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct ResistanceUnits {
+    /// `A` (force per velocity).
+    pub force_velocity: &'static str,
+    /// `B` (force per rotation rate).
+    pub force_rotation: &'static str,
+    /// `D` (torque per rotation rate).
+    pub torque_rotation: &'static str,
+}
+
+/// The axial coefficients of an axial filament: `A_zz`, `B_zz`, `D_zz`.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct AxialCoefficients {
+    /// Drag `A = K_zz` (N s/m).
+    #[serde(rename = "drag_A_N_s_per_m")]
+    pub drag: f64,
+    /// Thrust coefficient `B = K_{z, rot_z}` (N s).
+    #[serde(rename = "thrust_B_N_s")]
+    pub thrust: f64,
+    /// Torque coefficient `D = K_{rot_z, rot_z}` (N m s).
+    #[serde(rename = "torque_D_N_m_s")]
+    pub torque: f64,
+}
+
+/// The resistance matrix of a rigid set of filaments as reported (the JSON of `flagella
+/// resistance`; keys are the serialised field names).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ResistanceReport {
+    /// The model's config word.
+    pub model: &'static str,
+    /// Reference point `c` (m).
+    pub reference_point: [f64; 3],
+    /// `K`, rows of the 6x6 matrix (SI, see `units`).
+    pub resistance: [[f64; 6]; 6],
+    /// How `resistance` is laid out.
+    pub resistance_layout: &'static str,
+    /// Units of the blocks.
+    pub units: ResistanceUnits,
+    /// Axial coefficients.
+    pub axial: AxialCoefficients,
+    /// [`ResistanceMatrix::relative_asymmetry`] at the longest filament's contour length.
+    pub relative_asymmetry: f64,
+    /// Viscosity (Pa s).
+    #[serde(rename = "viscosity_Pa_s")]
+    pub viscosity: f64,
+    /// Nodes of the discretisation.
+    pub nodes: usize,
+    /// Number of filaments.
+    pub filaments: usize,
+    /// Whether the rotlet correction is applied.
+    pub rotlet_correction: bool,
+    /// Estimated 1-norm condition number of the RSS matrix (RSS only).
+    #[serde(rename = "condition_estimate_1norm")]
+    pub condition_estimate: Option<f64>,
+}
+
+/// The layout of [`ResistanceReport::resistance`].
+pub const RESISTANCE_LAYOUT: &str =
+    "row-major 6x6; [F; T] on the body = -K [U; Omega]; rows/cols (x, y, z, rot_x, rot_y, rot_z)";
+
+impl ResistanceReport {
+    /// Solves for the resistance matrix of `filaments` (one rigid body) in a fluid of
+    /// `viscosity` (Pa s) about `reference_point` (m) with `model`, single-threaded; refuses
+    /// a non-finite matrix.
+    pub fn compute(
+        model: &HydroModel,
+        filaments: &[Filament],
+        viscosity: f64,
+        reference_point: &Vec3,
+    ) -> Result<Self> {
+        let system = HydroSystem::new(model, filaments, viscosity, faer::Par::Seq)?;
+        let k = resistance_matrix(&system, reference_point);
+        crate::io::finite::check("the resistance matrix", &k.matrix)?;
+        let scale = filaments.iter().map(|f| f.contour_length()).fold(0.0, f64::max);
+        Ok(ResistanceReport {
+            model: model.name(),
+            reference_point: k.reference_point.into(),
+            resistance: std::array::from_fn(|i| std::array::from_fn(|j| k.matrix[(i, j)])),
+            resistance_layout: RESISTANCE_LAYOUT,
+            units: ResistanceUnits {
+                force_velocity: "N s/m",
+                force_rotation: "N s",
+                torque_rotation: "N m s",
+            },
+            axial: AxialCoefficients {
+                drag: k.matrix[(2, 2)],
+                thrust: k.matrix[(2, 5)],
+                torque: k.matrix[(5, 5)],
+            },
+            relative_asymmetry: k.relative_asymmetry(scale),
+            viscosity,
+            nodes: system.node_count(),
+            filaments: filaments.len(),
+            rotlet_correction: model.rotlet_correction(),
+            condition_estimate: system.condition_estimate(),
+        })
+    }
+
+    /// The report as a JSON value (keys sorted, as every JSON output of the crate).
+    pub fn json(&self) -> serde_json::Value {
+        serde_json::to_value(self).unwrap_or(serde_json::Value::Null)
+    }
+
+    /// The matrix.
+    pub fn matrix(&self) -> Mat6 {
+        Mat6::from_fn(|i, j| self.resistance[i][j])
     }
 }

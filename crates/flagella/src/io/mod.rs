@@ -1,10 +1,11 @@
-//! Outputs: atomic writes, named-column tables (CSV), the time series of runs, VTK for
-//! ParaView.
+//! Outputs: atomic writes, named-column tables (CSV), the time series of runs, the data files
+//! of a run directory, VTK for ParaView.
 
 pub mod atomic;
 pub mod finite;
 pub mod frames;
 pub mod output;
+pub mod run_files;
 pub mod table;
 pub mod timeseries;
 pub mod vtk;

@@ -458,6 +458,26 @@ pub struct Fig5Spacing {
     pub isolated_force_bar: f64,
 }
 
+/// The flagellum of Fig. 5c, d: `R = 6.4 mm`, `lambda/l = 1/3`, `R/lambda = 0.2`, no shaft.
+pub fn fig5_spacing_design() -> FlagellumDesign {
+    normalised_design(6.4e-3, 1.0 / 3.0, 0.2, 0.0)
+}
+
+/// The `d/R` at which two parallel helices of `design` touch: `(2R + r0)/R`.
+pub fn contact_d_over_r(design: &FlagellumDesign) -> f64 {
+    (2.0 * design.helix_radius + design.filament_radius) / design.helix_radius
+}
+
+/// The `d/R` of Fig. 5c, d for `design`: 24 log-spaced values from just beyond contact
+/// (`2R + r0`, at least 2.3) to 20, plus the paper robot's `d = 22 mm`, ascending.
+pub fn fig5_spacing_grid(design: &FlagellumDesign) -> Vec<f64> {
+    let min = contact_d_over_r(design);
+    let mut d_over_r = logspace(2.3_f64.max(min * 1.01), 20.0, 24);
+    d_over_r.push(22e-3 / design.helix_radius);
+    d_over_r.sort_by(|a, b| a.total_cmp(b));
+    d_over_r
+}
+
 /// Fig. 5c, d for `design` over `d_over_r`.
 pub fn fig5_spacing(ctx: &FigureContext, design: &FlagellumDesign, d_over_r: &[f64]) -> Result<Fig5Spacing> {
     let r = design.helix_radius;

@@ -1,7 +1,8 @@
 //! The parallel driver: the points of one shard evaluated in a local rayon pool (each point
 //! single-threaded, a panic recorded as the point's error), every result written as soon as
 //! it is known and the points already written skipped, so that an interrupted sweep
-//! resumes; and [`evaluate_all`], the same in memory.
+//! resumes; and [`evaluate_all`], the same in memory. Both stop at the interruption of the
+//! caller's [`crate::interrupt`] token (a sweep keeping the points it finished).
 
 use super::evaluate::{evaluate_point, PointResult};
 use super::plan::{Point, SweepPlan};
@@ -53,7 +54,10 @@ pub fn run_sweep(
 /// pool of `options.threads` threads (the global pool is never used) and writes every
 /// result atomically as soon as it is known. `progress(n)` is called with the number of the
 /// shard's points finished so far (skipped ones included; first with the skipped count). A
-/// panicking evaluation is recorded as the point's error; an I/O error stops the sweep.
+/// panicking evaluation is recorded as the point's error; an I/O error stops the sweep, and
+/// so does an interruption of the caller's [`crate::interrupt`] token
+/// ([`FlagellaError::Interrupted`]; the points finished before it are on disk, the ones it
+/// stopped are not written).
 pub fn run_sweep_with(
     plan: &SweepPlan,
     dir: &Path,
@@ -94,16 +98,25 @@ pub fn run_sweep_with(
     let failed = AtomicUsize::new(0);
     progress(skipped);
     let pool = local_pool(options.threads)?;
+    let interrupt = crate::interrupt::current();
     pool.install(|| {
         todo.par_iter().with_max_len(1).try_for_each(|&i| -> Result<()> {
-            let point = plan.point(i);
-            let result = guarded(plan, &point, evaluate);
-            if result.error.is_some() {
-                failed.fetch_add(1, Ordering::Relaxed);
-            }
-            write_point(dir, plan, &result)?;
-            progress(finished.fetch_add(1, Ordering::SeqCst) + 1);
-            Ok(())
+            crate::interrupt::within_option(interrupt.as_ref(), || {
+                crate::interrupt::check()?;
+                let point = plan.point(i);
+                let result = guarded(plan, &point, evaluate);
+                // A point stopped by the interruption is not finished: no file, recomputed
+                // on resume.
+                if result.error.is_some() && crate::interrupt::is_requested() {
+                    return Err(FlagellaError::Interrupted);
+                }
+                if result.error.is_some() {
+                    failed.fetch_add(1, Ordering::Relaxed);
+                }
+                write_point(dir, plan, &result)?;
+                progress(finished.fetch_add(1, Ordering::SeqCst) + 1);
+                Ok(())
+            })
         })
     })?;
     Ok(SweepReport {
@@ -126,17 +139,22 @@ pub fn evaluate_all(
 ) -> Result<Vec<PointResult>> {
     let pool = local_pool(threads)?;
     let finished = AtomicUsize::new(0);
-    Ok(pool.install(|| {
+    let interrupt = crate::interrupt::current();
+    let results: Vec<PointResult> = pool.install(|| {
         (0..plan.len())
             .into_par_iter()
             .with_max_len(1)
             .map(|i| {
-                let r = guarded(plan, &plan.point(i), evaluate);
-                progress(finished.fetch_add(1, Ordering::SeqCst) + 1);
-                r
+                crate::interrupt::within_option(interrupt.as_ref(), || {
+                    let r = guarded(plan, &plan.point(i), evaluate);
+                    progress(finished.fetch_add(1, Ordering::SeqCst) + 1);
+                    r
+                })
             })
             .collect()
-    }))
+    });
+    crate::interrupt::check()?;
+    Ok(results)
 }
 
 fn local_pool(threads: Option<usize>) -> Result<rayon::ThreadPool> {
@@ -283,5 +301,63 @@ mod tests {
         expected.sort();
         assert_eq!(left, expected);
         std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    #[test]
+    fn an_interrupted_sweep_keeps_its_finished_points_and_writes_no_stopped_one() {
+        let dir = std::env::temp_dir().join(format!("flagella-sweep-interrupt-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        let plan = SweepPlan::from_toml(
+            "name = \"x\"\n[[axis]]\nkey = \"head.mass\"\nvalues = [0.1, 0.2, 0.3, 0.4]\n",
+        )
+        .unwrap();
+        // Point 1 is stopped by the interruption it requests; point 0 finished before it.
+        let evaluate = |_: &SweepPlan, p: &Point| {
+            if p.index == 1 {
+                crate::interrupt::current().unwrap().request();
+            }
+            PointResult {
+                index: p.index,
+                coordinates: p.coordinates.clone(),
+                outputs: vec![("y".into(), 1.0)],
+                error: (p.index == 1).then(|| "interrupted".to_string()),
+            }
+        };
+        let options = SweepOptions {
+            shard: Shard::ALL,
+            threads: Some(1),
+        };
+        let token = crate::interrupt::Interrupt::new();
+        let result = crate::interrupt::within(&token, || {
+            run_sweep_with(&plan, &dir, &options, &evaluate, &|_| {})
+        });
+        assert_eq!(result, Err(FlagellaError::Interrupted));
+        assert!(read_point(&dir, plan.hash(), 0).is_some());
+        for i in 1..4 {
+            assert!(read_point(&dir, plan.hash(), i).is_none(), "point {i}");
+        }
+        // Resuming without the interruption computes the others.
+        let report = run_sweep_with(
+            &plan,
+            &dir,
+            &options,
+            &|_, p| PointResult {
+                error: None,
+                ..evaluate_plain(p)
+            },
+            &|_| {},
+        )
+        .unwrap();
+        assert_eq!((report.skipped, report.computed), (1, 3));
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    fn evaluate_plain(p: &Point) -> PointResult {
+        PointResult {
+            index: p.index,
+            coordinates: p.coordinates.clone(),
+            outputs: vec![("y".into(), 1.0)],
+            error: None,
+        }
     }
 }

@@ -1,0 +1,208 @@
+//! The pivot set-up advanced one step at a time by its caller, who chooses the motor rates
+//! of every step: for controllers written outside the library (Python's
+//! `Simulation.stepper()`).
+//!
+//! The same pitch equation and step as [`PivotModel::simulate`] and the closed loops of
+//! [`crate::control::closed_loop`]: the loads of the flagella at the new phases (direct
+//! solve), [`PivotModel::coefficients`] and [`PivotModel::advance`] (BDF2 by default). The
+//! motors go linearly from the current rates to the requested ones over a step, so the phases
+//! advance by the trapezoid `int omega dt` (as the rate-limited motors of the closed loops);
+//! an external torque about `y_B` acts at the new time level.
+
+use super::integrator::{Integrator, PitchCoefficients, PitchState};
+use super::loads::{DirectLoads, LoadProvider, PhaseResponse};
+use super::pivot::{PivotModel, PivotSample};
+use crate::{FlagellaError, Result};
+
+/// A pivot simulation stepped by its caller.
+#[derive(Debug, Clone)]
+pub struct PivotStepper {
+    model: PivotModel,
+    loads: DirectLoads,
+    steps: usize,
+    state: PitchState,
+    previous: Option<PitchState>,
+    omega: Vec<f64>,
+    turned: Vec<f64>,
+    coefficients: PitchCoefficients,
+    sample: PivotSample,
+}
+
+/// Checks that `omega` holds one finite rate per flagellum (field `omega`).
+fn check_rates(omega: &[f64], count: usize) -> Result<()> {
+    if omega.len() != count {
+        return Err(FlagellaError::invalid(
+            "omega",
+            format!("{} rates", omega.len()),
+            format!("give one spin rate (rad/s) per flagellum ({count})"),
+        ));
+    }
+    for (j, w) in omega.iter().enumerate() {
+        crate::limits::require_spin_rate(&format!("omega[{j}]"), *w)?;
+    }
+    Ok(())
+}
+
+impl PivotStepper {
+    /// Starts `model` at its set-up's initial pitch and rate (on the slow manifold for the
+    /// overdamped limit) with the motors at `omega` (rad/s, one per flagellum) and the
+    /// loads of `loads` (its request must be the model's, [`PivotModel::load_request`]).
+    /// The step is `model.time.dt`; the duration is not used.
+    pub fn new(model: PivotModel, mut loads: DirectLoads, omega: &[f64]) -> Result<Self> {
+        model.validate()?;
+        check_rates(omega, model.robot.count())?;
+        let turned = vec![0.0; model.robot.count()];
+        let response = loads.response(&model.robot.phase_after(&turned))?;
+        let coefficients = model.coefficients(&response, omega, 0.0);
+        let state = model.initial_state(&coefficients);
+        let sample = record(&model, 0.0, &state, &response, omega, &coefficients, 0.0);
+        Ok(PivotStepper {
+            model,
+            loads,
+            steps: 0,
+            state,
+            previous: None,
+            omega: omega.to_vec(),
+            turned,
+            coefficients,
+            sample,
+        })
+    }
+
+    /// Advances by one step `dt` with the motors reaching `omega` (rad/s) at its end and the
+    /// external torque `external_torque` (N m, about `y_B`) at the new time level; returns the
+    /// new sample. On an error (a rate out of range, a diverged step) the state is unchanged.
+    pub fn step(&mut self, omega: &[f64], external_torque: f64) -> Result<&PivotSample> {
+        check_rates(omega, self.model.robot.count())?;
+        crate::error::require_finite("torque", external_torque)?;
+        let dt = self.model.time.dt;
+        let n = self.steps + 1;
+        let t = n as f64 * dt;
+        let turned: Vec<f64> = self
+            .turned
+            .iter()
+            .zip(self.omega.iter().zip(omega))
+            .map(|(s, (old, new))| s + 0.5 * (old + new) * dt)
+            .collect();
+        let response = self.loads.response(&self.model.robot.phase_after(&turned))?;
+        let coefficients = self.model.coefficients(&response, omega, external_torque);
+        let next = self.model.advance(
+            self.previous,
+            self.state,
+            &self.coefficients,
+            &coefficients,
+            dt,
+            t,
+        )?;
+        self.sample = record(
+            &self.model,
+            t,
+            &next,
+            &response,
+            omega,
+            &coefficients,
+            external_torque,
+        );
+        self.previous = Some(self.state);
+        self.state = next;
+        self.steps = n;
+        self.omega = omega.to_vec();
+        self.turned = turned;
+        self.coefficients = coefficients;
+        Ok(&self.sample)
+    }
+
+    /// The current sample (time, pitch, rate, rates, loads).
+    pub fn sample(&self) -> &PivotSample {
+        &self.sample
+    }
+
+    /// Steps taken.
+    pub fn steps(&self) -> usize {
+        self.steps
+    }
+
+    /// The model being stepped.
+    pub fn model(&self) -> &PivotModel {
+        &self.model
+    }
+
+    /// Whether the scheme is the overdamped limit (no head inertia).
+    pub fn is_overdamped(&self) -> bool {
+        self.model.time.integrator == Integrator::Overdamped
+    }
+}
+
+/// The sample at one time level; `torque_y` is the flagella's torque (without the external
+/// one), with the coupled model's resistance to the pitch rate.
+fn record(
+    model: &PivotModel,
+    t: f64,
+    state: &PitchState,
+    response: &PhaseResponse,
+    omega: &[f64],
+    coefficients: &PitchCoefficients,
+    external_torque: f64,
+) -> PivotSample {
+    let l = response.loads(omega);
+    let resistance_torque = response.resistance.map_or(0.0, |k| -k[(4, 4)] * state.rate);
+    PivotSample {
+        time: t,
+        beta: state.beta,
+        rate: state.rate,
+        omega: omega.to_vec(),
+        torque_y: coefficients.torque - external_torque + resistance_torque,
+        torque_approx_y: model.approximate_torque_y(&l.force),
+        force: l.force,
+        torque: l.torque,
+        damping: coefficients.damping,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::body::Robot;
+    use crate::dynamics::simulation::Simulation;
+
+    #[test]
+    fn stepping_the_motors_own_rates_reproduces_the_simulation() {
+        let simulation = Simulation::new(Robot::paper()).with_time(0.2, 0.01);
+        let model = simulation.pivot_model(&Default::default());
+        let mut loads = simulation.direct_loads(model.load_request());
+        let run = model.simulate(&mut loads, 0, &mut |_, _| {}).unwrap();
+        let omega = simulation.spin.omega(0.0);
+        let loads = simulation.direct_loads(model.load_request());
+        let mut stepper = PivotStepper::new(model, loads, &omega).unwrap();
+        for expected in &run.samples[1..] {
+            let s = stepper.step(&omega, 0.0).unwrap();
+            assert!((s.time - expected.time).abs() < 1e-12);
+            assert!(
+                (s.beta - expected.beta).abs() <= 1e-9 * expected.beta.abs() + 1e-15,
+                "{s:?}"
+            );
+            assert!((s.torque_y - expected.torque_y).abs() <= 1e-9 * expected.torque_y.abs());
+        }
+        assert_eq!(stepper.steps(), 20);
+    }
+
+    #[test]
+    fn bad_rates_name_the_field_and_leave_the_state() {
+        let simulation = Simulation::new(Robot::paper()).with_time(0.2, 0.01);
+        let model = simulation.pivot_model(&Default::default());
+        let loads = simulation.direct_loads(model.load_request());
+        let mut stepper = PivotStepper::new(model, loads, &[0.0, 0.0]).unwrap();
+        assert_eq!(stepper.step(&[1.0], 0.0).unwrap_err().field(), Some("omega"));
+        assert_eq!(
+            stepper.step(&[f64::NAN, 0.0], 0.0).unwrap_err().field(),
+            Some("omega[0]")
+        );
+        assert_eq!(
+            stepper.step(&[0.0, 0.0], f64::INFINITY).unwrap_err().field(),
+            Some("torque")
+        );
+        assert_eq!(stepper.steps(), 0);
+        // At rest with no torque the robot stays at its initial pitch.
+        assert_eq!(stepper.step(&[0.0, 0.0], 0.0).unwrap().beta, 0.0);
+    }
+}
