@@ -92,7 +92,7 @@ def test_a_missing_file_is_an_os_error(tmp_path):
 
 def test_an_ill_conditioned_system_is_a_solve_error():
     config = BAD_VISCOSITY.replace("viscosity = -1.0", "viscosity = 1.0").replace(
-        'model = "rss"', 'model = "rss"\n[discretization]\nsegment_length = 0.0005\nepsilon = 0.002'
+        'model = "rss"', 'model = "rss"\n[discretization]\nmax_condition = 2.0'
     )
     with pytest.raises(flagella.SolveError, match="ill-conditioned"):
         flagella.resistance(config)

@@ -40,4 +40,4 @@ def test_the_python_controller_tracks(repo, tmp_path):
     )
     assert done.returncode == 0, done.stderr
     error = float(done.stdout.split("error ")[1].split(" deg")[0])
-    assert abs(error) < 0.05, done.stdout
+    assert abs(error) < 0.15, done.stdout

@@ -62,9 +62,11 @@ def test_stepping_the_motors_own_rates_follows_the_run():
 
 
 def test_an_external_torque_tilts_the_robot_at_rest():
-    stepper = flagella.Simulation(time={"dt": 0.01}).stepper(omega=[0.0, 0.0])
-    for _ in range(100):
+    # The motors at rest: one solve for the whole run (the phases stay); 30 s, about 13
+    # relaxation times c / (m g r_m).
+    stepper = flagella.Simulation(time={"dt": 0.1, "duration": 30.0}).stepper(omega=[0.0, 0.0])
+    for _ in range(300):
         sample = stepper.step([0.0, 0.0], torque=1e-4)
     # Quasi-steady: k sin(beta) = tau.
     assert sample["torque_y_N_m"] == pytest.approx(0.0, abs=1e-15)
-    assert math.sin(stepper.pitch) == pytest.approx(1e-4 / stepper.righting_stiffness, rel=1e-3)
+    assert math.sin(stepper.pitch) == pytest.approx(1e-4 / stepper.righting_stiffness, rel=1e-4)

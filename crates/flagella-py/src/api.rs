@@ -241,7 +241,7 @@ fn fig5_spacing<'py>(
     Ok(dict)
 }
 
-/// Benchmark support (python/bench_overhead.py): the wall time (s) of each of `repeats`
+/// Benchmark support (benches/python_overhead.py): the wall time (s) of each of `repeats`
 /// resistance computations of the TOML text `config` done entirely in Rust (parse, build,
 /// solve, report as JSON), the work one `resistance(config)` call does besides its Python
 /// conversions.

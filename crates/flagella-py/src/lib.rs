@@ -2,13 +2,13 @@
 //!
 //! A thin layer over the `flagella` library, calling the same functions as the CLI so that
 //! the numbers are the CLI's to the last bit: configurations are TOML text, a path or a dict
-//! with the TOML's keys ([`source`]), results come back as dicts and numpy arrays
-//! ([`convert`]), library errors become Python exceptions naming the field and line
-//! ([`errors`]), and long calls run with the GIL released and stop on Ctrl-C ([`watch`]).
+//! with the TOML's keys (`source`), results come back as dicts and numpy arrays
+//! (`convert`), library errors become Python exceptions naming the field and line
+//! (`errors`), and long calls run with the GIL released and stop on Ctrl-C (`watch`).
 //!
-//! * [`api`]: the functions `resistance`, `run`, `modes`, `control`, `sweep`,
+//! * `api`: the functions `resistance`, `run`, `modes`, `control`, `sweep`,
 //!   `fig5_spacing`.
-//! * [`objects`]: the classes `Robot`, `Simulation`, `PivotStepper`; [`results`]: the
+//! * `objects`: the classes `Robot`, `Simulation`, `PivotStepper`; `results`: the
 //!   results `RunResult`, `SweepResult`.
 //!
 //! The pure-Python package `flagella` (python/flagella) re-exports everything.

@@ -6,7 +6,7 @@ against the same library work done entirely in Rust (parse, build, solve, report
 overhead ``python / rust - 1``. The target is below 10 %. Not a test (timing is never
 asserted in the test suite):
 
-    python python/bench_overhead.py [--repeats 300]
+    python benches/python_overhead.py [--repeats 300]
 """
 
 from __future__ import annotations
@@ -19,7 +19,7 @@ from pathlib import Path
 import flagella
 from flagella import _native
 
-CONFIG = Path(__file__).resolve().parent / "tests" / "data" / "paper_pair_resistance.toml"
+CONFIG = Path(__file__).resolve().parents[1] / "python" / "tests" / "data" / "paper_pair_resistance.toml"
 
 
 def main(argv: list[str] | None = None) -> float:
@@ -50,6 +50,8 @@ def main(argv: list[str] | None = None) -> float:
     print(f"  Rust (parse + build + solve + report):     {r * 1e3:8.3f} ms")
     print(f"  Python flagella.resistance(toml_text):     {p * 1e3:8.3f} ms  overhead {100 * overhead:+.2f} %")
     print(f"  Python Robot.paper().resistance():         {o * 1e3:8.3f} ms  ({100 * (o / r - 1):+.2f} % vs the Rust time)")
+    fastest = min(python) / min(rust) - 1.0
+    print(f"  fastest calls: Rust {min(rust) * 1e3:.3f} ms, Python {min(python) * 1e3:.3f} ms, overhead {100 * fastest:+.2f} %")
     print("target: overhead < 10 %:", "met" if overhead < 0.10 else "NOT met")
     return overhead
 
