@@ -15,14 +15,20 @@ import flagella
 from conftest import read_csv_columns, read_json
 
 
+# Keys that measure the run rather than its result (wall time): not compared.
+VOLATILE = {"timing_s"}
+
+
 def assert_identical(got, expected, where="result"):
-    """Exact equality of nested dicts, lists, floats and numpy arrays."""
+    """Exact equality of nested dicts, lists, floats and numpy arrays (but VOLATILE keys)."""
     if isinstance(got, np.ndarray):
         expected = np.asarray(expected, dtype=got.dtype)
         assert got.shape == expected.shape, where
         assert np.array_equal(got, expected), f"{where}: {got} != {expected}"
     elif isinstance(got, dict):
         assert isinstance(expected, dict), where
+        got = {k: v for k, v in got.items() if k not in VOLATILE}
+        expected = {k: v for k, v in expected.items() if k not in VOLATILE}
         assert list(sorted(got)) == list(sorted(expected)), f"{where}: keys {sorted(got)} != {sorted(expected)}"
         for k in got:
             assert_identical(got[k], expected[k], f"{where}.{k}")

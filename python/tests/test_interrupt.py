@@ -66,3 +66,31 @@ def test_ctrl_c_during_a_sweep_keeps_the_finished_points(data, tmp_path):
     assert result.errors == 0
     assert os.path.isfile(result.csv)
     assert len(result.results["steady_pitch_rad"]) == 12
+
+
+RUN_SCRIPT = """
+import flagella
+print("started", flush=True)
+flagella.run({"discretization": {"segment_length": 0.01},
+              "time": {"duration": 600.0, "dt": 0.001, "vtk_every": 0, "output_every": 100}})
+print("finished")
+"""
+
+
+def test_ctrl_c_stops_a_long_run_promptly():
+    child = subprocess.Popen(
+        [sys.executable, "-c", RUN_SCRIPT], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True
+    )
+    try:
+        assert child.stdout.readline().strip() == "started"
+        time.sleep(1.0)
+        assert child.poll() is None, child.communicate()
+        child.send_signal(signal.SIGINT)
+        interrupted_at = time.monotonic()
+        stdout, stderr = child.communicate(timeout=60)
+    finally:
+        if child.poll() is None:
+            child.kill()
+    assert time.monotonic() - interrupted_at < 5
+    assert child.returncode != 0 and "KeyboardInterrupt" in stderr, stderr
+    assert "finished" not in stdout

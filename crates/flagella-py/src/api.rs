@@ -61,6 +61,12 @@ pub fn report_dict<'py>(py: Python<'py>, report: &ResistanceReport) -> PyResult<
 }
 
 /// The grand resistance matrix of a rigid set of filaments (`flagella resistance`).
+///
+/// `config`: TOML text, a path or a dict (`model`, `reference_point` m, `[fluid]`
+/// `viscosity` Pa s, `[discretization]` `segment_length` m, `[[filament]]` lengths in m).
+/// Returns the CLI's JSON as a dict; `"resistance"` is the (6, 6) float64 array `K` with
+/// `[F; T]` on the body `= -K [U; Omega]` about `reference_point`, blocks in N s/m, N s and
+/// N m s; `axial` holds `drag_A_N_s_per_m`, `thrust_B_N_s`, `torque_D_N_m_s`.
 #[pyfunction]
 fn resistance<'py>(py: Python<'py>, config: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyDict>> {
     let source = required(config, "resistance")?;
@@ -109,7 +115,13 @@ pub fn run_problem(
     RunResult::new(py, "run", &summary, &table, out)
 }
 
-/// Simulates the robot (`flagella run`).
+/// Simulates the robot (`flagella run`): default the paper's robot on the pivot,
+/// counter-rotating at 20.94 rad/s for 15 s in steps of 0.01 s.
+///
+/// Returns a `RunResult`: `.summary` (the keys of summary.json, SI units in the names) and
+/// `.timeseries` (the columns of timeseries.csv as float64 arrays: `time_s`, `pitch_rad`,
+/// `f1z_N`, ...). Writes the CLI's data files into `out` only when it is given. Releases
+/// the GIL; Ctrl-C raises KeyboardInterrupt.
 #[pyfunction]
 #[pyo3(signature = (config=None, out=None))]
 fn run(py: Python<'_>, config: Option<&Bound<'_, PyAny>>, out: Option<PathBuf>) -> PyResult<RunResult> {
@@ -131,7 +143,9 @@ pub fn modes_of<'py>(
     json_dict(py, &lift(py, report, source)?.json())
 }
 
-/// The locomotion modes (`flagella modes --json`).
+/// The locomotion modes of the spin-sign patterns (`flagella modes --json`): per mode the
+/// period-averaged `force_N`, `torque_N_m` (on the body, about the head centre, body frame),
+/// the overdamped `velocity_m_s`, `angular_velocity_rad_s` and the `motion`.
 #[pyfunction]
 #[pyo3(signature = (config=None))]
 fn modes<'py>(py: Python<'py>, config: Option<&Bound<'py, PyAny>>) -> PyResult<Bound<'py, PyDict>> {
@@ -140,7 +154,10 @@ fn modes<'py>(py: Python<'py>, config: Option<&Bound<'py, PyAny>>) -> PyResult<B
     modes_of(py, &config, &problem, source.as_ref())
 }
 
-/// Attitude control (`flagella control`).
+/// Attitude control (`flagella control`, a `[control]` section; angles in rad, rates in
+/// rad/s, times in s): identification, inverse problem and the open-loop, PID or LQR
+/// controller on the pivot, or free-swimming steering. Returns a `RunResult`; files into
+/// `out` as `run`.
 #[pyfunction]
 #[pyo3(signature = (config=None, out=None))]
 fn control(py: Python<'_>, config: Option<&Bound<'_, PyAny>>, out: Option<PathBuf>) -> PyResult<RunResult> {
@@ -170,7 +187,11 @@ fn control(py: Python<'_>, config: Option<&Bound<'_, PyAny>>, out: Option<PathBu
     RunResult::new(py, "control", &summary, &table, out)
 }
 
-/// A parameter sweep into `out` (`flagella sweep`, unsharded, then merged).
+/// A parameter sweep into the directory `out` (`flagella sweep`, unsharded, then merged):
+/// one point file as soon as each point is done (points on disk are skipped: resume), then
+/// results.csv and results.json. `threads` workers (default SLURM_CPUS_PER_TASK, else the
+/// CPUs). Ctrl-C raises KeyboardInterrupt, the finished points kept. Returns a
+/// `SweepResult`.
 #[pyfunction]
 #[pyo3(signature = (config, out, threads=None))]
 fn sweep(
@@ -200,7 +221,11 @@ fn sweep(
     SweepResult::new(py, &report, &merged, &manifest, &points)
 }
 
-/// The data of Fig. 5c, d (torque and thrust of the pair against `d/R`).
+/// The data of the paper's Fig. 5c, d: the turnover torque `torque_bar` and the thrust
+/// `counter_thrust_bar`, `co_thrust_bar` of a pair of the Fig. 5 flagellum (R = 6.4 mm)
+/// against the axis spacing `d_over_r` (d/R; default the figure's grid), dimensionless:
+/// `F_bar = F / (mu omega R L)`, `T_bar = T / (mu omega R^2 L)`; `phase_samples` phases per
+/// period (default 32).
 #[pyfunction]
 #[pyo3(signature = (d_over_r=None, phase_samples=None))]
 fn fig5_spacing<'py>(
