@@ -96,7 +96,7 @@ fn pair_solver_equals_the_direct_solve() {
         .force_densities(&[f.nodes.iter().map(|x| spin.cross(x)).collect()])
         .unwrap();
     let direct = -totals::total_force(&f, &d[0]).z;
-    assert!((solver.isolated_thrust() - direct).abs() < 1e-12 * direct.abs());
+    assert!((solver.isolated_thrust().unwrap() - direct).abs() < 1e-12 * direct.abs());
 }
 
 #[test]

@@ -16,10 +16,18 @@
 //! is solved by GMRES on the system preconditioned by the exact (rotated, factorised)
 //! block diagonal: `O(N^2)` per iteration instead of the `O(N^3)` of a fresh LU. The
 //! isolated helix's thrust is a single solve with `S`.
+//!
+//! From [`PAIR_HIERARCHICAL_MIN_NODES`] nodes per flagellum on (or with `solver = "fast"`)
+//! the dense blocks cost more than the whole problem in compressed form: the `O(N^3)` LU and
+//! the `O(N^2)` memory traffic of every GMRES iteration over `3N x 3N` blocks. There each
+//! phase's pair (and the isolated helix) is solved as one system by the hierarchical-matrix
+//! solver of [`super::system`] ([`SolverKind::Fast`](super::solver::SolverKind::Fast)),
+//! `O(N log N)` per phase, to the same relative tolerance.
 
 use super::linear::LuFactor;
 use super::rss::{assemble_block, assemble_block_into};
-use super::system::segment_epsilons;
+use super::solver::SolverChoice;
+use super::system::{segment_epsilons, HydroModel, HydroSystem, RssOptions};
 use super::{totals, Regularization};
 use crate::error::SolveError;
 use crate::geometry::{Filament, Helix, Shape};
@@ -31,6 +39,19 @@ use std::f64::consts::PI;
 /// Relative residual to which the design-space pair solves are converged: far below the
 /// discretisation error (about 1 %) of the 5 mm segments.
 pub const MAP_TOLERANCE: f64 = 1e-8;
+
+/// Nodes per flagellum from which `solver = "auto"` solves the pair hierarchically (each
+/// phase by the `fast` solver) instead of through the dense self block: the measured
+/// crossover of the two on the Fig. 5 map cells (`docs/benchmarks.md`).
+pub const PAIR_HIERARCHICAL_MIN_NODES: usize = 1000;
+
+/// How a [`PairSolver`] solves.
+enum PairMethod {
+    /// The self block assembled and LU-factorised once; GMRES on the cross coupling.
+    SelfBlock(LuFactor),
+    /// Each configuration solved as one hierarchical (compressed) system.
+    Hierarchical,
+}
 
 /// Period-averaged loads of a pair per unit spin rate, about the midpoint of the two
 /// attachment points (the head face centre).
@@ -57,7 +78,7 @@ pub struct PairSolver {
     viscosity: f64,
     base: Filament,
     epsilon: Vec<f64>,
-    lu: LuFactor,
+    method: PairMethod,
     regularization: Regularization,
 }
 
@@ -85,7 +106,8 @@ impl PairSolver {
     /// Discretises `helix` (its origin and axis are replaced by the origin and `e_z`, its
     /// phase by 0), assembles and factorises its self block. `spacing` is the distance
     /// between the two axes; `spin_axis` the angular velocity of a flagellum per unit spin
-    /// rate (the robot's convention, `-e_z`).
+    /// rate (the robot's convention, `-e_z`). The solver is chosen as `solver = "auto"`
+    /// chooses it ([`with_solver`](Self::with_solver)).
     pub fn new(
         helix: &Helix,
         spacing: f64,
@@ -93,6 +115,29 @@ impl PairSolver {
         viscosity: f64,
         segment_length: f64,
         spin_axis: Vec3,
+    ) -> Result<Self> {
+        Self::with_solver(
+            helix,
+            spacing,
+            regularization,
+            viscosity,
+            segment_length,
+            spin_axis,
+            SolverChoice::Auto,
+        )
+    }
+
+    /// [`new`](Self::new) with the solver chosen by `solver`: `fast` solves hierarchically,
+    /// `dense` and `iterative` through the factorised self block, `auto` hierarchically from
+    /// [`PAIR_HIERARCHICAL_MIN_NODES`] nodes per flagellum on.
+    pub fn with_solver(
+        helix: &Helix,
+        spacing: f64,
+        regularization: Regularization,
+        viscosity: f64,
+        segment_length: f64,
+        spin_axis: Vec3,
+        solver: SolverChoice,
     ) -> Result<Self> {
         crate::error::require_positive("fluid.viscosity", viscosity)?;
         let helix = Helix {
@@ -103,16 +148,25 @@ impl PairSolver {
         };
         let base = Shape::Helix(helix.clone()).discretize(segment_length, "flagellum")?;
         let epsilon = segment_epsilons(std::slice::from_ref(&base), &regularization)?.remove(0);
-        let bytes = 3.0 * 8.0 * (3.0 * base.node_count() as f64).powi(2);
-        crate::limits::require_memory(
-            &format!("the pair solver's three blocks of {} nodes", base.node_count()),
-            bytes,
-            crate::limits::memory_limit(),
-            "discretization.segment_length",
-            "use longer segments",
-        )?;
-        let self_block = assemble_block(&base.nodes, &base, &epsilon);
-        let lu = LuFactor::new(self_block, Par::Seq)?;
+        let hierarchical = match solver {
+            SolverChoice::Fast => true,
+            SolverChoice::Dense | SolverChoice::Iterative => false,
+            SolverChoice::Auto => base.node_count() >= PAIR_HIERARCHICAL_MIN_NODES,
+        };
+        let method = if hierarchical {
+            PairMethod::Hierarchical
+        } else {
+            let bytes = 3.0 * 8.0 * (3.0 * base.node_count() as f64).powi(2);
+            crate::limits::require_memory(
+                &format!("the pair solver's three blocks of {} nodes", base.node_count()),
+                bytes,
+                crate::limits::memory_limit(),
+                "discretization.segment_length",
+                "use longer segments",
+            )?;
+            let self_block = assemble_block(&base.nodes, &base, &epsilon);
+            PairMethod::SelfBlock(LuFactor::new(self_block, Par::Seq)?)
+        };
         Ok(PairSolver {
             chirality: helix.handedness.chirality(),
             spin_axis,
@@ -120,7 +174,7 @@ impl PairSolver {
             viscosity,
             base,
             epsilon,
-            lu,
+            method,
             regularization,
         })
     }
@@ -137,18 +191,46 @@ impl PairSolver {
         (self.base.transformed(&r, &Vec3::zeros(), &axis_point), axis_point)
     }
 
-    /// Thrust (`z` force) on the body of the isolated flagellum per unit spin rate (N s/rad).
-    pub fn isolated_thrust(&self) -> f64 {
+    /// Whether the pair is solved hierarchically (module docs).
+    pub fn is_hierarchical(&self) -> bool {
+        matches!(self.method, PairMethod::Hierarchical)
+    }
+
+    /// Thrust (`z` force) on the body of the isolated flagellum per unit spin rate (N s/rad)
+    /// (hierarchically: to relative residual [`MAP_TOLERANCE`]).
+    pub fn isolated_thrust(&self) -> Result<f64> {
         let spin = self.spin_axis;
         let n = self.base.node_count();
-        let mut rhs = Mat::from_fn(3 * n, 1, |row, _| {
-            8.0 * PI * self.viscosity * spin.cross(&self.base.nodes[row / 3])[row % 3]
+        let density: Vec<Vec3> = match &self.method {
+            PairMethod::SelfBlock(lu) => {
+                let mut rhs = Mat::from_fn(3 * n, 1, |row, _| {
+                    8.0 * PI * self.viscosity * spin.cross(&self.base.nodes[row / 3])[row % 3]
+                });
+                lu.solve_in_place(rhs.as_mut());
+                (0..n)
+                    .map(|k| Vec3::new(rhs[(3 * k, 0)], rhs[(3 * k + 1, 0)], rhs[(3 * k + 2, 0)]))
+                    .collect()
+            }
+            PairMethod::Hierarchical => {
+                let system = self.hierarchical_system(std::slice::from_ref(&self.base), MAP_TOLERANCE)?;
+                let velocities = vec![self.base.nodes.iter().map(|x| spin.cross(x)).collect()];
+                system.force_densities(&velocities)?.remove(0)
+            }
+        };
+        Ok(-totals::total_force(&self.base, &density).z)
+    }
+
+    /// The `fast` RSS system of `filaments` at relative `tolerance` (no condition estimate,
+    /// as the dense pair path has none).
+    fn hierarchical_system(&self, filaments: &[Filament], tolerance: f64) -> Result<HydroSystem> {
+        let model = HydroModel::Rss(RssOptions {
+            regularization: self.regularization,
+            check_condition: false,
+            solver: SolverChoice::Fast,
+            tolerance,
+            ..RssOptions::default()
         });
-        self.lu.solve_in_place(rhs.as_mut());
-        let density: Vec<Vec3> = (0..n)
-            .map(|k| Vec3::new(rhs[(3 * k, 0)], rhs[(3 * k + 1, 0)], rhs[(3 * k + 2, 0)]))
-            .collect();
-        -totals::total_force(&self.base, &density).z
+        HydroSystem::new(&model, filaments, self.viscosity, Par::Seq)
     }
 
     /// Force densities on the fluid of both flagella at `phase` spinning at `omega`, by the
@@ -176,6 +258,23 @@ impl PairSolver {
         let (f0, a0) = self.flagellum(0, phase[0]);
         let (f1, a1) = self.flagellum(1, phase[1]);
         let n = self.base.node_count();
+        let spin = [omega[0] * self.spin_axis, omega[1] * self.spin_axis];
+        let lu = match &self.method {
+            PairMethod::SelfBlock(lu) => lu,
+            PairMethod::Hierarchical => {
+                let pair = [f0, f1];
+                let system = self.hierarchical_system(&pair, tolerance)?;
+                let velocities: Vec<Vec<Vec3>> = pair
+                    .iter()
+                    .zip([(a0, spin[0]), (a1, spin[1])])
+                    .map(|(f, (axis, w))| f.nodes.iter().map(|x| w.cross(&(x - axis))).collect())
+                    .collect();
+                let mut density = system.force_densities(&velocities)?;
+                let second = density.pop().unwrap_or_default();
+                let first = density.pop().unwrap_or_default();
+                return Ok(([first, second], pair, system.iterations()));
+            }
+        };
         let [b01, b10] = buffers;
         assemble_block_into(b01, &f0.nodes, &f1, &self.epsilon);
         assemble_block_into(b10, &f1.nodes, &f0, &self.epsilon);
@@ -189,14 +288,13 @@ impl PairSolver {
             c10: MatRef::from_column_major_slice(b10, 3 * n, 3 * n),
         };
         let scale = 8.0 * PI * self.viscosity;
-        let spin = [omega[0] * self.spin_axis, omega[1] * self.spin_axis];
         let rhs_of = |filament: &Filament, axis: Vec3, w: Vec3| {
             Mat::from_fn(3 * n, 1, |row, _| {
                 scale * w.cross(&(filament.nodes[row / 3] - axis))[row % 3]
             })
         };
         let rhs = [rhs_of(&f0, a0, spin[0]), rhs_of(&f1, a1, spin[1])];
-        let (x, iterations) = operator.gmres(&self.lu, &rhs, tolerance)?;
+        let (x, iterations) = operator.gmres(lu, &rhs, tolerance)?;
         let split = |m: &Mat<f64>| {
             (0..n)
                 .map(|k| Vec3::new(m[(3 * k, 0)], m[(3 * k + 1, 0)], m[(3 * k + 2, 0)]))
@@ -417,6 +515,57 @@ impl PairOperator<'_> {
 mod tests {
     use super::*;
     use crate::hydro::rss::assemble;
+
+    #[test]
+    fn hierarchical_pair_matches_the_self_block_solve() {
+        // A long helix (about 320 nodes per flagellum, so that the hierarchical matrix has
+        // compressed blocks): both methods to tight tolerances give the same loads.
+        let helix = Helix {
+            axial_length: 10.0 * Helix::paper_table1().axial_length,
+            ..Helix::paper_table1()
+        };
+        let solve = |solver, tolerance| {
+            let s = PairSolver::with_solver(
+                &helix,
+                0.022,
+                Regularization::paper(),
+                1.0,
+                0.005,
+                -Vec3::z(),
+                solver,
+            )
+            .unwrap();
+            let thrust = s.isolated_thrust().unwrap();
+            (
+                s.is_hierarchical(),
+                thrust,
+                s.pair_loads([1.0, -1.0], 4, tolerance).unwrap(),
+            )
+        };
+        let (dense_kind, dense_thrust, dense) = solve(SolverChoice::Dense, 1e-12);
+        let (fast_kind, fast_thrust, fast) = solve(SolverChoice::Fast, 1e-10);
+        assert!(!dense_kind && fast_kind);
+        // Compression and residual at 1e-10; the torque is a difference of larger terms:
+        // 1e-8 relative leaves a factor 100 for it.
+        let close = |a: f64, b: f64, scale: f64| (a - b).abs() <= 1e-8 * scale.abs();
+        assert!(
+            close(fast_thrust, dense_thrust, dense_thrust),
+            "{fast_thrust} {dense_thrust}"
+        );
+        assert!(
+            close(fast.torque_y, dense.torque_y, dense.torque_y),
+            "{fast:?} {dense:?}"
+        );
+        for j in 0..2 {
+            assert!(
+                close(fast.thrust[j], dense.thrust[j], dense.thrust[0]),
+                "{fast:?} {dense:?}"
+            );
+        }
+        assert!((fast.torque_amplitude - dense.torque_amplitude).abs() <= 1e-8 * dense.torque_y.abs());
+        // Auto: dense below the threshold.
+        assert!(!solve(SolverChoice::Auto, 1e-8).0);
+    }
 
     #[test]
     fn counter_rotation_solves_five_of_eight_phases() {

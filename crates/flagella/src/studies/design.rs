@@ -31,17 +31,18 @@ fn spin_axis() -> Vec3 {
 fn pair_solver(
     design: &FlagellumDesign,
     spacing: f64,
-    regularization: crate::hydro::Regularization,
+    options: &crate::hydro::RssOptions,
     viscosity: f64,
     segment_length: f64,
 ) -> Result<PairSolver> {
-    PairSolver::new(
+    PairSolver::with_solver(
         &design.helix(Vec3::zeros(), 0.0),
         spacing,
-        regularization,
+        options.regularization,
         viscosity,
         segment_length,
         spin_axis(),
+        options.solver,
     )
 }
 
@@ -56,11 +57,11 @@ pub fn isolated_thrust_coefficient(
         HydroModel::Rss(options) => Ok(pair_solver(
             design,
             4.0 * design.helix_radius,
-            options.regularization,
+            options,
             viscosity,
             segment_length,
         )?
-        .isolated_thrust()),
+        .isolated_thrust()?),
         HydroModel::Rft(_) => {
             Ok(
                 isolated_spin_loads(design, model, viscosity, segment_length, Vec3::zeros(), 1.0)?
@@ -140,9 +141,9 @@ pub fn design_point(
     }
     match model {
         HydroModel::Rss(options) => {
-            let solver = pair_solver(design, spacing, options.regularization, viscosity, segment_length)?;
+            let solver = pair_solver(design, spacing, options, viscosity, segment_length)?;
             Ok(DesignPoint {
-                isolated_thrust: solver.isolated_thrust(),
+                isolated_thrust: solver.isolated_thrust()?,
                 pair: solver.pair_loads(signs, phase_samples, MAP_TOLERANCE)?,
                 nodes: solver.nodes(),
             })
