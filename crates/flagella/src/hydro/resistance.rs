@@ -90,7 +90,9 @@ pub struct AxialCoefficients {
     /// Drag `A = K_zz` (N s/m).
     #[serde(rename = "drag_A_N_s_per_m")]
     pub drag: f64,
-    /// Thrust coefficient `B = K_{z, rot_z}` (N s).
+    /// Thrust coefficient `B = -K_{z, rot_z}` (N s): the thrust on the body per unit spin
+    /// about `+z`, positive for a right-handed helix along `+z` (`docs/hydrodynamics.md`,
+    /// section 1.5).
     #[serde(rename = "thrust_B_N_s")]
     pub thrust: f64,
     /// Torque coefficient `D = K_{rot_z, rot_z}` (N m s).
@@ -169,7 +171,7 @@ impl ResistanceReport {
             },
             axial: AxialCoefficients {
                 drag: k.matrix[(2, 2)],
-                thrust: k.matrix[(2, 5)],
+                thrust: -k.matrix[(2, 5)],
                 torque: k.matrix[(5, 5)],
             },
             relative_asymmetry: k.relative_asymmetry(scale),
@@ -193,5 +195,29 @@ impl ResistanceReport {
     /// The matrix.
     pub fn matrix(&self) -> Mat6 {
         Mat6::from_fn(|i, j| self.resistance[i][j])
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::geometry::{Helix, Shape};
+
+    #[test]
+    fn the_report_gives_the_thrust_coefficient_with_the_documented_sign() {
+        // B = -K[2][5]: a right-handed helix spun about +z pushes the fluid towards -z, so the
+        // thrust on the body is along +z and B > 0 (docs/hydrodynamics.md, section 1.5).
+        let helix = Shape::Helix(Helix::paper_table1())
+            .discretize(0.005, "helix")
+            .unwrap();
+        let model = HydroModel::Rss(Default::default());
+        let c = Vec3::new(0.0, 0.0, 0.5 * Helix::paper_table1().axial_length);
+        let report = ResistanceReport::compute(&model, std::slice::from_ref(&helix), 1.0, &c).unwrap();
+        assert_eq!(report.axial.thrust, -report.resistance[2][5]);
+        assert!(report.axial.thrust > 0.0, "{}", report.axial.thrust);
+        assert_eq!(report.axial.drag, report.resistance[2][2]);
+        assert_eq!(report.axial.torque, report.resistance[5][5]);
+        let json = report.json();
+        assert_eq!(json["axial"]["thrust_B_N_s"].as_f64(), Some(report.axial.thrust));
     }
 }
