@@ -12,8 +12,14 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 
 /// Simulator of bacteria-inspired multi-flagellated robots in Stokes flow.
+/// `flagella --version`: the library's version and the commit it was built from.
+fn version_and_commit() -> &'static str {
+    static TEXT: std::sync::OnceLock<String> = std::sync::OnceLock::new();
+    TEXT.get_or_init(|| format!("{} (commit {})", flagella::VERSION, flagella::GIT_COMMIT))
+}
+
 #[derive(Parser, Debug)]
-#[command(name = "flagella", version, about, long_about = None)]
+#[command(name = "flagella", version = version_and_commit(), about, long_about = None)]
 struct Cli {
     /// Memory a computation may use (GB); default: 90 % of the machine's available memory.
     /// Runs that need more are refused before they start, naming the key to change.

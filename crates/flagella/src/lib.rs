@@ -59,6 +59,13 @@
 //! # }
 //! ```
 
+/// The library's version (Cargo.toml).
+pub const VERSION: &str = env!("CARGO_PKG_VERSION");
+
+/// The git commit the library was built from (12 hex digits; "unknown" outside a git
+/// checkout).
+pub const GIT_COMMIT: &str = env!("FLAGELLA_GIT_COMMIT");
+
 pub mod body;
 pub mod config;
 pub mod control;

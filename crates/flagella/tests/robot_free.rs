@@ -109,3 +109,18 @@ fn counter_rotation_tumbles_the_free_swimmer() {
         "max tilt {max_tilt}"
     );
 }
+
+#[test]
+fn the_free_summary_names_the_stepper_that_ran_and_has_no_pivot_pitch() {
+    use flagella::dynamics::simulation::{Setup, Simulation, SimulationRun};
+    let simulation = Simulation::new(Robot::paper())
+        .with_setup(Setup::Free(FreeSetup::default()))
+        .with_time(0.05, 0.01);
+    let SimulationRun::Free { summary, .. } = simulation.run(&mut |_, _| {}).unwrap() else {
+        panic!("a free run");
+    };
+    let json = serde_json::to_value(&summary).unwrap();
+    assert_eq!(json["integrator"], "semi_implicit_euler");
+    assert!(json.get("steady_pitch_rad").is_none(), "{json}");
+    assert!(json["final_tilt_rad"].is_number());
+}

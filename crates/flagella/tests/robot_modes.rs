@@ -55,3 +55,26 @@ fn four_modes_match_the_paper() {
         }
     }
 }
+
+#[test]
+fn components_zero_by_symmetry_are_reported_as_zero() {
+    // The paper pair in the x-z plane: counter-rotation has no axial force, co-rotation no
+    // lateral force; the raw averages hold round-off (about 1e-20 N) there.
+    let simulation = flagella::dynamics::simulation::Simulation::new(Robot::paper());
+    let report = simulation
+        .modes(20.94, &[vec![1.0, -1.0], vec![-1.0, -1.0]], 32)
+        .unwrap();
+    let (counter, co) = (&report.modes[0], &report.modes[1]);
+    assert_eq!(counter.force[2], 0.0, "{:?}", counter.force);
+    assert_eq!(counter.torque[2], 0.0, "{:?}", counter.torque);
+    assert_eq!(co.force[0], 0.0, "{:?}", co.force);
+    assert_eq!(co.force[1], 0.0, "{:?}", co.force);
+    assert_eq!(co.angular_velocity[0], 0.0, "{:?}", co.angular_velocity);
+    // The physical components stay.
+    assert!(counter.force[1].abs() > 1e-3 && counter.torque[0].abs() > 1e-4);
+    assert!(co.force[2].abs() > 1e-3 && co.velocity[2].abs() > 1e-3);
+    // Cleaning is below 1e-12 of each quantity's largest component only.
+    let mut raw = report.modes.clone();
+    flagella::dynamics::modes::clean_round_off(&mut raw);
+    assert_eq!(raw, report.modes);
+}

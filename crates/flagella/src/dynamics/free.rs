@@ -16,6 +16,10 @@
 
 use super::frame::Frame;
 use super::integrator::{Integrator, TimeStepping};
+
+/// The name of the free swimmer's stepper (with inertia) in run summaries: every `[time]
+/// integrator` but `overdamped` runs it.
+pub const FREE_STEPPER: &str = "semi_implicit_euler";
 use super::loads::{LoadProvider, LoadRequest, PhaseResponse};
 use super::Coupling;
 use crate::body::{Robot, SpinSchedule};

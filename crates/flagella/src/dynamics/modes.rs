@@ -224,6 +224,35 @@ impl ModesReport {
     }
 }
 
+/// Components below this fraction of the largest component of the same quantity over all
+/// modes are reported as 0: they are zero by symmetry and what remains is round-off of the
+/// solves and averages (1e-20 N against forces of 1e-2 N for the paper robot, 1e-16
+/// relative), far below any physical asymmetry the discretisation can resolve.
+pub const ROUND_OFF_RELATIVE: f64 = 1e-12;
+
+/// Sets every component of force, torque, velocity and angular velocity that is below
+/// [`ROUND_OFF_RELATIVE`] of the largest one of its quantity (over all `modes`) to 0; the
+/// turn rate and axis follow the cleaned angular velocity only through the caller.
+pub fn clean_round_off(modes: &mut [ModeResult]) {
+    fn clean(modes: &mut [ModeResult], field: fn(&mut ModeResult) -> &mut [f64; 3]) {
+        let largest = modes
+            .iter_mut()
+            .flat_map(|m| field(m).map(f64::abs))
+            .fold(0.0, f64::max);
+        for m in modes.iter_mut() {
+            for x in field(m).iter_mut() {
+                if x.abs() <= ROUND_OFF_RELATIVE * largest {
+                    *x = 0.0;
+                }
+            }
+        }
+    }
+    clean(modes, |m| &mut m.force);
+    clean(modes, |m| &mut m.torque);
+    clean(modes, |m| &mut m.velocity);
+    clean(modes, |m| &mut m.angular_velocity);
+}
+
 /// The paper's four modes of a two-flagella robot (or every pattern of `N` flagella).
 pub fn four_modes(
     model: &FreeModel,

@@ -217,11 +217,13 @@ impl Simulation {
 
     /// The locomotion modes of the sign `patterns` at magnitude `omega` (rad/s), averaged
     /// over `samples` phases per period, with the direct loads of the free swimmer at its
-    /// default set-up ([`super::modes::modes`]).
+    /// default set-up ([`super::modes::modes`]), round-off below
+    /// [`super::modes::ROUND_OFF_RELATIVE`] of each quantity's largest component reported as 0.
     pub fn modes(&self, omega: f64, patterns: &[Vec<f64>], samples: usize) -> Result<ModesReport> {
         let model = self.free_model(&FreeSetup::default());
         let mut loads = self.direct_loads(model.load_request());
-        let modes = super::modes::modes(&model, &mut loads, omega, patterns, samples)?;
+        let mut modes = super::modes::modes(&model, &mut loads, omega, patterns, samples)?;
+        super::modes::clean_round_off(&mut modes);
         Ok(ModesReport {
             model: self.model.name(),
             coupling: self.coupling.name(),

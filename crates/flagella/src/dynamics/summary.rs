@@ -218,8 +218,6 @@ pub struct FreeSummary {
     pub final_axis: [f64; 3],
     /// Final angle between `z_B` and `z_I` (rad).
     pub final_tilt_rad: f64,
-    /// Final angle between `z_B` and `z_I` (rad), the pitch of a free swimmer.
-    pub steady_pitch_rad: f64,
     /// Largest angle between the body axis and its initial direction over the run (rad).
     pub max_axis_deviation_rad: f64,
     /// Distance from the initial position along the initial body axis (m).
@@ -252,12 +250,20 @@ pub fn free_summary(
     let n = run.samples.len() as f64;
     let count = model.robot.count();
     let elapsed = last.time - first.time;
+    // The free swimmer has its own stepper (`dynamics::free`): report the one that ran.
+    let info = RunInfo {
+        integrator: if model.time.integrator == super::integrator::Integrator::Overdamped {
+            "overdamped"
+        } else {
+            super::free::FREE_STEPPER
+        },
+        ..info
+    };
     FreeSummary {
         info,
         final_position_m: last.state.position.into(),
         final_axis: last.state.axis().into(),
         final_tilt_rad: last.state.tilt(),
-        steady_pitch_rad: last.state.tilt(),
         max_axis_deviation_rad: run
             .samples
             .iter()

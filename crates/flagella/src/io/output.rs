@@ -36,6 +36,9 @@ pub struct OutputManifest {
     pub program: String,
     /// Its version.
     pub version: String,
+    /// The git commit it was built from ([`crate::GIT_COMMIT`]).
+    #[serde(default)]
+    pub commit: String,
     /// Always true: a manifest is written last, when every file is complete.
     pub complete: bool,
     /// Every file, sorted by path.
@@ -120,7 +123,8 @@ impl OutputDir {
         files.sort_by(|a, b| a.path.cmp(&b.path));
         let manifest = OutputManifest {
             program: "flagella".into(),
-            version: env!("CARGO_PKG_VERSION").into(),
+            version: crate::VERSION.into(),
+            commit: crate::GIT_COMMIT.into(),
             complete: true,
             files,
         };
