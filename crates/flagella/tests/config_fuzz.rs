@@ -188,7 +188,11 @@ proptest! {
         with_control in any::<bool>(),
     ) {
         let run_keys = RUN_KEYS.iter().position(|(t, _)| *t == "control").unwrap_or(RUN_KEYS.len());
-        let source = document(&entries, if with_control { RUN_KEYS.len() } else { run_keys });
+        let mut source = document(&entries, if with_control { RUN_KEYS.len() } else { run_keys });
+        if with_control && !source.contains("[control]") {
+            // A control configuration has its section (without it, the one error is that).
+            source.push_str("\n[control]\n");
+        }
         let outcome = std::panic::catch_unwind(|| {
             if with_control {
                 ControlConfig::from_toml(&source).and_then(|c| c.build().map(|_| ()))

@@ -212,9 +212,20 @@ impl ControlConfig {
             .get("time")
             .and_then(|t| t.as_table())
             .is_some_and(|t| t.contains_key("duration"));
+        // A configuration file without `[control]` is a run, not a control problem: say so
+        // rather than run a default controller the user never chose.
+        let Some(section) = control.control else {
+            return Err(FlagellaError::invalid(
+                "control",
+                "missing",
+                "a control configuration needs a [control] section, e.g. controller = \"pid\" \
+                 (\"open-loop\" | \"pid\" | \"lqr\"; docs/control.md); a configuration without \
+                 control runs with `flagella run`",
+            ));
+        };
         Ok(ControlConfig {
             run,
-            control: control.control.unwrap_or_default(),
+            control: section,
             duration_given,
         })
     }
@@ -477,6 +488,11 @@ mod tests {
             }
         }
         assert!(ControlConfig::from_toml("[bogus]\n").is_err());
+        // No [control]: an error naming the section (defect: a PID ran silently).
+        let e = ControlConfig::from_toml("[head]\nmass = 0.1\n").unwrap_err();
+        assert_eq!(e.field(), Some("control"), "{e}");
+        assert!(e.to_string().contains("flagella run"), "{e}");
+        assert!(ControlConfig::from_toml("[control]\n").is_ok());
         let text = ControlConfig::default().to_toml_string().unwrap();
         assert_eq!(
             ControlConfig::from_toml(&text).unwrap().control,
