@@ -179,7 +179,7 @@ fn control(py: Python<'_>, config: Option<&Bound<'_, PyAny>>, out: Option<PathBu
             outcome.summary(),
             &problem.run.robot,
             outcome.frames(),
-            || config.to_toml_string(),
+            || config.used_toml(&problem),
         )?;
         Ok((outcome.summary().clone(), table))
     })?;

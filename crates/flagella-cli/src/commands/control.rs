@@ -23,7 +23,7 @@ pub fn run(path: Option<&Path>, out: &Path) -> miette::Result<()> {
     let (config, problem) = load(path)?;
     let dir = OutputDir::create(out).map_err(|e| miette::miette!("{e}"))?;
     write_outcome(&problem, dir.path()).map_err(|e| miette::miette!("{e:#}"))?;
-    let text = config.to_toml_string().map_err(|e| miette::miette!("{e}"))?;
+    let text = config.used_toml(&problem).map_err(|e| miette::miette!("{e}"))?;
     run_files::write_config_used(dir.path(), &text).map_err(|e| miette::miette!("{e}"))?;
     dir.commit().map_err(|e| miette::miette!("{e}"))?;
     eprintln!("wrote {}", out.display());

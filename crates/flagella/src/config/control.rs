@@ -230,6 +230,15 @@ impl ControlConfig {
         })
     }
 
+    /// The configuration that `problem` (built from `self`) ran, as TOML: `self` with the
+    /// duration actually simulated (a reference longer than the default duration extends the
+    /// run), so that running the written file again reproduces the run exactly.
+    pub fn used_toml(&self, problem: &ControlProblem) -> Result<String> {
+        let mut used = self.clone();
+        used.run.time.duration = problem.run.time.duration;
+        used.to_toml_string()
+    }
+
     /// The configuration as TOML (the run sections and `[control]`).
     pub fn to_toml_string(&self) -> Result<String> {
         let err = |e: toml::ser::Error| FlagellaError::parse(e.to_string());
@@ -493,6 +502,13 @@ mod tests {
         assert_eq!(e.field(), Some("control"), "{e}");
         assert!(e.to_string().contains("flagella run"), "{e}");
         assert!(ControlConfig::from_toml("[control]\n").is_ok());
+        // The file written records the duration that ran (defect: 15 s recorded, 28 s run).
+        let default = ControlConfig::default();
+        let problem = default.build().unwrap();
+        let used = ControlConfig::from_toml(&default.used_toml(&problem).unwrap()).unwrap();
+        assert!(problem.run.time.duration > 15.0, "{}", problem.run.time.duration);
+        assert_eq!(used.run.time.duration, problem.run.time.duration);
+        assert_eq!(used.build().unwrap().run.time.duration, problem.run.time.duration);
         let text = ControlConfig::default().to_toml_string().unwrap();
         assert_eq!(
             ControlConfig::from_toml(&text).unwrap().control,
