@@ -63,6 +63,7 @@ pub mod body;
 pub mod config;
 pub mod control;
 pub mod dynamics;
+pub mod elastic;
 pub mod error;
 pub mod geometry;
 pub mod hydro;

@@ -1,0 +1,21 @@
+//! Elastic flagella: discrete elastic rods (Bergou et al. 2008 "Discrete elastic rods";
+//! Bergou et al. 2010 "Discrete viscous threads").
+//!
+//! * [`rod`]: material, natural shape, configuration `q = (x_0, theta_0, ..., x_n)`,
+//!   reference frames by time-parallel transport, the total energy with its analytical
+//!   gradient and banded Hessian.
+//! * [`stretch`], [`bend`], [`twist`]: the three local energies with their closed-form
+//!   derivatives (Jawed, Novelia & O'Reilly 2018, "A primer on the kinematics of discrete
+//!   elastic rods").
+//! * [`frames`]: parallel transport, signed angles.
+//! * [`banded`]: the banded LU that solves the Newton systems.
+
+pub mod banded;
+pub mod bend;
+pub mod frames;
+pub mod rod;
+pub mod stretch;
+pub mod twist;
+
+pub use banded::BandedMatrix;
+pub use rod::{ElasticRod, ReferenceFrames, RodConfiguration, RodMaterial};
