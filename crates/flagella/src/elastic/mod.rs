@@ -9,11 +9,13 @@
 //!   elastic rods").
 //! * [`frames`]: parallel transport, signed angles.
 //! * [`banded`]: the banded LU that solves the Newton systems.
+//! * [`statics`]: equilibria under dead loads (Newton with an energy descent test).
 
 pub mod banded;
 pub mod bend;
 pub mod frames;
 pub mod rod;
+pub mod statics;
 pub mod stretch;
 pub mod twist;
 
