@@ -10,9 +10,11 @@
 //! * [`frames`]: parallel transport, signed angles.
 //! * [`banded`]: the banded LU that solves the Newton systems.
 //! * [`statics`]: equilibria under dead loads (Newton with an energy descent test).
+//! * [`dynamics`]: implicit (backward Euler + Newton) time steps in a viscous fluid (RFT drag).
 
 pub mod banded;
 pub mod bend;
+pub mod dynamics;
 pub mod frames;
 pub mod rod;
 pub mod statics;
