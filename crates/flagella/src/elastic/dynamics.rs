@@ -18,11 +18,14 @@
 //! torque `4 pi mu r^2 |e| theta_dot` (docs/model.md section 2).
 
 use super::banded::BandedMatrix;
+use super::hydro_coupling::{node_resistance, Coupling};
 use super::rod::{node, ElasticRod, RodConfiguration, BANDWIDTH};
 use super::statics::Constraints;
 use crate::geometry::Filament;
-use crate::hydro::RftCoefficients;
+use crate::hydro::linear::LuFactor;
+use crate::hydro::{HydroModel, Par, RftCoefficients, RssOptions};
 use crate::{FlagellaError, Mat3, Result};
+use faer::Mat;
 use std::f64::consts::PI;
 
 /// Resistive-force drag of a rod.
@@ -68,6 +71,32 @@ fn add_block(m: &mut BandedMatrix, at: usize, b: &Mat3) {
     }
 }
 
+/// The drag model of a [`RodStepper`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum RodDrag {
+    /// Resistive force theory (banded, implicit).
+    Rft(RftDrag),
+    /// Regularized Stokeslet segments with the given coupling; `local` is the RFT drag used
+    /// implicitly by [`Coupling::Lagged`] (and for the edges' spin in both).
+    Rss {
+        /// RSS options.
+        options: RssOptions,
+        /// Coupling choice.
+        coupling: Coupling,
+        /// Local drag.
+        local: RftDrag,
+    },
+}
+
+impl RodDrag {
+    fn local(&self) -> &RftDrag {
+        match self {
+            RodDrag::Rft(d) => d,
+            RodDrag::Rss { local, .. } => local,
+        }
+    }
+}
+
 /// The state of a rod in time.
 #[derive(Debug, Clone, PartialEq)]
 pub struct RodState {
@@ -92,7 +121,7 @@ pub struct RodStepper<'a> {
     rod: &'a ElasticRod,
     constraints: Constraints,
     load: Vec<f64>,
-    drag: RftDrag,
+    drag: RodDrag,
     dt: f64,
     mass: Vec<f64>,
     /// Newton tolerance on the step (relative to the shortest edge; rad for angles).
@@ -107,7 +136,7 @@ impl<'a> RodStepper<'a> {
         rod: &'a ElasticRod,
         constraints: Constraints,
         load: Vec<f64>,
-        drag: RftDrag,
+        drag: RodDrag,
         dt: f64,
     ) -> Result<Self> {
         if !(dt.is_finite() && dt > 0.0) {
@@ -149,7 +178,43 @@ impl<'a> RodStepper<'a> {
         let dof = self.rod.dof();
         let dt = self.dt;
         let q_n = state.config.q.clone();
-        let drag = self.drag.matrix(self.rod, &state.config)?;
+        let local = self.drag.local().matrix(self.rod, &state.config)?;
+        // The non-local resistance (RSS) embedded in the unknowns, and the lagged force.
+        let mut dense: Option<Mat<f64>> = None;
+        let mut lagged = vec![0.0; dof];
+        if let RodDrag::Rss {
+            options,
+            coupling,
+            local: rft,
+        } = &self.drag
+        {
+            let nodes = state.config.nodes();
+            let r = self.rod.material.radius;
+            let filament = Filament::new(nodes.clone(), vec![r; nodes.len()], vec![r; nodes.len() - 1]);
+            let rn = node_resistance(&HydroModel::Rss(*options), &[filament], rft.viscosity)?;
+            let mut full = Mat::<f64>::zeros(dof, dof);
+            let pos = |a: usize| 4 * (a / 3) + a % 3;
+            for a in 0..rn.nrows() {
+                for b in 0..rn.ncols() {
+                    full[(pos(a), pos(b))] = rn[(a, b)];
+                }
+            }
+            for j in 0..self.rod.rest_length.len() {
+                full[(4 * j + 3, 4 * j + 3)] = local.get(4 * j + 3, 4 * j + 3);
+            }
+            match coupling {
+                Coupling::SemiImplicit => dense = Some(full),
+                Coupling::Lagged => {
+                    for a in 0..dof {
+                        let mut s = 0.0;
+                        for b in 0..dof {
+                            s += (full[(a, b)] - local.get(a, b)) * state.velocity[b];
+                        }
+                        lagged[a] = s;
+                    }
+                }
+            }
+        }
         let edge = self.rod.rest_length.iter().cloned().fold(f64::INFINITY, f64::min);
         let mut q = q_n.clone();
         for &(k, v) in prescribed {
@@ -159,13 +224,21 @@ impl<'a> RodStepper<'a> {
             let c = state.config.moved_to(q.clone());
             let (_, g, h) = self.rod.energy_gradient_hessian(&c);
             let dq: Vec<f64> = (0..dof).map(|k| q[k] - q_n[k]).collect();
-            let d_dq = drag.mul_vec(&dq);
+            let d_dq = match &dense {
+                Some(m) => (0..dof)
+                    .map(|a| (0..dof).map(|b| m[(a, b)] * dq[b]).sum())
+                    .collect(),
+                None => local.mul_vec(&dq),
+            };
             let mut rhs: Vec<f64> = (0..dof)
                 .map(|k| {
                     if self.constraints.fixed[k] {
                         0.0
                     } else {
-                        -(self.mass[k] * (dq[k] - dt * state.velocity[k]) / (dt * dt) + d_dq[k] / dt + g[k]
+                        -(self.mass[k] * (dq[k] - dt * state.velocity[k]) / (dt * dt)
+                            + d_dq[k] / dt
+                            + lagged[k]
+                            + g[k]
                             - self.load[k])
                     }
                 })
@@ -173,21 +246,43 @@ impl<'a> RodStepper<'a> {
             let mut jac = h;
             for k in 0..dof {
                 jac.add(k, k, self.mass[k] / (dt * dt));
-                let lo = k.saturating_sub(BANDWIDTH);
-                let hi = (k + BANDWIDTH).min(dof - 1);
-                for l in lo..=hi {
-                    let v = drag.get(k, l);
-                    if v != 0.0 {
-                        jac.add(k, l, v / dt);
+            }
+            if let Some(m) = &dense {
+                let mut a = Mat::<f64>::zeros(dof, dof);
+                for i in 0..dof {
+                    for j in 0..dof {
+                        a[(i, j)] = jac.get(i, j) + m[(i, j)] / dt;
                     }
                 }
-            }
-            for k in 0..dof {
-                if self.constraints.fixed[k] {
-                    jac.fix(k);
+                for k in 0..dof {
+                    if self.constraints.fixed[k] {
+                        for j in 0..dof {
+                            a[(k, j)] = 0.0;
+                            a[(j, k)] = 0.0;
+                        }
+                        a[(k, k)] = 1.0;
+                    }
                 }
+                let lu = LuFactor::new(a, Par::Seq).map_err(|_| self.failure(state.time))?;
+                rhs = lu.solve_vec(&rhs);
+            } else {
+                for k in 0..dof {
+                    let lo = k.saturating_sub(BANDWIDTH);
+                    let hi = (k + BANDWIDTH).min(dof - 1);
+                    for l in lo..=hi {
+                        let v = local.get(k, l);
+                        if v != 0.0 {
+                            jac.add(k, l, v / dt);
+                        }
+                    }
+                }
+                for k in 0..dof {
+                    if self.constraints.fixed[k] {
+                        jac.fix(k);
+                    }
+                }
+                jac.solve(&mut rhs).map_err(|_| self.failure(state.time))?;
             }
-            jac.solve(&mut rhs).map_err(|_| self.failure(state.time))?;
             let mut step_x = 0.0f64;
             let mut step_t = 0.0f64;
             for k in 0..dof {

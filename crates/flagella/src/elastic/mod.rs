@@ -16,6 +16,7 @@ pub mod banded;
 pub mod bend;
 pub mod dynamics;
 pub mod frames;
+pub mod hydro_coupling;
 pub mod rod;
 pub mod statics;
 pub mod stretch;
