@@ -310,9 +310,15 @@ pub struct ResistanceConfig {
     /// Discretisation.
     #[serde(default)]
     pub discretization: DiscretizationConfig,
-    /// The rigid set of filaments (at least one).
+    /// The rigid set of filaments (at least one filament or body).
     #[serde(default)]
     pub filament: Vec<FilamentConfig>,
+    /// Rigid bodies in the same solve (regularized Stokeslet surfaces).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub body: Vec<super::BodyConfig>,
+    /// A no-slip plane wall.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub wall: Option<super::WallConfig>,
 }
 
 /// A validated, discretised resistance problem.
@@ -324,6 +330,10 @@ pub struct ResistanceProblem {
     pub viscosity: f64,
     /// Discretised filaments.
     pub filaments: Vec<Filament>,
+    /// Rigid bodies.
+    pub bodies: Vec<crate::geometry::Body>,
+    /// The wall, if any.
+    pub wall: Option<crate::hydro::wall::Wall>,
     /// Reference point (m).
     pub reference_point: Vec3,
 }
@@ -340,11 +350,11 @@ impl ResistanceConfig {
         self.discretization.validate()?;
         let p = self.reference_point;
         crate::limits::require_point("reference_point", &Vec3::from(p))?;
-        if self.filament.is_empty() {
+        if self.filament.is_empty() && self.body.is_empty() {
             return Err(FlagellaError::invalid(
                 "filament",
                 "none",
-                "give at least one [[filament]]",
+                "give at least one [[filament]] or [[body]]",
             ));
         }
         let mut filaments = Vec::with_capacity(self.filament.len());
@@ -354,10 +364,26 @@ impl ResistanceConfig {
             shape.validate(&field)?;
             filaments.push(shape.discretize(self.discretization.segment_length, &field)?);
         }
+        let bodies = self
+            .body
+            .iter()
+            .enumerate()
+            .map(|(i, b)| b.body(&format!("body[{i}]")))
+            .collect::<Result<Vec<_>>>()?;
+        let wall = self.wall.as_ref().map(|w| w.wall()).transpose()?;
+        if (!bodies.is_empty() || wall.is_some()) && self.model != ModelName::Rss {
+            return Err(FlagellaError::invalid(
+                "model",
+                "rft",
+                "\"rss\": bodies and walls need the regularized Stokeslet model",
+            ));
+        }
         Ok(ResistanceProblem {
             model: self.discretization.model(self.model)?,
             viscosity: self.fluid.viscosity,
             filaments,
+            bodies,
+            wall,
             reference_point: Vec3::new(p[0], p[1], p[2]),
         })
     }
@@ -366,9 +392,11 @@ impl ResistanceConfig {
 impl ResistanceProblem {
     /// The resistance report of this problem ([`crate::hydro::ResistanceReport`]).
     pub fn report(&self) -> Result<crate::hydro::ResistanceReport> {
-        crate::hydro::ResistanceReport::compute(
+        crate::hydro::ResistanceReport::compute_scene(
             &self.model,
             &self.filaments,
+            &self.bodies,
+            self.wall,
             self.viscosity,
             &self.reference_point,
         )

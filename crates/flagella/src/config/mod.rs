@@ -6,12 +6,14 @@
 //! [`field_location`] maps back to a line and column of the source.
 
 mod arrays;
+mod body;
 mod control;
 mod hydro;
 mod locate;
 mod robot;
 mod run;
 
+pub use body::{BodyConfig, BodyShapeName, WallConfig};
 pub use control::{ControlConfig, ControlProblem, ControlSection, ControllerName};
 pub use hydro::{
     DiscretizationConfig, FilamentConfig, FluidConfig, ModelName, ResistanceConfig, ResistanceProblem,

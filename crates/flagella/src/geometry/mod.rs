@@ -11,6 +11,9 @@
 //! * [`Spheroid`]: the centre-line of a prolate spheroid with local radius
 //!   `b sqrt(1 - s^2/a^2)` (for validation against Chwang & Wu 1975).
 //!
+//! * [`surface`]: rigid body surfaces (sphere, spheroid, capped cylinder) as force cells and
+//!   quadrature points for the regularized Stokeslet boundary method.
+//!
 //! Shapes are built in a local frame whose `z` axis is the shape's axis, then rotated onto
 //! `axis` by the minimal rotation taking `e_z` to `axis` (a half turn about `x` when `axis`
 //! is `-e_z`) and translated to `origin`.
@@ -19,11 +22,13 @@ mod frame;
 mod helix;
 mod rod;
 mod spheroid;
+pub mod surface;
 
 pub use frame::axis_rotation;
 pub use helix::{Handedness, Helix};
 pub use rod::Rod;
 pub use spheroid::{Spheroid, SpheroidSpacing};
+pub use surface::{Body, BodyShape, BodySurface};
 
 use crate::{Result, Vec3};
 use nalgebra::Rotation3;

@@ -10,6 +10,8 @@
 //!   correction for spin about the tangent.
 //! * [`resistance`]: the 6x6 grand resistance matrix `[F; T] = -K [U; Omega]` and its report.
 //! * [`linear`]: LU with partial pivoting and a condition estimate.
+//! * [`scene`]: filaments and rigid bodies (regularized Stokeslet surfaces) in one dense
+//!   solve, optionally above a no-slip plane [`wall`] (regularized image system).
 //! * [`pair`]: a fast solver for two identical helices on parallel axes (block-preconditioned
 //!   GMRES with one factorised, rotated self block).
 
@@ -22,9 +24,11 @@ pub mod precondition;
 pub mod resistance;
 pub mod rft;
 pub mod rss;
+pub mod scene;
 pub mod solver;
 pub mod system;
 pub mod totals;
+pub mod wall;
 
 pub use faer::Par;
 pub use kernel::{segment_kernel, SegmentKernel};

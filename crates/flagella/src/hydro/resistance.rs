@@ -134,6 +134,12 @@ pub struct ResistanceReport {
     pub solver: Option<&'static str>,
     /// GMRES iterations of the iterative and fast solvers (0 for the dense one).
     pub gmres_iterations: usize,
+    /// Number of rigid bodies in the solve.
+    pub bodies: usize,
+    /// Force cells of the bodies (three unknowns each).
+    pub body_cells: usize,
+    /// Whether a no-slip plane wall is in the solve.
+    pub wall: bool,
     /// Wall-clock seconds of assembly, factorisation and solves (volatile: not a result).
     #[serde(rename = "timing_s")]
     pub timing: HydroTiming,
@@ -181,7 +187,73 @@ impl ResistanceReport {
             unknowns: system.unknowns(),
             solver: system.solver().map(|s| s.name()),
             gmres_iterations: system.iterations(),
+            bodies: 0,
+            body_cells: 0,
+            wall: false,
             timing: system.timing(),
+        })
+    }
+
+    /// [`Self::compute`] with rigid bodies and a wall in the same (dense) solve; without
+    /// either it is [`Self::compute`].
+    pub fn compute_scene(
+        model: &HydroModel,
+        filaments: &[Filament],
+        bodies: &[crate::geometry::Body],
+        wall: Option<super::wall::Wall>,
+        viscosity: f64,
+        reference_point: &Vec3,
+    ) -> Result<Self> {
+        if bodies.is_empty() && wall.is_none() {
+            return Self::compute(model, filaments, viscosity, reference_point);
+        }
+        let HydroModel::Rss(options) = model else {
+            return Err(crate::FlagellaError::invalid(
+                "model",
+                model.name(),
+                "\"rss\": bodies and walls need the regularized Stokeslet model",
+            ));
+        };
+        let scene = super::scene::Scene::new(filaments, bodies, wall, options)?;
+        let system = super::scene::SceneSystem::new(scene, options, viscosity, faer::Par::Seq)?;
+        let k = system.resistance_matrix(reference_point)?;
+        crate::io::finite::check("the resistance matrix", &k.matrix)?;
+        let scale = filaments
+            .iter()
+            .map(|f| f.contour_length())
+            .chain(bodies.iter().map(|b| b.bounding_radius()))
+            .fold(0.0, f64::max);
+        let nodes: usize = filaments.iter().map(|f| f.node_count()).sum();
+        let mut timing = system.timing();
+        timing.total = timing.assemble + timing.factor;
+        Ok(ResistanceReport {
+            model: model.name(),
+            reference_point: k.reference_point.into(),
+            resistance: std::array::from_fn(|i| std::array::from_fn(|j| k.matrix[(i, j)])),
+            resistance_layout: RESISTANCE_LAYOUT,
+            units: ResistanceUnits {
+                force_velocity: "N s/m",
+                force_rotation: "N s",
+                torque_rotation: "N m s",
+            },
+            axial: AxialCoefficients {
+                drag: k.matrix[(2, 2)],
+                thrust: k.matrix[(2, 5)],
+                torque: k.matrix[(5, 5)],
+            },
+            relative_asymmetry: k.relative_asymmetry(scale),
+            viscosity,
+            nodes,
+            filaments: filaments.len(),
+            rotlet_correction: model.rotlet_correction(),
+            condition_estimate: system.condition_estimate(),
+            unknowns: system.unknowns(),
+            solver: Some("dense"),
+            gmres_iterations: 0,
+            bodies: bodies.len(),
+            body_cells: system.scene().body_cells(),
+            wall: wall.is_some(),
+            timing,
         })
     }
 
