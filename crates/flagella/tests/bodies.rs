@@ -240,6 +240,23 @@ fn a_filament_and_a_body_are_reciprocal_and_separate_when_far_apart() {
     }
 }
 
+#[test]
+fn a_scene_of_filaments_alone_is_the_rss_system() {
+    let h = helix();
+    let about = Vec3::new(0.01, 0.0, 0.02);
+    let options = RssOptions::default();
+    let system = HydroSystem::new(
+        &HydroModel::Rss(options),
+        std::slice::from_ref(&h),
+        1.0,
+        faer::Par::Seq,
+    )
+    .unwrap();
+    let want = resistance_matrix(&system, &about).unwrap().matrix;
+    let got = resistance(&[h], &[], &about);
+    assert!((got - want).norm() < 1e-12 * want.norm(), "{got} vs {want}");
+}
+
 fn config_error(source: &str) -> flagella::FlagellaError {
     let config = match ResistanceConfig::from_toml(source) {
         Ok(c) => c,
