@@ -15,7 +15,9 @@
 //! Drag (resistive force theory, [`crate::hydro::rft`]): a node's force on the fluid is
 //! `l_i [C_t t t^T + C_n (I - t t^T)] v_i` with the node tangent `t` and its lumped length
 //! `l_i` (half of each adjacent edge); an edge's spin `theta_dot` is resisted by the rotlet
-//! torque `4 pi mu r^2 |e| theta_dot` (docs/model.md section 2).
+//! torque `4 pi mu r^2 |e| theta_dot` (docs/model.md section 2). RSS drag (all segments
+//! interacting) enters through the node resistance matrix of [`super::hydro_coupling`],
+//! semi-implicitly (dense Newton system) or lagged.
 
 use super::banded::BandedMatrix;
 use super::hydro_coupling::{node_resistance, Coupling};
@@ -109,13 +111,16 @@ pub struct RodState {
 }
 
 /// What one step did.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct StepReport {
     /// Newton iterations.
     pub iterations: usize,
+    /// Force exerted on the fluid at each node over the step (N): the drag of the step's
+    /// velocity `(q_{n+1} - q_n) / dt` (plus the lagged remainder).
+    pub fluid_forces: Vec<crate::Vec3>,
 }
 
-/// Backward-Euler stepper of one rod with RFT drag.
+/// Backward-Euler stepper of one rod with RFT or RSS drag.
 #[derive(Debug, Clone)]
 pub struct RodStepper<'a> {
     rod: &'a ElasticRod,
@@ -301,8 +306,19 @@ impl<'a> RodStepper<'a> {
                 state.velocity = (0..dof).map(|k| (config.q[k] - q_n[k]) / dt).collect();
                 state.config = config;
                 state.time += dt;
+                let v = &state.velocity;
+                let drag_v: Vec<f64> = match &dense {
+                    Some(m) => (0..dof)
+                        .map(|a| (0..dof).map(|b| m[(a, b)] * v[b]).sum())
+                        .collect(),
+                    None => local.mul_vec(v),
+                };
+                let fluid_forces = (0..=self.rod.rest_length.len())
+                    .map(|i| crate::Vec3::from_fn(|c, _| drag_v[4 * i + c] + lagged[4 * i + c]))
+                    .collect();
                 return Ok(StepReport {
                     iterations: iteration,
+                    fluid_forces,
                 });
             }
         }

@@ -10,7 +10,10 @@
 //! * [`frames`]: parallel transport, signed angles.
 //! * [`banded`]: the banded LU that solves the Newton systems.
 //! * [`statics`]: equilibria under dead loads (Newton with an energy descent test).
-//! * [`dynamics`]: implicit (backward Euler + Newton) time steps in a viscous fluid (RFT drag).
+//! * [`dynamics`]: implicit (backward Euler + Newton) time steps in a viscous fluid (RFT or
+//!   RSS drag), with the motor's prescribed frame angle at the clamped first edge.
+//! * [`hydro_coupling`]: the node resistance matrix of any hydrodynamic model and the
+//!   coupling choices (semi-implicit, lagged).
 
 pub mod banded;
 pub mod bend;
