@@ -25,6 +25,9 @@ pub enum ControllerName {
     Pid,
     /// LQR / LQI on the linearised model (plus the feedforward).
     Lqr,
+    /// Free setup: time- or energy-optimal plans on the phase-averaged planning model,
+    /// applied by MPC (or open loop) to the full simulation.
+    Optimal,
 }
 
 /// `[control]`: every key optional, SI units (angles in rad).
@@ -97,6 +100,32 @@ pub struct ControlSection {
     pub swim_rate: f64,
     /// Free setup: angle to the target below which it starts swimming (rad). Default 2 deg.
     pub align_tolerance: f64,
+    /// Optimal controller: `"time"` (default) or `"energy"`.
+    pub objective: crate::control::optimal::Objective,
+    /// Optimal controller, energy objective: the manoeuvre's duration (s). Default 1.5 x
+    /// the time-optimal one.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub horizon: Option<f64>,
+    /// Optimal controller: hydrodynamic model of the planning model (`"rss"`,
+    /// `"rft-gray-hancock"`, `"rft-lighthill"`). Default: the run's `model`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub planning_model: Option<super::hydro::ModelName>,
+    /// Optimal controller: phase samples per motor of the planning model (`M^N` solves).
+    /// Default 8.
+    pub planning_samples: usize,
+    /// Optimal controller: re-plan every sample period (MPC); false applies the first plan
+    /// open loop. Default true.
+    pub mpc: bool,
+    /// Optimal controller: SCP iterations per MPC re-plan. Default 2.
+    pub mpc_iterations: usize,
+    /// Optimal controller: shortest MPC horizon, also the receding hold horizon (s).
+    /// Default 0.3.
+    pub min_horizon: f64,
+    /// Optimal controller: longest MPC horizon (s). Default: the first plan's remaining time.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub mpc_horizon: Option<f64>,
+    /// Optimal controller: knot spacing of the planned rates (s). Default 0.1.
+    pub knot_spacing: f64,
 }
 
 impl Default for ControlSection {
@@ -136,6 +165,15 @@ impl Default for ControlSection {
             roll_gain: 1.0,
             swim_rate: 20.0,
             align_tolerance: 2.0 * DEG,
+            objective: crate::control::optimal::Objective::Time,
+            horizon: None,
+            planning_model: None,
+            planning_samples: 8,
+            mpc: true,
+            mpc_iterations: 2,
+            min_horizon: 0.3,
+            mpc_horizon: None,
+            knot_spacing: 0.1,
         }
     }
 }
@@ -197,6 +235,10 @@ pub struct ControlProblem {
     pub pivot: Option<ClosedLoopOptions>,
     /// Free-swimming options (free set-up).
     pub free: Option<FreeControlOptions>,
+    /// Optimal-controller options (free set-up, `controller = "optimal"`).
+    pub optimal: Option<crate::control::optimal::OptimalOptions>,
+    /// Hydrodynamic model of the planning model.
+    pub planning_model: crate::hydro::HydroModel,
     /// The section, validated.
     pub section: ControlSection,
 }
@@ -357,10 +399,21 @@ impl ControlConfig {
             points: c.reference.iter().map(|p| (p[0], p[1])).collect(),
             interpolation: c.reference_interpolation,
         };
-        let (pivot, free) = match problem.setup {
+        let planning_model = match c.planning_model {
+            Some(name) => self.run.discretization.model(name)?,
+            None => problem.model,
+        };
+        let (pivot, free, optimal) = match problem.setup {
             Setup::Pivot(_) => {
                 reference.validate()?;
                 let controller = match c.controller {
+                    ControllerName::Optimal => {
+                        return Err(FlagellaError::invalid(
+                            "control.controller",
+                            "optimal",
+                            "the optimal controller steers the free swimmer: use setup = \"free\" (pivot: \"open-loop\", \"pid\" or \"lqr\")",
+                        ))
+                    }
                     ControllerName::OpenLoop => ControllerKind::OpenLoop,
                     ControllerName::Pid => ControllerKind::Pid(PidGains {
                         kp: c.kp,
@@ -398,7 +451,7 @@ impl ControlConfig {
                     actuation,
                 };
                 options.validate()?;
-                (Some(options), None)
+                (Some(options), None, None)
             }
             Setup::Clamped => {
                 return Err(FlagellaError::invalid(
@@ -425,6 +478,59 @@ impl ControlConfig {
                     std::f64::consts::PI,
                     "rad",
                 )?;
+                let optimal = if c.controller == ControllerName::Optimal {
+                    if let Some(h) = c.horizon {
+                        positive("control.horizon", h, MAX_DURATION, "s")?;
+                    }
+                    if !(2..=64).contains(&c.planning_samples) {
+                        return Err(FlagellaError::invalid(
+                            "control.planning_samples",
+                            c.planning_samples,
+                            "must be in 2..=64 (and planning_samples^N <= 4096)",
+                        ));
+                    }
+                    if !(1..=100).contains(&c.mpc_iterations) {
+                        return Err(FlagellaError::invalid(
+                            "control.mpc_iterations",
+                            c.mpc_iterations,
+                            "must be in 1..=100",
+                        ));
+                    }
+                    positive("control.min_horizon", c.min_horizon, MAX_DURATION, "s")?;
+                    if let Some(h) = c.mpc_horizon {
+                        positive("control.mpc_horizon", h, MAX_DURATION, "s")?;
+                    }
+                    positive("control.knot_spacing", c.knot_spacing, 1e3, "s")?;
+                    if c.knot_spacing < 1e-3 {
+                        return Err(FlagellaError::invalid(
+                            "control.knot_spacing",
+                            c.knot_spacing,
+                            "must be in [1e-3, 1e3] s",
+                        ));
+                    }
+                    Some(crate::control::optimal::OptimalOptions {
+                        actuation: actuation.clone(),
+                        target: t,
+                        limits,
+                        objective: c.objective,
+                        horizon: c.horizon,
+                        sample_period,
+                        align_tolerance: c.align_tolerance,
+                        mpc: c.mpc,
+                        mpc_iterations: c.mpc_iterations,
+                        min_horizon: c.min_horizon,
+                        mpc_horizon: c.mpc_horizon,
+                        sensor_noise_std: c.sensor_noise_std,
+                        noise_seed: c.noise_seed,
+                        plan: crate::control::optimal::PlanSettings {
+                            knot_spacing: c.knot_spacing,
+                            ..Default::default()
+                        },
+                        seed_gains: [c.turn_gain, c.roll_gain],
+                    })
+                } else {
+                    None
+                };
                 (
                     None,
                     Some(FreeControlOptions {
@@ -437,6 +543,7 @@ impl ControlConfig {
                         align_tolerance: c.align_tolerance,
                         sample_period,
                     }),
+                    optimal,
                 )
             }
         };
@@ -444,6 +551,8 @@ impl ControlConfig {
             run: problem,
             pivot,
             free,
+            optimal,
+            planning_model,
             section: c.clone(),
         })
     }

@@ -28,6 +28,7 @@
 //! balanced robot (`com_offset = 0`) can point anywhere.
 
 use super::inverse::MotorLimits;
+use super::optimal::motor_power;
 use super::Actuation;
 use crate::dynamics::free::{FreeModel, FreeState};
 use crate::dynamics::loads::LoadProvider;
@@ -157,6 +158,96 @@ pub struct FreeControlRun {
     pub peak_spin_rate: f64,
     /// Largest applied |d omega_j/dt| (rad/s^2).
     pub peak_spin_acceleration: f64,
+    /// Motor energy over the run, `int sum_j tau_j omega_j dt` (J; trapezoidal in time).
+    pub energy: f64,
+    /// Motor energy until `aligned_at` (J).
+    pub energy_to_align: Option<f64>,
+}
+
+/// The feedback law of the module doc, at one sample.
+#[derive(Debug, Clone)]
+pub(crate) struct SteeringLaw {
+    target: Vec3,
+    n: Vec3,
+    n_norm: f64,
+    roll: f64,
+    swim_sign: f64,
+    turn_gain: f64,
+    roll_gain: f64,
+    swim_rate: f64,
+    common: Vec<f64>,
+    differential: Vec<f64>,
+    w_max: f64,
+}
+
+impl SteeringLaw {
+    /// The law for the body rotation `rd` per unit differential command, the roll rate
+    /// `roll` and the axial swimming velocity `swim` per unit common command.
+    pub(crate) fn new(options: &FreeControlOptions, rd: Vec3, roll: f64, swim: f64) -> Result<Self> {
+        let z = Vec3::z();
+        let n_perp = rd - z * rd.z;
+        let n_norm = n_perp.norm();
+        if n_norm == 0.0 || roll == 0.0 {
+            return Err(FlagellaError::unreachable(
+                "the identified turning map has no tilting or no rolling authority",
+                None,
+            ));
+        }
+        Ok(SteeringLaw {
+            target: Vec3::from(options.target).normalize(),
+            n: n_perp / n_norm,
+            n_norm,
+            roll,
+            swim_sign: if swim >= 0.0 { 1.0 } else { -1.0 },
+            turn_gain: options.turn_gain,
+            roll_gain: options.roll_gain,
+            swim_rate: options.swim_rate,
+            common: options.actuation.common().pattern,
+            differential: options.actuation.pattern.clone(),
+            w_max: options.limits.max_spin_rate,
+        })
+    }
+
+    /// `(theta, psi, omega)` at `orientation`, turning or (`swimming`) swimming.
+    pub(crate) fn command(&self, orientation: &UnitQuaternion<f64>, swimming: bool) -> (f64, f64, Vec<f64>) {
+        let z = Vec3::z();
+        let n = self.n;
+        let t_b = orientation.inverse() * self.target;
+        let theta = z.dot(&t_b).clamp(-1.0, 1.0).acos();
+        let e = z.cross(&t_b);
+        let a = if e.norm() > 1e-12 { e / e.norm() } else { n };
+        let mut psi = z.dot(&n.cross(&a)).atan2(n.dot(&a));
+        let mut s = 1.0;
+        if psi > 0.5 * std::f64::consts::PI {
+            psi -= std::f64::consts::PI;
+            s = -1.0;
+        } else if psi < -0.5 * std::f64::consts::PI {
+            psi += std::f64::consts::PI;
+            s = -1.0;
+        }
+        let (uc, ud) = if swimming {
+            (
+                self.swim_sign * self.swim_rate,
+                s * self.turn_gain * theta * psi.cos() / self.n_norm,
+            )
+        } else {
+            (
+                self.roll_gain * psi / self.roll,
+                s * self.turn_gain * theta * psi.cos().powi(2) / self.n_norm,
+            )
+        };
+        let mut w: Vec<f64> = self
+            .common
+            .iter()
+            .zip(&self.differential)
+            .map(|(c, p)| uc * c + ud * p)
+            .collect();
+        let big = w.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        if big > self.w_max {
+            w.iter_mut().for_each(|v| *v = *v * self.w_max / big);
+        }
+        (theta, psi, w)
+    }
 }
 
 /// Runs the controller on `model` (its `spin` schedule is ignored).
@@ -189,20 +280,17 @@ pub fn simulate_free(
         "control.max_spin_acceleration",
         options.limits.max_spin_acceleration,
     )?;
+    let law = SteeringLaw::new(
+        options,
+        Vec3::from(map.differential_rotation),
+        map.common_rotation[2],
+        map.common_velocity[2],
+    )?;
+    let law = |state: &FreeState, swimming: bool| -> (f64, f64, f64, Vec<f64>) {
+        let (theta, psi, w) = law.command(&state.orientation, swimming);
+        (theta, psi, 0.0, w)
+    };
     let z = Vec3::z();
-    let rd = Vec3::from(map.differential_rotation);
-    let n_perp = rd - z * rd.z;
-    let n_norm = n_perp.norm();
-    let roll = map.common_rotation[2];
-    if n_norm == 0.0 || roll == 0.0 {
-        return Err(FlagellaError::unreachable(
-            "the identified turning map has no tilting or no rolling authority",
-            None,
-        ));
-    }
-    let n = n_perp / n_norm;
-    let swim_sign = if map.common_velocity[2] >= 0.0 { 1.0 } else { -1.0 };
-    let w_max = options.limits.max_spin_rate;
     let dw_max = options.limits.max_spin_acceleration;
     let dt = model.time.dt;
     let steps = model.time.steps();
@@ -212,48 +300,13 @@ pub fn simulate_free(
         velocity: Vec3::zeros(),
         angular_velocity: Vec3::zeros(),
     };
-    let differential = &options.actuation.pattern;
-    let common = options.actuation.common().pattern;
-    let law = |state: &FreeState, swimming: bool| -> (f64, f64, f64, Vec<f64>) {
-        let t_b = state.orientation.inverse() * target;
-        let theta = z.dot(&t_b).clamp(-1.0, 1.0).acos();
-        let e = z.cross(&t_b);
-        let a = if e.norm() > 1e-12 { e / e.norm() } else { n };
-        let mut psi = z.dot(&n.cross(&a)).atan2(n.dot(&a));
-        let mut s = 1.0;
-        if psi > 0.5 * std::f64::consts::PI {
-            psi -= std::f64::consts::PI;
-            s = -1.0;
-        } else if psi < -0.5 * std::f64::consts::PI {
-            psi += std::f64::consts::PI;
-            s = -1.0;
-        }
-        let (uc, ud) = if swimming {
-            (
-                swim_sign * options.swim_rate,
-                s * options.turn_gain * theta * psi.cos() / n_norm,
-            )
-        } else {
-            (
-                options.roll_gain * psi / roll,
-                s * options.turn_gain * theta * psi.cos().powi(2) / n_norm,
-            )
-        };
-        let mut w: Vec<f64> = common
-            .iter()
-            .zip(differential)
-            .map(|(c, p)| uc * c + ud * p)
-            .collect();
-        let big = w.iter().fold(0.0f64, |m, v| m.max(v.abs()));
-        if big > w_max {
-            w.iter_mut().for_each(|v| *v = *v * w_max / big);
-        }
-        (theta, psi, 0.0, w)
-    };
     let n_motors = model.robot.count();
     let mut turned = vec![0.0; n_motors];
     let mut omega = vec![0.0; n_motors];
     let response = loads.response(&model.robot.phase_after(&turned))?;
+    let mut power = motor_power(model, &response, &omega);
+    let mut energy = 0.0;
+    let mut energy_to_align = None;
     let mut swimming = false;
     let (theta0, psi0, _, _) = law(&state, false);
     let l = response.loads(&omega);
@@ -287,6 +340,7 @@ pub fn simulate_free(
             if !swimming && theta < options.align_tolerance {
                 swimming = true;
                 aligned_at = Some(t_old);
+                energy_to_align = Some(energy);
                 swim_start = Some((t_old, state.position));
                 command = law(&state, true).3;
             } else {
@@ -305,6 +359,9 @@ pub fn simulate_free(
         omega = new_omega;
         let response = loads.response(&model.robot.phase_after(&turned))?;
         state = model.advance(&state, &response, &omega, h, t)?;
+        let new_power = motor_power(model, &response, &omega);
+        energy += 0.5 * (power + new_power) * h;
+        power = new_power;
         if step_index % model.time.output_every == 0 || step_index == steps {
             let l = response.loads(&omega);
             let t_b = state.orientation.inverse() * target;
@@ -345,5 +402,7 @@ pub fn simulate_free(
         swim_direction_error,
         peak_spin_rate: peak,
         peak_spin_acceleration: peak_acc,
+        energy,
+        energy_to_align,
     })
 }

@@ -14,6 +14,8 @@
 //!   loop, summary and time series.
 //! * [`free_swimming`]: turning the free swimmer's axis to a target direction with the two
 //!   spin rates, then swimming along it (the paper's future work).
+//! * [`optimal`]: time- and energy-optimal plans on a phase-averaged planning model, applied
+//!   open loop or by MPC to the full simulation, and the reachable directions.
 //!
 //! The commands change in time, so the flagellar phases are integrated here from the applied
 //! rates, `phase_j(t) = phase_j(0) - chi_j int omega_j dt` ([`crate::body::Robot::phase_after`]).
@@ -26,6 +28,7 @@ pub mod closed_loop;
 pub mod free_swimming;
 pub mod inverse;
 pub mod lqr;
+pub mod optimal;
 pub mod pid;
 pub mod session;
 pub mod state_space;

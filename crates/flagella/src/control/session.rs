@@ -25,12 +25,14 @@ pub enum ControlOutcome {
         /// `summary.json`.
         summary: serde_json::Value,
     },
-    /// Free-swimming steering.
+    /// Free-swimming steering (feedback or optimal).
     Free {
         /// The run.
         run: FreeControlRun,
         /// `summary.json`.
         summary: serde_json::Value,
+        /// The optimal controller's first plan: its predicted axis at every sample.
+        predicted_axis: Option<Vec<crate::Vec3>>,
     },
 }
 
@@ -46,7 +48,15 @@ impl ControlOutcome {
     pub fn timeseries(&self) -> Table {
         match self {
             ControlOutcome::Pivot { run, .. } => pivot_table(run),
-            ControlOutcome::Free { run, .. } => free_table(run),
+            ControlOutcome::Free {
+                run, predicted_axis, ..
+            } => {
+                let mut table = free_table(run);
+                if let Some(axes) = predicted_axis {
+                    table = with_plan_columns(table, run, axes);
+                }
+                table
+            }
         }
     }
 
@@ -210,6 +220,9 @@ fn run_free(
             "the free-swimming controller's options are missing",
         )
     })?;
+    if let Some(optimal) = &problem.optimal {
+        return run_optimal(problem, model, optimal, progress);
+    }
     let mut loads = problem.run.simulation().direct_loads(model.load_request());
     let omega = problem
         .section
@@ -241,6 +254,8 @@ fn run_free(
         "swim_direction_error_deg": run.swim_direction_error.map(f64::to_degrees),
         "peak_spin_rate_rad_s": run.peak_spin_rate,
         "peak_spin_acceleration_rad_s2": run.peak_spin_acceleration,
+        "energy_J": run.energy,
+        "energy_to_align_J": run.energy_to_align,
         "saturation_exceeded": run.peak_spin_rate > options.limits.max_spin_rate * (1.0 + 1e-12)
             || run.peak_spin_acceleration > options.limits.max_spin_acceleration * (1.0 + 1e-9),
         "final_axis": last.map(|s| [s.axis().x, s.axis().y, s.axis().z]),
@@ -248,7 +263,118 @@ fn run_free(
         "reynolds": reynolds(problem, run.peak_spin_rate),
         "fluid_inertia": "neglected (Stokes flow); see reynolds",
     });
-    Ok(ControlOutcome::Free { run, summary })
+    Ok(ControlOutcome::Free {
+        run,
+        summary,
+        predicted_axis: None,
+    })
+}
+
+fn run_optimal(
+    problem: &ControlProblem,
+    model: &FreeModel,
+    options: &super::optimal::OptimalOptions,
+    progress: &mut dyn FnMut(usize, usize),
+) -> Result<ControlOutcome> {
+    use super::optimal::{largest_hold_tilt, simulate_optimal, PlanningModel};
+    let simulation = problem.run.simulation();
+    let mut planning_loads = crate::dynamics::loads::DirectLoads::new(
+        simulation.robot.clone(),
+        problem.planning_model,
+        simulation.viscosity,
+        simulation.segment_length,
+        model.load_request(),
+    );
+    let planning = PlanningModel::tabulate(model, &mut planning_loads, problem.section.planning_samples)?;
+    let balance = largest_hold_tilt(&planning, &options.limits)?;
+    let mut loads = simulation.direct_loads(model.load_request());
+    let out = simulate_optimal(model, &mut loads, &planning, options, progress)?;
+    let run = out.run;
+    let last = run.samples.last().map(|s| s.state);
+    // Plan against the simulation, once per second of the plan.
+    let check: Vec<_> = run
+        .samples
+        .iter()
+        .zip(&out.predicted_axis)
+        .filter(|(s, _)| {
+            let k = (s.time + 1e-9).floor();
+            (s.time - k).abs() < 0.5 * problem.run.time.dt * problem.run.time.output_every as f64
+                || s.time >= problem.run.time.duration - 1e-9
+        })
+        .map(|(s, p)| {
+            let target = crate::Vec3::from(options.target).normalize();
+            json!({
+                "time_s": s.time,
+                "plan_angle_to_target_deg": p.dot(&target).clamp(-1.0, 1.0).acos().to_degrees(),
+                "simulated_angle_to_target_deg": s.angle_to_target.to_degrees(),
+                "plan_vs_simulated_axis_deg": p.dot(&s.state.axis()).clamp(-1.0, 1.0).acos().to_degrees(),
+            })
+        })
+        .collect();
+    let summary = json!({
+        "setup": "free",
+        "controller": "optimal",
+        "objective": options.objective,
+        "model": problem.run.model.name(),
+        "planning_model": problem.planning_model.name(),
+        "coupling": problem.run.coupling.name(),
+        "dt_s": problem.run.time.dt,
+        "duration_s": problem.run.time.duration,
+        "com_offset_m": model.robot.head.com_offset,
+        "options": options,
+        "planning": {
+            "phase_samples_per_motor": planning.samples,
+            "velocity_per_rate": planning.velocity_per_rate.column_iter().map(|c| c.iter().copied().collect::<Vec<f64>>()).collect::<Vec<_>>(),
+            "power_matrix_W_s2": planning.power.row_iter().map(|r| r.iter().copied().collect::<Vec<f64>>()).collect::<Vec<_>>(),
+            "power_asymmetry": planning.power_asymmetry,
+            "ripple_angle_bound_rad": planning.ripple_angle,
+            "inertial_time_s": planning.inertial_time,
+        },
+        "hold_balance": balance,
+        "largest_reachable_tilt_deg": balance.largest_tilt.to_degrees(),
+        "plan": {
+            "duration_s": out.plan.duration,
+            "time_optimal_duration_s": out.time_optimal_duration,
+            "knots": out.plan.rates.len() - 1,
+            "predicted_energy_J": out.plan.energy,
+            "predicted_final_angle_deg": out.plan.final_angle.to_degrees(),
+            "scp_iterations": out.plan.iterations,
+        },
+        "replans": out.replans,
+        "plan_check": check,
+        "aligned_at_s": run.aligned_at,
+        "final_angle_to_target_deg": run.final_angle.to_degrees(),
+        "energy_J": run.energy,
+        "energy_to_align_J": run.energy_to_align,
+        "peak_spin_rate_rad_s": run.peak_spin_rate,
+        "peak_spin_acceleration_rad_s2": run.peak_spin_acceleration,
+        "saturation_exceeded": run.peak_spin_rate > options.limits.max_spin_rate * (1.0 + 1e-12)
+            || run.peak_spin_acceleration > options.limits.max_spin_acceleration * (1.0 + 1e-9),
+        "final_axis": last.map(|s| [s.axis().x, s.axis().y, s.axis().z]),
+        "final_position_m": last.map(|s| [s.position.x, s.position.y, s.position.z]),
+        "reynolds": reynolds(problem, run.peak_spin_rate),
+        "fluid_inertia": "neglected (Stokes flow); see reynolds",
+    });
+    Ok(ControlOutcome::Free {
+        run,
+        summary,
+        predicted_axis: Some(out.predicted_axis),
+    })
+}
+
+/// The free table with the plan's predicted axis and its angles.
+fn with_plan_columns(table: Table, run: &FreeControlRun, axes: &[crate::Vec3]) -> Table {
+    let mut header = table.header.clone();
+    header.extend(vector_columns("plan_axis_", "1"));
+    header.push("plan_vs_simulated_axis_rad".into());
+    let mut out = Table::new(header);
+    for ((row, s), p) in table.rows.iter().zip(&run.samples).zip(axes) {
+        let mut row = row.clone();
+        row.extend(p.iter());
+        row.push(p.dot(&s.state.axis()).clamp(-1.0, 1.0).acos());
+        out.push(row);
+    }
+    out
 }
 
 /// Per-motor columns `omega{i}_cmd_rad_s` then `omega{i}_rad_s`.
