@@ -1,7 +1,7 @@
 //! The paper robot with its head as a regularized Stokeslet surface and with a tank wall:
 //! the head's drag factors the full model predicts (the equivalents of the paper's fitted
 //! `C_t = 4`, `C_r = 2.3`), and how head and wall change the thrust and the turnover torque
-//! of the counter-rotating flagella (docs/bodies.md section 6).
+//! of the counter-rotating flagella (docs/bodies.md section 5).
 //!
 //!     cargo run --release -p flagella --example head_and_wall [HEAD_RESOLUTION]
 

@@ -86,6 +86,22 @@ enum Command {
         #[arg(long, default_value = "out/figures")]
         out: PathBuf,
     },
+    /// The velocity field around the robot held at rest with its motors spinning (the head a
+    /// regularized Stokeslet surface): flow.vti for ParaView, flow_slice.{png,svg} and
+    /// flow_slice_speed.{png,svg} in the plane y = 0, flow.json (docs/bodies.md).
+    Flow {
+        /// TOML run configuration; the paper robot if absent.
+        config: Option<PathBuf>,
+        /// Output directory.
+        #[arg(long, default_value = "out/flow")]
+        out: PathBuf,
+        /// Time (s): the flagella at the phase their motors have turned to.
+        #[arg(long, default_value_t = 0.0)]
+        time: f64,
+        /// Grid points along the robot's longest extent, [4, 200].
+        #[arg(long, default_value_t = 40)]
+        points: usize,
+    },
     /// Merge the point files of a sweep directory into results.csv and results.json
     /// (refuses if points are missing).
     Merge {
@@ -118,6 +134,12 @@ fn main() -> ExitCode {
             threads,
         } => commands::sweep::run(sweep, out.as_deref(), shard.as_deref(), *threads),
         Command::Figures { only, out } => commands::figures::run(only.as_deref(), out),
+        Command::Flow {
+            config,
+            out,
+            time,
+            points,
+        } => commands::flow::run(config.as_deref(), out, *time, *points),
         Command::Merge { dir, out } => commands::sweep::merge(dir, out.as_deref()),
     };
     match result {

@@ -362,3 +362,58 @@ fn bad_bodies_are_refused_by_name() {
         "discretization.solver",
     );
 }
+
+#[test]
+fn the_flow_field_meets_the_prescribed_velocities_on_filament_and_body() {
+    // The velocity evaluation (flow fields) uses the kernels of the solve: at the
+    // collocation points it returns the prescribed velocities, to rounding.
+    let h = helix();
+    let top = h.nodes.iter().map(|x| x.z).fold(f64::MIN, f64::max);
+    let head = sphere(0.025, Vec3::new(0.0, 0.0, top + 0.03), 4);
+    let options = RssOptions::default();
+    let wall = flagella::hydro::wall::Wall::new(Vec3::new(0.0, 0.0, -0.01), Vec3::z(), "wall").unwrap();
+    let scene = Scene::new(std::slice::from_ref(&h), &[head], Some(wall), &options).unwrap();
+    let system = SceneSystem::new(scene, &options, 1.0, faer::Par::Seq).unwrap();
+    let mut prescribed = system.rigid_velocities(&Vec3::zeros(), &Vec3::zeros(), &Vec3::zeros());
+    prescribed.filaments[0] = h
+        .nodes
+        .iter()
+        .map(|x| Vec3::new(-20.0 * x.y, 20.0 * x.x, 0.0))
+        .collect();
+    let forces = system
+        .solve(std::slice::from_ref(&prescribed))
+        .unwrap()
+        .pop()
+        .unwrap();
+    let targets: Vec<Vec3> = flagella::hydro::scene::assemble::targets(system.scene());
+    let got = system.velocity(&forces, &targets);
+    let want: Vec<Vec3> = prescribed
+        .filaments
+        .iter()
+        .flatten()
+        .chain(prescribed.bodies.iter().flatten())
+        .copied()
+        .collect();
+    let scale = want.iter().map(|u| u.norm()).fold(0.0, f64::max);
+    for (m, (g, w)) in got.iter().zip(&want).enumerate() {
+        assert!((g - w).norm() < 1e-9 * scale, "target {m}: {g:?} vs {w:?}");
+    }
+}
+
+#[test]
+fn the_flow_around_the_paper_robot_is_finite_and_bad_grids_are_refused() {
+    use flagella::studies::flow::robot_flow;
+    let robot = flagella::body::Robot::paper();
+    let options = RssOptions::default();
+    let field = robot_flow(&robot, &options, 1.0, 0.005, 0.1, 8).unwrap();
+    let [nx, ny, nz] = field.grid.dims;
+    assert_eq!(field.velocity.len(), nx * ny * nz);
+    assert!(field.velocity.iter().all(|u| u.iter().all(|c| c.is_finite())));
+    assert!(field.velocity.iter().any(|u| u.norm() > 1e-3));
+    let document = flagella::io::image_data::flow_document(&field);
+    assert!(document.contains(&format!("WholeExtent=\"0 {} 0 {} 0 {}\"", nx - 1, ny - 1, nz - 1)));
+    let e = robot_flow(&robot, &options, 1.0, 0.005, 0.0, 2).unwrap_err();
+    assert_eq!(e.field(), Some("flow.points"));
+    let e = robot_flow(&robot, &options, 1.0, 0.005, -1.0, 8).unwrap_err();
+    assert_eq!(e.field(), Some("flow.time"));
+}

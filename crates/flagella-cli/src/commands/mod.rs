@@ -2,6 +2,7 @@
 
 pub mod control;
 pub mod figures;
+pub mod flow;
 pub mod modes;
 pub mod resistance;
 pub mod run;

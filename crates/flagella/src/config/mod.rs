@@ -13,7 +13,7 @@ mod locate;
 mod robot;
 mod run;
 
-pub use body::{BodyConfig, BodyShapeName, WallConfig};
+pub use body::{BodyConfig, BodyShapeName, WallConfig, DEFAULT_EPSILON_OVER_CELL, DEFAULT_RESOLUTION};
 pub use control::{ControlConfig, ControlProblem, ControlSection, ControllerName};
 pub use hydro::{
     DiscretizationConfig, FilamentConfig, FluidConfig, ModelName, ResistanceConfig, ResistanceProblem,

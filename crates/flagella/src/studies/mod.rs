@@ -7,7 +7,9 @@
 //!   written atomically to its own file so that an interrupted sweep resumes where it
 //!   stopped, and a sweep can be split into shards (SLURM job arrays) and merged into one
 //!   deterministic CSV.
+//! * [`flow`]: the velocity field around a held robot (head as a body surface) on a grid.
 
 pub mod design;
 pub mod figures;
+pub mod flow;
 pub mod sweep;
