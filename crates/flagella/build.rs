@@ -17,9 +17,15 @@ fn git(args: &[&str]) -> Option<String> {
 fn main() {
     let commit = git(&["rev-parse", "--short=12", "HEAD"]).unwrap_or_else(|| "unknown".into());
     println!("cargo:rustc-env=FLAGELLA_GIT_COMMIT={commit}");
-    // Rebuild when HEAD moves: the HEAD file (branch switches), the branch's ref (commits)
-    // and the packed refs; only files that exist (a missing one would rerun every build).
-    let mut watched = vec![git(&["rev-parse", "--git-path", "HEAD"])];
+    // Rebuild when HEAD moves: the HEAD file (branch switches), its reflog, the branch refs
+    // (commits) and the packed refs; only paths that exist (a missing one would rerun every
+    // build).
+    let mut watched = vec![
+        git(&["rev-parse", "--git-path", "HEAD"]),
+        // The reflog of HEAD grows with every commit, checkout and reset.
+        git(&["rev-parse", "--git-path", "logs/HEAD"]),
+        git(&["rev-parse", "--git-path", "refs/heads"]),
+    ];
     if let Some(branch) = git(&["symbolic-ref", "-q", "HEAD"]) {
         watched.push(git(&["rev-parse", "--git-path", &branch]));
     }
