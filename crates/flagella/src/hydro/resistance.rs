@@ -59,18 +59,32 @@ pub fn resistance_matrix(system: &HydroSystem, reference_point: &Vec3) -> crate:
         .map(|(u, w)| system.rigid_velocities(u, w, reference_point))
         .collect();
     let densities = system.force_densities_multi(&velocity_sets)?;
+    Ok(from_unit_motion_totals(
+        reference_point,
+        densities
+            .iter()
+            .zip(&motions)
+            .map(|(set, (_, w))| system.totals(set, reference_point, w)),
+    ))
+}
+
+/// `K` about `reference_point` from the total force and torque on the fluid of each of the
+/// six [`unit_motions`], in order (column `i` is motion `i`).
+pub(crate) fn from_unit_motion_totals(
+    reference_point: &Vec3,
+    totals: impl Iterator<Item = (Vec3, Vec3)>,
+) -> ResistanceMatrix {
     let mut matrix = Mat6::zeros();
-    for (col, (set, (_, w))) in densities.iter().zip(&motions).enumerate() {
-        let (force, torque) = system.totals(set, reference_point, w);
+    for (col, (force, torque)) in totals.take(6).enumerate() {
         for r in 0..3 {
             matrix[(r, col)] = force[r];
             matrix[(r + 3, col)] = torque[r];
         }
     }
-    Ok(ResistanceMatrix {
+    ResistanceMatrix {
         matrix,
         reference_point: *reference_point,
-    })
+    }
 }
 
 /// The units of the blocks of `K`.
@@ -166,6 +180,26 @@ impl ResistanceReport {
         crate::io::finite::check("the resistance matrix", &k.matrix)?;
         let scale = filaments.iter().map(|f| f.contour_length()).fold(0.0, f64::max);
         Ok(ResistanceReport {
+            nodes: system.node_count(),
+            condition_estimate: system.condition_estimate(),
+            unknowns: system.unknowns(),
+            solver: system.solver().map(|s| s.name()),
+            gmres_iterations: system.iterations(),
+            timing: system.timing(),
+            ..Self::of_matrix(&k, model, filaments.len(), viscosity, scale)
+        })
+    }
+
+    /// The report of `k` (the matrix, its axial coefficients and asymmetry at length
+    /// `scale`), with the solve's diagnostics empty for the caller to fill.
+    fn of_matrix(
+        k: &ResistanceMatrix,
+        model: &HydroModel,
+        filaments: usize,
+        viscosity: f64,
+        scale: f64,
+    ) -> Self {
+        ResistanceReport {
             model: model.name(),
             reference_point: k.reference_point.into(),
             resistance: std::array::from_fn(|i| std::array::from_fn(|j| k.matrix[(i, j)])),
@@ -182,18 +216,18 @@ impl ResistanceReport {
             },
             relative_asymmetry: k.relative_asymmetry(scale),
             viscosity,
-            nodes: system.node_count(),
-            filaments: filaments.len(),
+            nodes: 0,
+            filaments,
             rotlet_correction: model.rotlet_correction(),
-            condition_estimate: system.condition_estimate(),
-            unknowns: system.unknowns(),
-            solver: system.solver().map(|s| s.name()),
-            gmres_iterations: system.iterations(),
+            condition_estimate: None,
+            unknowns: 0,
+            solver: None,
+            gmres_iterations: 0,
             bodies: 0,
             body_cells: 0,
             wall: false,
-            timing: system.timing(),
-        })
+            timing: HydroTiming::default(),
+        }
     }
 
     /// [`Self::compute`] with rigid bodies and a wall in the same (dense) solve; without
@@ -229,33 +263,15 @@ impl ResistanceReport {
         let mut timing = system.timing();
         timing.total = timing.assemble + timing.factor;
         Ok(ResistanceReport {
-            model: model.name(),
-            reference_point: k.reference_point.into(),
-            resistance: std::array::from_fn(|i| std::array::from_fn(|j| k.matrix[(i, j)])),
-            resistance_layout: RESISTANCE_LAYOUT,
-            units: ResistanceUnits {
-                force_velocity: "N s/m",
-                force_rotation: "N s",
-                torque_rotation: "N m s",
-            },
-            axial: AxialCoefficients {
-                drag: k.matrix[(2, 2)],
-                thrust: -k.matrix[(2, 5)],
-                torque: k.matrix[(5, 5)],
-            },
-            relative_asymmetry: k.relative_asymmetry(scale),
-            viscosity,
             nodes,
-            filaments: filaments.len(),
-            rotlet_correction: model.rotlet_correction(),
             condition_estimate: system.condition_estimate(),
             unknowns: system.unknowns(),
             solver: Some("dense"),
-            gmres_iterations: 0,
             bodies: bodies.len(),
             body_cells: system.scene().body_cells(),
             wall: wall.is_some(),
             timing,
+            ..Self::of_matrix(&k, model, filaments.len(), viscosity, scale)
         })
     }
 

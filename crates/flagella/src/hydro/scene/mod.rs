@@ -21,7 +21,7 @@ use super::wall::{stokeslet, Wall};
 use crate::error::SolveError;
 use crate::geometry::{Body, BodySurface, Filament};
 use crate::hydro::kernel::batch::{self, BlockEntries, Targets};
-use crate::{FlagellaError, Mat6, Result, Vec3};
+use crate::{FlagellaError, Result, Vec3};
 use faer::{Mat, Par};
 use std::f64::consts::PI;
 use std::ops::Range;
@@ -483,18 +483,13 @@ impl SceneSystem {
             .map(|(u, w)| self.rigid_velocities(u, w, reference_point))
             .collect();
         let forces = self.solve(&sets)?;
-        let mut matrix = Mat6::zeros();
-        for (col, (set, (_, w))) in forces.iter().zip(&motions).enumerate() {
-            let (force, torque) = self.totals(set, reference_point, w);
-            for r in 0..3 {
-                matrix[(r, col)] = force[r];
-                matrix[(r + 3, col)] = torque[r];
-            }
-        }
-        Ok(ResistanceMatrix {
-            matrix,
-            reference_point: *reference_point,
-        })
+        Ok(crate::hydro::resistance::from_unit_motion_totals(
+            reference_point,
+            forces
+                .iter()
+                .zip(&motions)
+                .map(|(set, (_, w))| self.totals(set, reference_point, w)),
+        ))
     }
 
     /// The fluid velocity (m/s) at `points` driven by `forces`: every segment, surface
