@@ -14,7 +14,7 @@ use faer::Par;
 use flagella::body::{FlagellumDesign, Robot, SpinSchedule};
 use flagella::dynamics::integrator::Integrator;
 use flagella::dynamics::integrator::TimeStepping;
-use flagella::dynamics::loads::DirectLoads;
+use flagella::dynamics::loads::{DirectLoads, LoadProvider};
 use flagella::dynamics::loads::{PhaseLine, TabulatedLoads};
 use flagella::dynamics::pivot::{PivotModel, PivotSetup};
 use flagella::dynamics::Coupling;
@@ -54,17 +54,10 @@ fn pivot_run(c: &mut Criterion) {
             model.load_request(),
         )
     };
+    let samples =
+        |loads: &mut dyn LoadProvider| model.simulate(loads, 0, &mut |_, _| {}).unwrap().samples.len();
     group.bench_function("direct_per_step", |b| {
-        b.iter(|| {
-            let mut loads = direct();
-            black_box(
-                model
-                    .simulate(&mut loads, 0, &mut |_, _| {})
-                    .unwrap()
-                    .samples
-                    .len(),
-            )
-        })
+        b.iter(|| black_box(samples(&mut direct())))
     });
     group.bench_function("tabulated_phase_line", |b| {
         b.iter(|| {
@@ -74,13 +67,7 @@ fn pivot_run(c: &mut Criterion) {
                 64,
             )
             .unwrap();
-            black_box(
-                model
-                    .simulate(&mut loads, 0, &mut |_, _| {})
-                    .unwrap()
-                    .samples
-                    .len(),
-            )
+            black_box(samples(&mut loads))
         })
     });
     group.finish();

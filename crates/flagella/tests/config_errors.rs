@@ -45,46 +45,50 @@ fn expect_field(source: &str, field: &str) {
 
 #[test]
 fn resistance_config_range_errors_name_the_field() {
-    expect_field(
-        &HELIX.replace("helix_radius = 0.00636", "helix_radius = -0.00636"),
-        "filament[0].helix_radius",
-    );
-    expect_field(
-        &HELIX.replace("pitch = 0.0318", "pitch = 0.0"),
-        "filament[0].pitch",
-    );
-    expect_field(
-        &HELIX.replace("axial_length = 0.0954", "axial_length = -1.0"),
-        "filament[0].axial_length",
-    );
-    expect_field(
-        &HELIX.replace("filament_radius = 0.00158", "filament_radius = 0.007"),
-        "filament[0].filament_radius",
-    );
-    expect_field(
-        &HELIX.replace("epsilon_factor = 1.031", "epsilon_factor = 0.0"),
-        "discretization.epsilon_factor",
-    );
-    expect_field(
-        &HELIX.replace("epsilon_factor = 1.031", "epsilon = -0.001"),
-        "discretization.epsilon",
-    );
-    expect_field(
-        &HELIX.replace("segment_length = 0.005", "segment_length = 0.5"),
-        "discretization.segment_length",
-    );
-    expect_field(
-        &HELIX.replace("segment_length = 0.005", "segment_length = 0.0"),
-        "discretization.segment_length",
-    );
-    expect_field(
-        &HELIX.replace("pitch = 0.0318", "pitch = nan"),
-        "filament[0].pitch",
-    );
-    expect_field(
-        &HELIX.replace("viscosity = 1.0", "viscosity = inf"),
-        "fluid.viscosity",
-    );
+    // (line of the valid config, its bad replacement, the field the error must name)
+    let cases = [
+        (
+            "helix_radius = 0.00636",
+            "helix_radius = -0.00636",
+            "filament[0].helix_radius",
+        ),
+        ("pitch = 0.0318", "pitch = 0.0", "filament[0].pitch"),
+        (
+            "axial_length = 0.0954",
+            "axial_length = -1.0",
+            "filament[0].axial_length",
+        ),
+        (
+            "filament_radius = 0.00158",
+            "filament_radius = 0.007",
+            "filament[0].filament_radius",
+        ),
+        (
+            "epsilon_factor = 1.031",
+            "epsilon_factor = 0.0",
+            "discretization.epsilon_factor",
+        ),
+        (
+            "epsilon_factor = 1.031",
+            "epsilon = -0.001",
+            "discretization.epsilon",
+        ),
+        (
+            "segment_length = 0.005",
+            "segment_length = 0.5",
+            "discretization.segment_length",
+        ),
+        (
+            "segment_length = 0.005",
+            "segment_length = 0.0",
+            "discretization.segment_length",
+        ),
+        ("pitch = 0.0318", "pitch = nan", "filament[0].pitch"),
+        ("viscosity = 1.0", "viscosity = inf", "fluid.viscosity"),
+    ];
+    for (valid, bad, field) in cases {
+        expect_field(&HELIX.replace(valid, bad), field);
+    }
 }
 
 #[test]

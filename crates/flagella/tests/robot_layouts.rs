@@ -201,13 +201,8 @@ fn worst_difference(a: &serde_json::Value, b: &serde_json::Value) -> f64 {
 #[test]
 fn sweeps_address_flagellum_tables_by_index() {
     use flagella::studies::sweep::SweepPlan;
-    let plan = SweepPlan::from_toml(
-        r#"
-name = "tables"
-quantity = "loads"
-phase_samples = 8
-[base.time]
-duration = 1.0
+    // Two flagellum tables and an axis on the pitch of the second.
+    let tables = r#"
 [[base.flagellum]]
 position = [0.011, 0.0, 0.0215]
 omega = 20.94
@@ -217,34 +212,19 @@ omega = -20.94
 [[axis]]
 key = "flagellum[1].pitch"
 values = [0.03, 0.035]
-[[axis]]
-key = "R_over_lambda"
-values = [0.2]
-"#,
-    );
+"#;
+    let plan = SweepPlan::from_toml(&format!(
+        "name = \"tables\"\nquantity = \"loads\"\nphase_samples = 8\n[base.time]\nduration = 1.0\n{tables}[[axis]]\nkey = \"R_over_lambda\"\nvalues = [0.2]\n"
+    ));
     // The normalised axis sets the pitch of every flagellum: a clash with the plain key.
     let err = plan.unwrap_err().to_string();
     assert!(
         err.contains("normalised") || err.contains("flagellum[1].pitch"),
         "{err}"
     );
-    let plan = SweepPlan::from_toml(
-        r#"
-name = "tables"
-[[base.flagellum]]
-position = [0.011, 0.0, 0.0215]
-omega = 20.94
-[[base.flagellum]]
-position = [-0.011, 0.0, 0.0215]
-omega = -20.94
-[[axis]]
-key = "flagellum[1].pitch"
-values = [0.03, 0.035]
-[[axis]]
-key = "omega"
-values = [10.0]
-"#,
-    )
+    let plan = SweepPlan::from_toml(&format!(
+        "name = \"tables\"\n{tables}[[axis]]\nkey = \"omega\"\nvalues = [10.0]\n"
+    ))
     .unwrap();
     let c = plan.config_at(&plan.point(1)).unwrap();
     assert_eq!(c.flagellum[1].pitch, 0.035);

@@ -39,12 +39,48 @@ pub struct Stencil {
     pub m2f: Vec3,
 }
 
+/// The tangent geometry of a stencil shared by the bending and twisting derivatives:
+/// edge lengths, unit tangents, `chi = 1 + t_e . t_f`, the curvature binormal `kb` and
+/// `t~ = (t_e + t_f) / chi` (Jawed, Novelia & O'Reilly 2018, section 7).
+#[derive(Debug, Clone, Copy)]
+pub struct TangentGeometry {
+    /// `|e^{i-1}|`.
+    pub ne: f64,
+    /// `|e^i|`.
+    pub nf: f64,
+    /// Unit tangent of edge `i - 1`.
+    pub te: Vec3,
+    /// Unit tangent of edge `i`.
+    pub tf: Vec3,
+    /// `1 + t_e . t_f`.
+    pub chi: f64,
+    /// The curvature binormal `kb = 2 t_e x t_f / chi`.
+    pub kb: Vec3,
+    /// `t~ = (t_e + t_f) / chi`.
+    pub tt: Vec3,
+}
+
 impl Stencil {
     /// The curvature binormal `kb`.
     pub fn curvature_binormal(&self) -> Vec3 {
-        let te = self.e.normalize();
-        let tf = self.f.normalize();
-        2.0 * te.cross(&tf) / (1.0 + te.dot(&tf))
+        self.tangent_geometry().kb
+    }
+
+    /// Edge lengths, tangents, `chi`, `kb` and `t~` of the stencil.
+    pub fn tangent_geometry(&self) -> TangentGeometry {
+        let (ne, nf) = (self.e.norm(), self.f.norm());
+        let (te, tf) = (self.e / ne, self.f / nf);
+        let chi = 1.0 + te.dot(&tf);
+        let kb = 2.0 * te.cross(&tf) / chi;
+        TangentGeometry {
+            ne,
+            nf,
+            te,
+            tf,
+            chi,
+            kb,
+            tt: (te + tf) / chi,
+        }
     }
 
     /// The material curvatures `(kappa1, kappa2)`.
@@ -119,12 +155,15 @@ pub(crate) fn assemble(
 
 /// Gradients and Hessians of `kappa1` and `kappa2` over the stencil's unknowns.
 pub fn curvature_derivatives(s: &Stencil) -> ([f64; 2], [Grad11; 2], [Hess11; 2]) {
-    let (ne, nf) = (s.e.norm(), s.f.norm());
-    let te = s.e / ne;
-    let tf = s.f / nf;
-    let chi = 1.0 + te.dot(&tf);
-    let kb = 2.0 * te.cross(&tf) / chi;
-    let tt = (te + tf) / chi;
+    let TangentGeometry {
+        ne,
+        nf,
+        te,
+        tf,
+        chi,
+        kb,
+        tt,
+    } = s.tangent_geometry();
     let d1t = (s.m1e + s.m1f) / chi;
     let d2t = (s.m2e + s.m2f) / chi;
     let k1 = 0.5 * kb.dot(&(s.m2e + s.m2f));

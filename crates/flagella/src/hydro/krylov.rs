@@ -356,6 +356,7 @@ impl LinearOperator for DenseOperator {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::hydro::test_support::on_threads;
 
     /// A non-symmetric, non-normal test matrix with a known spread of eigenvalues.
     fn test_matrix(n: usize) -> Mat<f64> {
@@ -385,15 +386,7 @@ mod tests {
         let n = 300;
         let a = test_matrix(n);
         let exact = Mat::from_fn(n, 3, |i, j| ((i * (j + 2)) as f64 * 0.37).sin());
-        let mut b = Mat::<f64>::zeros(n, 3);
-        matmul(
-            b.as_mut(),
-            Accum::Replace,
-            a.as_ref(),
-            exact.as_ref(),
-            1.0,
-            Par::Seq,
-        );
+        let b = &a * &exact;
         let diagonal = Diagonal((0..n).map(|i| a[(i, i)]).collect());
         let operator = DenseOperator::new(a);
         for restart in [5, 60] {
@@ -417,15 +410,7 @@ mod tests {
         let n = 50;
         let a = test_matrix(n);
         let exact = Mat::from_fn(n, 2, |i, j| if j == 0 { (i as f64).cos() } else { 0.0 });
-        let mut b = Mat::<f64>::zeros(n, 2);
-        matmul(
-            b.as_mut(),
-            Accum::Replace,
-            a.as_ref(),
-            exact.as_ref(),
-            1.0,
-            Par::Seq,
-        );
+        let b = &a * &exact;
         let operator = DenseOperator::new(a);
         let mut x = exact.clone();
         x[(3, 1)] = 5.0;
@@ -466,11 +451,7 @@ mod tests {
         let x = Mat::from_fn(n, 2, |i, j| ((i + 7 * j) as f64).sin());
         let on = |threads: usize| {
             let mut y = Mat::<f64>::zeros(n, 2);
-            rayon::ThreadPoolBuilder::new()
-                .num_threads(threads)
-                .build()
-                .unwrap()
-                .install(|| operator.apply(x.as_ref(), y.as_mut()));
+            on_threads(threads, || operator.apply(x.as_ref(), y.as_mut()));
             y
         };
         let (one, three) = (on(1), on(3));

@@ -73,34 +73,30 @@ impl LuFactor {
 
     /// Overwrites the columns of `rhs` with the solutions of `A x = rhs`.
     pub fn solve_in_place(&self, rhs: MatMut<'_, f64>) {
-        let n = self.dim();
-        let k = rhs.ncols();
-        let mut buffer = MemBuffer::new(solve::solve_in_place_scratch::<usize, f64>(n, k, self.par));
-        solve::solve_in_place(
-            self.lu.as_ref(),
-            self.lu.as_ref(),
-            self.perm(),
-            rhs,
-            self.par,
-            MemStack::new(&mut buffer),
-        );
+        self.solve_with(rhs, false);
     }
 
     /// Overwrites the columns of `rhs` with the solutions of `A^T x = rhs`.
     pub fn solve_transpose_in_place(&self, rhs: MatMut<'_, f64>) {
-        let n = self.dim();
-        let k = rhs.ncols();
-        let mut buffer = MemBuffer::new(solve::solve_transpose_in_place_scratch::<usize, f64>(
-            n, k, self.par,
-        ));
-        solve::solve_transpose_in_place(
-            self.lu.as_ref(),
-            self.lu.as_ref(),
-            self.perm(),
-            rhs,
-            self.par,
-            MemStack::new(&mut buffer),
-        );
+        self.solve_with(rhs, true);
+    }
+
+    /// The triangular solves with `P A = L U` (or its transpose) in faer's scratch space.
+    fn solve_with(&self, rhs: MatMut<'_, f64>, transpose: bool) {
+        let (n, k, par) = (self.dim(), rhs.ncols(), self.par);
+        let scratch = if transpose {
+            solve::solve_transpose_in_place_scratch::<usize, f64>(n, k, par)
+        } else {
+            solve::solve_in_place_scratch::<usize, f64>(n, k, par)
+        };
+        let mut buffer = MemBuffer::new(scratch);
+        let stack = MemStack::new(&mut buffer);
+        let lu = self.lu.as_ref();
+        if transpose {
+            solve::solve_transpose_in_place(lu, lu, self.perm(), rhs, par, stack);
+        } else {
+            solve::solve_in_place(lu, lu, self.perm(), rhs, par, stack);
+        }
     }
 
     /// Solves `A x = b` for one right-hand side.

@@ -27,6 +27,8 @@ pub mod rss;
 pub mod scene;
 pub mod solver;
 pub mod system;
+#[cfg(test)]
+mod test_support;
 pub mod totals;
 pub mod wall;
 

@@ -155,8 +155,9 @@ fn assemble_columns(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::geometry::{Helix, Shape};
+    use crate::geometry::Helix;
     use crate::hydro::kernel::segment_kernel;
+    use crate::hydro::test_support::{on_threads, paper_helices};
 
     /// The assembly of the definition: every segment, every target, the scalar kernel.
     fn reference(filaments: &[Filament], epsilon: &[Vec<f64>]) -> Mat<f64> {
@@ -183,20 +184,10 @@ mod tests {
     }
 
     fn helices(count: usize, segment: f64) -> (Vec<Filament>, Vec<Vec<f64>>) {
-        let filaments: Vec<Filament> = (0..count)
-            .map(|i| {
-                let helix = Helix {
-                    origin: Vec3::new(0.02 * i as f64, 0.003 * i as f64, 0.0),
-                    ..Helix::paper_table1()
-                };
-                Shape::Helix(helix).discretize(segment, "flagellum").unwrap()
-            })
+        let origins: Vec<Vec3> = (0..count)
+            .map(|i| Vec3::new(0.02 * i as f64, 0.003 * i as f64, 0.0))
             .collect();
-        let epsilon = filaments
-            .iter()
-            .map(|f| f.segment_radius.iter().map(|r| 1.031 * r).collect())
-            .collect();
-        (filaments, epsilon)
+        paper_helices(&origins, Helix::paper_table1().axial_length, segment)
     }
 
     #[test]
@@ -224,13 +215,7 @@ mod tests {
     #[test]
     fn assembly_is_bit_identical_on_any_number_of_threads() {
         let (filaments, epsilon) = helices(2, 3e-3);
-        let on = |threads: usize| {
-            rayon::ThreadPoolBuilder::new()
-                .num_threads(threads)
-                .build()
-                .unwrap()
-                .install(|| assemble(&filaments, &epsilon))
-        };
+        let on = |threads: usize| on_threads(threads, || assemble(&filaments, &epsilon));
         let (one, two, five) = (on(1), on(2), on(5));
         for j in 0..one.ncols() {
             for i in 0..one.nrows() {

@@ -194,12 +194,13 @@ impl Compound<'_> {
     }
 }
 
+/// The sequence-like serializers, whose elements are visited by `$method`.
 macro_rules! compound {
-    ($($trait:ident),*) => {$(
+    ($method:ident: $($trait:ident),*) => {$(
         impl ser::$trait for Compound<'_> {
             type Ok = ();
             type Error = Found;
-            fn serialize_element<T: Serialize + ?Sized>(&mut self, value: &T) -> Result<(), Found> {
+            fn $method<T: Serialize + ?Sized>(&mut self, value: &T) -> Result<(), Found> {
                 self.element(value)
             }
             fn end(self) -> Result<(), Found> {
@@ -208,23 +209,8 @@ macro_rules! compound {
         }
     )*};
 }
-compound!(SerializeSeq, SerializeTuple);
-
-macro_rules! compound_field {
-    ($($trait:ident),*) => {$(
-        impl ser::$trait for Compound<'_> {
-            type Ok = ();
-            type Error = Found;
-            fn serialize_field<T: Serialize + ?Sized>(&mut self, value: &T) -> Result<(), Found> {
-                self.element(value)
-            }
-            fn end(self) -> Result<(), Found> {
-                Ok(())
-            }
-        }
-    )*};
-}
-compound_field!(SerializeTupleStruct, SerializeTupleVariant);
+compound!(serialize_element: SerializeSeq, SerializeTuple);
+compound!(serialize_field: SerializeTupleStruct, SerializeTupleVariant);
 
 macro_rules! compound_named {
     ($($trait:ident),*) => {$(

@@ -98,29 +98,6 @@ fn isolated_spin_loads(
     ))
 }
 
-/// Period-averaged loads of the pair at axis spacing `spacing` per unit omega, with spin
-/// signs `signs`, about the midpoint of the attachment points, any model.
-pub fn pair_loads(
-    design: &FlagellumDesign,
-    spacing: f64,
-    model: &HydroModel,
-    viscosity: f64,
-    segment_length: f64,
-    signs: [f64; 2],
-    phase_samples: usize,
-) -> Result<PairLoads> {
-    Ok(design_point(
-        design,
-        spacing,
-        model,
-        viscosity,
-        segment_length,
-        signs,
-        phase_samples,
-    )?
-    .pair)
-}
-
 /// Isolated thrust and pair loads from one factorisation (RSS) or directly (RFT).
 pub fn design_point(
     design: &FlagellumDesign,

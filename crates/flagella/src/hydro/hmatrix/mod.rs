@@ -292,21 +292,32 @@ impl LinearOperator for HMatrix {
 /// The dense block `A[t, s]` (rows: nodes of cluster `t`, columns: nodes of `s`).
 pub(crate) fn dense_block(entries: &RssEntries<'_>, tree: &ClusterTree, t: usize, s: usize) -> Mat<f64> {
     let (rows, cols) = (tree.clusters[t].range.clone(), tree.clusters[s].range.clone());
-    let targets = Targets::new(
-        &rows
-            .clone()
-            .map(|p| entries.nodes[tree.order[p]])
-            .collect::<Vec<_>>(),
-    );
-    let column_nodes: Vec<usize> = cols.clone().map(|p| tree.order[p]).collect();
+    let (targets, column_nodes) = block_nodes(entries, tree, &rows, &cols);
     let segments = entries.segments_touching(&column_nodes);
     let mut out = Mat::<f64>::zeros(3 * rows.len(), 3 * cols.len());
-    let column_of = |g: usize| {
-        let p = tree.position[g];
-        cols.contains(&p).then(|| p - cols.start)
-    };
+    let column_of = |g: usize| local_column(tree, &cols, g);
     entries.add_block(&targets, &segments, &column_of, out.as_mut());
     out
+}
+
+/// The target points of the rows `rows` (cluster-tree positions) and the global node
+/// indices of the columns `cols` of a block.
+fn block_nodes(
+    entries: &RssEntries<'_>,
+    tree: &ClusterTree,
+    rows: &std::ops::Range<usize>,
+    cols: &std::ops::Range<usize>,
+) -> (Targets, Vec<usize>) {
+    let row_points: Vec<_> = rows.clone().map(|p| entries.nodes[tree.order[p]]).collect();
+    let column_nodes = cols.clone().map(|p| tree.order[p]).collect();
+    (Targets::new(&row_points), column_nodes)
+}
+
+/// The column of global node `g` inside the block whose columns are the tree positions
+/// `cols`, or `None` when `g` lies outside it.
+fn local_column(tree: &ClusterTree, cols: &std::ops::Range<usize>, g: usize) -> Option<usize> {
+    let p = tree.position[g];
+    cols.contains(&p).then(|| p - cols.start)
 }
 
 fn compute_block(
@@ -327,18 +338,9 @@ fn compute_block(
         return dense();
     }
     let (m, n) = (3 * rows.len(), 3 * cols.len());
-    let targets = Targets::new(
-        &rows
-            .clone()
-            .map(|p| entries.nodes[tree.order[p]])
-            .collect::<Vec<_>>(),
-    );
-    let column_nodes: Vec<usize> = cols.clone().map(|p| tree.order[p]).collect();
+    let (targets, column_nodes) = block_nodes(entries, tree, &rows, &cols);
     let segments = entries.segment_set(&column_nodes);
-    let column_of = |g: usize| {
-        let p = tree.position[g];
-        cols.contains(&p).then(|| p - cols.start)
-    };
+    let column_of = |g: usize| local_column(tree, &cols, g);
     let mut node_rows = |local: usize| {
         let mut out = Mat::<f64>::zeros(3, n);
         let target = entries.nodes[tree.order[rows.start + local]];
@@ -365,28 +367,16 @@ fn compute_block(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::geometry::{Helix, Shape};
     use crate::hydro::krylov::DenseOperator;
     use crate::hydro::rss::assemble;
+    use crate::hydro::test_support::{on_threads, paper_helices};
     use crate::Vec3;
 
     fn helices(count: usize, segment: f64) -> (Vec<Filament>, Vec<Vec<f64>>) {
-        let filaments: Vec<Filament> = (0..count)
-            .map(|i| {
-                let helix = Helix {
-                    origin: Vec3::new(0.02 * (i % 2) as f64, 0.02 * (i / 2) as f64, 0.0),
-                    axial_length: 0.3,
-                    shaft_length: 0.0,
-                    ..Helix::paper_table1()
-                };
-                Shape::Helix(helix).discretize(segment, "flagellum").unwrap()
-            })
+        let origins: Vec<Vec3> = (0..count)
+            .map(|i| Vec3::new(0.02 * (i % 2) as f64, 0.02 * (i / 2) as f64, 0.0))
             .collect();
-        let epsilon = filaments
-            .iter()
-            .map(|f| f.segment_radius.iter().map(|r| 1.031 * r).collect())
-            .collect();
-        (filaments, epsilon)
+        paper_helices(&origins, 0.3, segment)
     }
 
     #[test]
@@ -406,11 +396,7 @@ mod tests {
             );
             let on = |threads: usize| {
                 let mut y = Mat::<f64>::zeros(n, 2);
-                rayon::ThreadPoolBuilder::new()
-                    .num_threads(threads)
-                    .build()
-                    .unwrap()
-                    .install(|| h.apply(x.as_ref(), y.as_mut()));
+                on_threads(threads, || h.apply(x.as_ref(), y.as_mut()));
                 y
             };
             let (one, two) = (on(1), on(2));

@@ -165,27 +165,21 @@ fn filament_column_images(
 ) {
     let f = &scene.filaments[filament];
     for (m, target) in points.iter().enumerate() {
+        // The node starts segment `node` (its A1 block) and ends segment `node - 1` (A2).
+        let touching = [
+            (node < f.segment_count()).then_some((node, false)),
+            (node > 0).then(|| (node - 1, true)),
+        ];
         let mut total = Mat3::zeros();
-        if node < f.segment_count() {
-            total += segment_image(
-                wall,
-                target,
-                &f.nodes[node],
-                &f.nodes[node + 1],
-                scene.epsilon[filament][node],
-            )
-            .0;
-        }
-        if node > 0 {
-            let k = node - 1;
-            total += segment_image(
+        for (k, node_ends_segment) in touching.into_iter().flatten() {
+            let (a1, a2) = segment_image(
                 wall,
                 target,
                 &f.nodes[k],
                 &f.nodes[k + 1],
                 scene.epsilon[filament][k],
-            )
-            .1;
+            );
+            total += if node_ends_segment { a2 } else { a1 };
         }
         add_point_block(block, rows, m, &total);
     }

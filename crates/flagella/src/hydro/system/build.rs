@@ -24,9 +24,7 @@ pub(super) fn dense_solver(
     par: Par,
     timing: &mut HydroTiming,
 ) -> Result<Solver> {
-    let start = Instant::now();
-    let a = rss::assemble(filaments, epsilon);
-    timing.assemble = solver::seconds_since(start);
+    let a = timed_assembly(filaments, epsilon, timing);
     let start = Instant::now();
     let lu = LuFactor::new(a, par)?;
     let condition = if options.check_condition {
@@ -92,9 +90,7 @@ pub(super) fn iterative_solver(
     options: &RssOptions,
     timing: &mut HydroTiming,
 ) -> Result<Solver> {
-    let start = Instant::now();
-    let a = rss::assemble(filaments, epsilon);
-    timing.assemble = solver::seconds_since(start);
+    let a = timed_assembly(filaments, epsilon, timing);
     let start = Instant::now();
     let preconditioner = BlockJacobi::from_dense(&a, &filament_blocks(filaments, offsets))?;
     let condition = block_condition(&preconditioner, filaments, epsilon, options)?;
@@ -227,4 +223,12 @@ fn gmres_options(options: &RssOptions) -> GmresOptions {
         tolerance: options.tolerance,
         ..GmresOptions::default()
     }
+}
+
+/// The dense RSS matrix, its assembly time recorded in `timing.assemble`.
+fn timed_assembly(filaments: &[Filament], epsilon: &[Vec<f64>], timing: &mut HydroTiming) -> faer::Mat<f64> {
+    let start = Instant::now();
+    let a = rss::assemble(filaments, epsilon);
+    timing.assemble = solver::seconds_since(start);
+    a
 }
