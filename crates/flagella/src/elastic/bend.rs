@@ -155,15 +155,9 @@ pub(crate) fn assemble(
 
 /// Gradients and Hessians of `kappa1` and `kappa2` over the stencil's unknowns.
 pub fn curvature_derivatives(s: &Stencil) -> ([f64; 2], [Grad11; 2], [Hess11; 2]) {
-    let TangentGeometry {
-        ne,
-        nf,
-        te,
-        tf,
-        chi,
-        kb,
-        tt,
-    } = s.tangent_geometry();
+    let g = s.tangent_geometry();
+    let (ne, nf, te, tf) = (g.ne, g.nf, g.te, g.tf);
+    let (chi, kb, tt) = (g.chi, g.kb, g.tt);
     let d1t = (s.m1e + s.m1f) / chi;
     let d2t = (s.m2e + s.m2f) / chi;
     let k1 = 0.5 * kb.dot(&(s.m2e + s.m2f));

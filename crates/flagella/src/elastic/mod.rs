@@ -12,11 +12,14 @@
 //! * [`statics`]: equilibria under dead loads (Newton with an energy descent test).
 //! * [`dynamics`]: implicit (backward Euler + Newton) time steps in a viscous fluid (RFT or
 //!   RSS drag), with the motor's prescribed frame angle at the clamped first edge.
+//! * [`contact`]: rod-rod contact, a smooth penalty on the surface gap of edge pairs with
+//!   its exact gradient and Hessian, and an R*-tree broad phase.
 //! * [`hydro_coupling`]: the node resistance matrix of any hydrodynamic model and the
 //!   coupling choices (semi-implicit, lagged).
 
 pub mod banded;
 pub mod bend;
+pub mod contact;
 pub mod dynamics;
 pub mod frames;
 pub mod hydro_coupling;

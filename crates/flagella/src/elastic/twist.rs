@@ -7,20 +7,14 @@
 //! `d m_ref / d e = kb / (2 |e|)`, `d m_ref / d f = kb / (2 |f|)` (Bergou et al. 2008,
 //! section 7); its Hessian is eq. (45)-(47) of Jawed, Novelia & O'Reilly (2018).
 
-use super::bend::{assemble, Grad11, Hess11, Stencil, TangentGeometry};
+use super::bend::{assemble, Grad11, Hess11, Stencil};
 use nalgebra::Matrix3;
 
 /// Gradient and Hessian of the discrete twist `tau` over the stencil's 11 unknowns.
 pub fn twist_derivatives(s: &Stencil) -> (Grad11, Hess11) {
-    let TangentGeometry {
-        ne,
-        nf,
-        te,
-        tf,
-        chi,
-        kb,
-        tt,
-    } = s.tangent_geometry();
+    let g = s.tangent_geometry();
+    let (ne, nf, te, tf) = (g.ne, g.nf, g.te, g.tf);
+    let (chi, kb, tt) = (g.chi, g.kb, g.tt);
     let de = kb / (2.0 * ne);
     let df = kb / (2.0 * nf);
     let mut g = Grad11::zeros();

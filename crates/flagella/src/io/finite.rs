@@ -88,6 +88,15 @@ macro_rules! ignore {
     )*};
 }
 
+/// The enum-variant compound serializers, walked like sequences.
+macro_rules! variant_compounds {
+    ($($method:ident),*) => {$(
+        fn $method(self, _: &'static str, _: u32, _: &'static str, len: usize) -> Result<Compound<'a>, Found> {
+            self.serialize_seq(Some(len))
+        }
+    )*};
+}
+
 impl<'a> ser::Serializer for &'a mut Walker {
     type Ok = ();
     type Error = Found;
@@ -160,28 +169,11 @@ impl<'a> ser::Serializer for &'a mut Walker {
     fn serialize_tuple_struct(self, _: &'static str, len: usize) -> Result<Compound<'a>, Found> {
         self.serialize_seq(Some(len))
     }
-    fn serialize_tuple_variant(
-        self,
-        _: &'static str,
-        _: u32,
-        _: &'static str,
-        len: usize,
-    ) -> Result<Compound<'a>, Found> {
-        self.serialize_seq(Some(len))
-    }
+    variant_compounds!(serialize_tuple_variant, serialize_struct_variant);
     fn serialize_map(self, len: Option<usize>) -> Result<Compound<'a>, Found> {
         self.serialize_seq(len)
     }
     fn serialize_struct(self, _: &'static str, len: usize) -> Result<Compound<'a>, Found> {
-        self.serialize_seq(Some(len))
-    }
-    fn serialize_struct_variant(
-        self,
-        _: &'static str,
-        _: u32,
-        _: &'static str,
-        len: usize,
-    ) -> Result<Compound<'a>, Found> {
         self.serialize_seq(Some(len))
     }
 }
