@@ -4,9 +4,16 @@
 //! resistance plus dense Newton), beside the rigid RSS solve of the same helix (one
 //! factorisation, one right-hand side), the per-step cost of a rigid flagellum.
 //!
+//! `robot_step`: one step of the two-flagella robot with elastic flagella beside the rigid
+//! robot's step.
+//!
 //! Run: `cargo bench -p flagella --bench elastic`.
 
 use criterion::{criterion_group, criterion_main, Criterion};
+use flagella::config::RunConfig;
+use flagella::dynamics::clamped::ClampedModel;
+use flagella::dynamics::elastic::{ElasticModel, HeadPose};
+use flagella::dynamics::loads::LoadProvider;
 use flagella::elastic::dynamics::{RftDrag, RodDrag, RodState, RodStepper};
 use flagella::elastic::hydro_coupling::Coupling;
 use flagella::elastic::statics::Constraints;
@@ -94,5 +101,48 @@ fn elastic_step(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, elastic_step);
+/// One time step of the paper's two-flagella robot with elastic flagella
+/// (`examples/elastic_clamped.toml`: 5 mm segments, E 3 MPa, dt 1 ms), all rods in one step
+/// (RSS: both rods interacting, semi-implicit; RFT: banded), beside the rigid robot's step
+/// (one load response of the direct provider at a new phase).
+fn robot_step(c: &mut Criterion) {
+    let source = include_str!("../../../examples/elastic_clamped.toml");
+    let simulation = RunConfig::from_toml(source)
+        .unwrap()
+        .build()
+        .unwrap()
+        .simulation();
+    let mut group = c.benchmark_group("robot_step");
+    for (name, model) in [
+        ("elastic_rss", simulation.model),
+        ("elastic_rft", HydroModel::Rft(RftCoefficients::GrayHancock)),
+    ] {
+        let elastic = ElasticModel {
+            model,
+            ..simulation.elastic_model()
+        };
+        let pose = HeadPose::identity();
+        let mut rods = elastic.rods(&pose).unwrap();
+        group.bench_function(name, |b| {
+            b.iter(|| black_box(rods.step(&elastic, &pose).unwrap()))
+        });
+    }
+    let rigid = ClampedModel {
+        robot: simulation.robot.clone(),
+        spin: simulation.spin.clone(),
+        time: simulation.time,
+    };
+    let mut loads = simulation.direct_loads(rigid.load_request());
+    let mut t = 0.0;
+    group.bench_function("rigid_rss", |b| {
+        b.iter(|| {
+            t += 1e-3;
+            let phases = simulation.robot.phase_after(&simulation.spin.turned(t));
+            black_box(loads.response(&phases).unwrap())
+        })
+    });
+    group.finish();
+}
+
+criterion_group!(benches, elastic_step, robot_step);
 criterion_main!(benches);

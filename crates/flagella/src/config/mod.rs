@@ -8,6 +8,7 @@
 mod arrays;
 mod body;
 mod control;
+mod elastic;
 mod hydro;
 mod locate;
 mod robot;
@@ -15,6 +16,7 @@ mod run;
 
 pub use body::{BodyConfig, BodyShapeName, WallConfig, DEFAULT_EPSILON_OVER_CELL, DEFAULT_RESOLUTION};
 pub use control::{ControlConfig, ControlProblem, ControlSection, ControllerName};
+pub use elastic::{elastic_flagella, ElasticConfig, FlagellumShapeName};
 pub use hydro::{
     DiscretizationConfig, FilamentConfig, FluidConfig, ModelName, ResistanceConfig, ResistanceProblem,
 };

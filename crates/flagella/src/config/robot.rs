@@ -2,6 +2,7 @@
 //! (`[flagella]` + `[spin]`, the shorthand) or as one `[[flagellum]]` table per flagellum.
 //! Without either, the robot is the paper's (Table I), counter-rotating at 20.94 rad/s.
 
+use super::elastic::{ElasticConfig, FlagellumShapeName};
 use crate::body::{
     Flagellum, FlagellumDesign, Head, HeadShape, Motor, MotorFields, Robot, SpinInterpolation,
 };
@@ -377,6 +378,15 @@ pub struct FlagellumConfig {
     /// `"step"` (default) or `"linear"`.
     #[serde(default)]
     pub interpolation: SpinInterpolation,
+    /// `"helix"` (default) or `"rod"` (straight, elastic only; docs/elastic.md).
+    #[serde(default, skip_serializing_if = "FlagellumShapeName::is_helix")]
+    pub shape: FlagellumShapeName,
+    /// Free length of a `"rod"` (m).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub length: Option<f64>,
+    /// `[flagellum.elastic]`: an elastic flagellum (absent: rigid).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub elastic: Option<ElasticConfig>,
 }
 
 fn default_direction() -> [f64; 3] {
@@ -416,6 +426,9 @@ impl FlagellumConfig {
             table_time: None,
             table_omega: None,
             interpolation: SpinInterpolation::Step,
+            shape: FlagellumShapeName::Helix,
+            length: None,
+            elastic: None,
         }
     }
 

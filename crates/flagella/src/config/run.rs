@@ -178,6 +178,8 @@ pub struct RunProblem {
     pub vtk_every: usize,
     /// Set-up.
     pub setup: Setup,
+    /// Elastic flagella (`[flagellum.elastic]`, one per flagellum), empty when rigid.
+    pub elastic: Vec<crate::elastic::ElasticFlagellum>,
 }
 
 impl RunConfig {
@@ -361,6 +363,7 @@ impl RunConfig {
             SetupName::Free => Setup::Free(self.free_setup()?),
             SetupName::Clamped => Setup::Clamped,
         };
+        let elastic = super::elastic::elastic_flagella(&self.flagellum)?;
         Ok(RunProblem {
             model: self.discretization.model(self.model)?,
             coupling: self.coupling,
@@ -372,6 +375,7 @@ impl RunConfig {
             time,
             vtk_every: self.time.vtk_every,
             setup,
+            elastic,
         })
     }
 }
@@ -390,6 +394,7 @@ impl RunProblem {
             spin: self.spin.clone(),
             time: self.time,
             frame_every: self.vtk_every,
+            elastic: self.elastic.clone(),
         }
     }
 }

@@ -18,6 +18,8 @@ pub struct ClampedSample {
     pub force: Vec<Vec3>,
     /// Torque on the head from each flagellum about the COG, body frame (N m).
     pub torque: Vec<Vec3>,
+    /// Tip (free end) of each elastic flagellum, lab frame (m); empty for rigid flagella.
+    pub tips: Vec<Vec3>,
 }
 
 /// Output of a clamped run.
@@ -65,6 +67,7 @@ impl ClampedModel {
             translation: Vec3::zeros(),
             filaments: response.filaments.clone(),
             densities: response.densities(omega),
+            point_scalars: Vec::new(),
         };
         let mut samples = Vec::new();
         let mut frames = Vec::new();
@@ -79,6 +82,7 @@ impl ClampedModel {
                     omega: omega.clone(),
                     force: l.force,
                     torque: l.torque,
+                    tips: Vec::new(),
                 });
             }
             if frame_every > 0 && (n % frame_every == 0 || n == steps) {

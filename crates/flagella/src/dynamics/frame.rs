@@ -17,4 +17,7 @@ pub struct Frame {
     pub filaments: Vec<Filament>,
     /// Force densities exerted on the fluid (N/m) at their nodes.
     pub densities: Vec<Vec<Vec3>>,
+    /// Named per-node scalars of each flagellum (elastic flagella: `twist`, rad/m, and
+    /// `curvature`, 1/m); empty for rigid flagella.
+    pub point_scalars: Vec<Vec<(String, Vec<f64>)>>,
 }

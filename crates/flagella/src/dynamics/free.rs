@@ -158,6 +158,7 @@ impl FreeModel {
             translation: state.position,
             filaments: response.filaments.clone(),
             densities: response.densities(omega),
+            point_scalars: Vec::new(),
         }
     }
 

@@ -11,6 +11,8 @@
 //! * [`integrator`]: the time-stepping schemes (BDF2, explicit Euler, overdamped limit).
 //! * [`modes`]: the locomotion modes of the sign combinations of the spins.
 //! * [`clamped`]: the head held fixed (thrust measurements).
+//! * [`elastic`]: elastic flagella (discrete elastic rods) clamped to the head and turned
+//!   by their motors; [`elastic_pivot`]: the same on the pivot.
 //! * [`simulation`]: robot + fluid + discretisation + set-up -> a run ([`simulation::Simulation`]).
 //! * [`summary`]: steady state, rise time, oscillation, drift of a run.
 //! * [`resources`]: the cost of a run, estimated and bounded before it starts.
@@ -18,6 +20,8 @@
 //! Fluid inertia is neglected (Stokes flow); the head's own inertia is kept.
 
 pub mod clamped;
+pub mod elastic;
+pub mod elastic_pivot;
 pub mod frame;
 pub mod free;
 pub mod integrator;

@@ -67,6 +67,9 @@ pub struct PivotSample {
     pub torque_approx_y: f64,
     /// Total rotational damping `c` at this time (N m s).
     pub damping: f64,
+    /// Tip (free end) of each elastic flagellum, lab frame (origin at the pivot; m); empty
+    /// for rigid flagella.
+    pub tips: Vec<Vec3>,
 }
 
 /// The pivot model assembled from its parts.
@@ -210,6 +213,7 @@ impl PivotModel {
             translation: -(rotation * self.setup.pivot),
             filaments: response.filaments.clone(),
             densities: response.densities(omega),
+            point_scalars: Vec::new(),
         }
     }
 
@@ -262,6 +266,7 @@ impl PivotModel {
                     force: l.force,
                     torque: l.torque,
                     damping: c.damping,
+                    tips: Vec::new(),
                 }
             };
         let (mut response, mut omega, mut coefficients) = evaluate(loads, 0.0)?;

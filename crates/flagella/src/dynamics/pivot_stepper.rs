@@ -156,6 +156,7 @@ fn record(
         force: l.force,
         torque: l.torque,
         damping: coefficients.damping,
+        tips: Vec::new(),
     }
 }
 

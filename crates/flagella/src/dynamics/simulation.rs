@@ -17,6 +17,7 @@ use super::resources::ResourceEstimate;
 use super::summary::{self, ClampedSummary, FreeSummary, PivotSummary, RunInfo};
 use super::{Coupling, ReynoldsNumbers};
 use crate::body::{Robot, SpinSchedule};
+use crate::elastic::ElasticFlagellum;
 use crate::hydro::{HydroModel, ResistanceReport, RssOptions};
 use crate::{Result, Vec3};
 
@@ -69,6 +70,9 @@ pub struct Simulation {
     pub time: TimeStepping,
     /// A ParaView snapshot every this many steps (0: none).
     pub frame_every: usize,
+    /// Elastic flagella: one description per flagellum (`[flagellum.elastic]`), or empty for
+    /// rigid flagella (docs/elastic.md).
+    pub elastic: Vec<ElasticFlagellum>,
 }
 
 /// What a run produced.
@@ -159,6 +163,7 @@ impl Simulation {
                 output_every: 1,
             },
             frame_every: 0,
+            elastic: Vec::new(),
         }
     }
 
@@ -310,7 +315,56 @@ impl Simulation {
         Ok(run)
     }
 
+    /// The elastic model of this simulation ([`super::elastic::ElasticModel`]).
+    pub fn elastic_model(&self) -> super::elastic::ElasticModel {
+        super::elastic::ElasticModel {
+            robot: self.robot.clone(),
+            elastic: self.elastic.clone(),
+            model: self.model,
+            viscosity: self.viscosity,
+            segment_length: self.segment_length,
+            spin: self.spin.clone(),
+            time: self.time,
+        }
+    }
+
+    /// Runs a simulation with elastic flagella.
+    fn run_elastic(&self, progress: &mut dyn FnMut(usize, usize)) -> Result<SimulationRun> {
+        match &self.setup {
+            Setup::Clamped => {
+                let model = self.elastic_model();
+                let run = model.simulate_clamped(self.frame_every, progress)?;
+                let summary = summary::clamped_summary(self.info(), &run, self.reynolds());
+                Ok(SimulationRun::Clamped { run, summary })
+            }
+            Setup::Pivot(setup) => {
+                let model = super::elastic_pivot::ElasticPivot {
+                    elastic: self.elastic_model(),
+                    pivot: self.pivot_model(setup),
+                };
+                let run = model.simulate(self.frame_every, progress)?;
+                // The analytic steady state and the period averages of the summary are those
+                // of rigid flagella of the same geometry; the simulated values replace the
+                // averages of the loads.
+                let mut direct = self.direct_loads(model.pivot.load_request());
+                let mut summary =
+                    summary::pivot_summary(self.info(), &model.pivot, &mut direct, &run, self.reynolds())?;
+                summary::elastic_pivot_averages(&mut summary, &model.pivot, &run);
+                Ok(SimulationRun::Pivot { run, summary })
+            }
+            Setup::Free(_) => Err(crate::FlagellaError::invalid(
+                "setup",
+                "free",
+                "elastic flagella ([flagellum.elastic]) run with setup = \"clamped\" or \"pivot\"; \
+                 the free-swimming head with elastic flagella is not available yet",
+            )),
+        }
+    }
+
     fn run_unchecked(&self, progress: &mut dyn FnMut(usize, usize)) -> Result<SimulationRun> {
+        if !self.elastic.is_empty() {
+            return self.run_elastic(progress);
+        }
         match &self.setup {
             Setup::Pivot(setup) => {
                 let model = self.pivot_model(setup);

@@ -119,6 +119,9 @@ pub struct PivotSummary {
     pub pivot_point_m: [f64; 3],
     /// Estimated 1-norm condition number of the RSS system at the initial phases.
     pub condition_estimate_1norm: Option<f64>,
+    /// Elastic flagella: the tip of each at the end of the run, lab frame (m).
+    #[serde(rename = "final_tip_position_m", skip_serializing_if = "Option::is_none")]
+    pub final_tip_position: Option<Vec<[f64; 3]>>,
 }
 
 /// The samples of the last `window` seconds.
@@ -203,7 +206,31 @@ pub fn pivot_summary(
         fluid_inertia: "neglected (Stokes flow); see reynolds",
         pivot_point_m: [model.setup.pivot.x, model.setup.pivot.y, model.setup.pivot.z],
         condition_estimate_1norm: condition,
+        final_tip_position: final_tips(samples.last().map(|s| s.tips.as_slice())),
     })
+}
+
+/// Elastic flagella on the pivot: the thrust, driving torque and damping averaged over the
+/// simulated last window (one spin period) instead of the rigid flagella's period averages;
+/// the analytic steady state stays that of rigid flagella of the same geometry (noted).
+pub fn elastic_pivot_averages(summary: &mut PivotSummary, model: &PivotModel, run: &PivotRun) {
+    let end = run.samples.last().map_or(0.0, |s| s.time);
+    let (_, window) = window(&model.spin.omega(model.time.duration), end);
+    let last = last_window(&run.samples, window);
+    let count = last.len() as f64;
+    let n = model.robot.count();
+    summary.mean_thrust = (0..n)
+        .map(|j| last.iter().map(|s| s.force[j].z).sum::<f64>() / count)
+        .collect();
+    summary.mean_torque_y = summary.mean_torque_y_simulated_window;
+    summary.torque_oscillation_amplitude = half_range(last.iter().map(|s| s.torque_y));
+    summary.mean_damping = last.iter().map(|s| s.damping).sum::<f64>() / count;
+    summary.steady_state_note = Some(
+        "elastic flagella: mean_thrust_N, mean_torque_y_N_m and mean_damping_N_m_s are simulated \
+         averages over the last window; steady_pitch_analytic_rad and time_constant_analytic_s are \
+         those of rigid flagella of the same geometry"
+            .into(),
+    );
 }
 
 /// Summary of a free-swimming run.
@@ -297,6 +324,12 @@ fn path_length(points: impl Iterator<Item = Vec3>) -> f64 {
     total
 }
 
+/// The tips of the last sample (elastic flagella), `None` for rigid flagella.
+fn final_tips(tips: Option<&[Vec3]>) -> Option<Vec<[f64; 3]>> {
+    tips.filter(|t| !t.is_empty())
+        .map(|t| t.iter().map(|x| (*x).into()).collect())
+}
+
 /// Summary of a clamped run.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct ClampedSummary {
@@ -319,6 +352,9 @@ pub struct ClampedSummary {
     pub reynolds: ReynoldsNumbers,
     /// A reminder that fluid inertia is neglected.
     pub fluid_inertia: &'static str,
+    /// Elastic flagella: the tip of each at the end of the run, lab frame (m).
+    #[serde(rename = "final_tip_position_m", skip_serializing_if = "Option::is_none")]
+    pub final_tip_position: Option<Vec<[f64; 3]>>,
 }
 
 /// Summarises a clamped run.
@@ -343,5 +379,6 @@ pub fn clamped_summary(info: RunInfo, run: &ClampedRun, reynolds: ReynoldsNumber
             .collect(),
         reynolds,
         fluid_inertia: "neglected (Stokes flow); see reynolds",
+        final_tip_position: final_tips(run.samples.last().map(|s| s.tips.as_slice())),
     }
 }

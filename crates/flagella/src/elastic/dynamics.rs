@@ -20,14 +20,13 @@
 //! semi-implicitly (dense Newton system) or lagged.
 
 use super::banded::BandedMatrix;
-use super::hydro_coupling::{node_resistance, Coupling};
+use super::hydro_coupling::Coupling;
 use super::rod::{node, ElasticRod, RodConfiguration, BANDWIDTH};
 use super::statics::Constraints;
+use super::system::{dense_resistance, newton_step};
 use crate::geometry::Filament;
-use crate::hydro::linear::LuFactor;
-use crate::hydro::{HydroModel, Par, RftCoefficients, RssOptions};
+use crate::hydro::{RftCoefficients, RssOptions};
 use crate::{FlagellaError, Mat3, Result};
-use faer::Mat;
 use std::f64::consts::PI;
 
 /// Resistive-force drag of a rod.
@@ -91,7 +90,7 @@ pub enum RodDrag {
 }
 
 impl RodDrag {
-    fn local(&self) -> &RftDrag {
+    pub(super) fn local(&self) -> &RftDrag {
         match self {
             RodDrag::Rft(d) => d,
             RodDrag::Rss { local, .. } => local,
@@ -123,12 +122,12 @@ pub struct StepReport {
 /// Backward-Euler stepper of one rod with RFT or RSS drag.
 #[derive(Debug, Clone)]
 pub struct RodStepper<'a> {
-    rod: &'a ElasticRod,
-    constraints: Constraints,
-    load: Vec<f64>,
-    drag: RodDrag,
-    dt: f64,
-    mass: Vec<f64>,
+    pub(super) rod: &'a ElasticRod,
+    pub(super) constraints: Constraints,
+    pub(super) load: Vec<f64>,
+    pub(super) drag: RodDrag,
+    pub(super) dt: f64,
+    pub(super) mass: Vec<f64>,
     /// Newton tolerance on the step (relative to the shortest edge; rad for angles).
     pub tolerance: f64,
     /// Newton iteration limit per step.
@@ -181,151 +180,49 @@ impl<'a> RodStepper<'a> {
     /// listed in `prescribed` as `(index, value at the end of the step)`.
     pub fn step(&self, state: &mut RodState, prescribed: &[(usize, f64)]) -> Result<StepReport> {
         let dof = self.rod.dof();
-        let dt = self.dt;
-        let q_n = state.config.q.clone();
-        let local = self.drag.local().matrix(self.rod, &state.config)?;
-        // The non-local resistance (RSS) embedded in the unknowns, and the lagged force.
-        let mut dense: Option<Mat<f64>> = None;
         let mut lagged = vec![0.0; dof];
-        if let RodDrag::Rss {
-            options,
-            coupling,
-            local: rft,
-        } = &self.drag
-        {
-            let nodes = state.config.nodes();
-            let r = self.rod.material.radius;
-            let filament = Filament::new(nodes.clone(), vec![r; nodes.len()], vec![r; nodes.len() - 1]);
-            let rn = node_resistance(&HydroModel::Rss(*options), &[filament], rft.viscosity)?;
-            let mut full = Mat::<f64>::zeros(dof, dof);
-            let pos = |a: usize| 4 * (a / 3) + a % 3;
-            for a in 0..rn.nrows() {
-                for b in 0..rn.ncols() {
-                    full[(pos(a), pos(b))] = rn[(a, b)];
+        let rss = match &self.drag {
+            RodDrag::Rft(_) => None,
+            RodDrag::Rss {
+                options,
+                coupling: Coupling::SemiImplicit,
+                ..
+            } => Some(*options),
+            RodDrag::Rss {
+                options,
+                coupling: Coupling::Lagged,
+                local,
+            } => {
+                // The RSS remainder `(R - D) v_n` of the last step as a force.
+                let d = local.matrix(self.rod, &state.config)?;
+                let full = dense_resistance(
+                    &[self],
+                    std::slice::from_ref(state),
+                    std::slice::from_ref(&d),
+                    options,
+                )?;
+                for (a, l) in lagged.iter_mut().enumerate() {
+                    *l = (0..dof)
+                        .map(|b| (full[(a, b)] - d.get(a, b)) * state.velocity[b])
+                        .sum();
                 }
+                None
             }
-            for j in 0..self.rod.rest_length.len() {
-                full[(4 * j + 3, 4 * j + 3)] = local.get(4 * j + 3, 4 * j + 3);
-            }
-            match coupling {
-                Coupling::SemiImplicit => dense = Some(full),
-                Coupling::Lagged => {
-                    for a in 0..dof {
-                        let mut s = 0.0;
-                        for b in 0..dof {
-                            s += (full[(a, b)] - local.get(a, b)) * state.velocity[b];
-                        }
-                        lagged[a] = s;
-                    }
-                }
-            }
-        }
-        let edge = self.rod.rest_length.iter().cloned().fold(f64::INFINITY, f64::min);
-        let mut q = q_n.clone();
-        for &(k, v) in prescribed {
-            q[k] = v;
-        }
-        for iteration in 1..=self.max_iterations {
-            let c = state.config.moved_to(q.clone());
-            let (_, g, h) = self.rod.energy_gradient_hessian(&c);
-            let dq: Vec<f64> = (0..dof).map(|k| q[k] - q_n[k]).collect();
-            let d_dq = match &dense {
-                Some(m) => (0..dof)
-                    .map(|a| (0..dof).map(|b| m[(a, b)] * dq[b]).sum())
-                    .collect(),
-                None => local.mul_vec(&dq),
-            };
-            let mut rhs: Vec<f64> = (0..dof)
-                .map(|k| {
-                    if self.constraints.fixed[k] {
-                        0.0
-                    } else {
-                        -(self.mass[k] * (dq[k] - dt * state.velocity[k]) / (dt * dt)
-                            + d_dq[k] / dt
-                            + lagged[k]
-                            + g[k]
-                            - self.load[k])
-                    }
-                })
-                .collect();
-            let mut jac = h;
-            for k in 0..dof {
-                jac.add(k, k, self.mass[k] / (dt * dt));
-            }
-            if let Some(m) = &dense {
-                let mut a = Mat::<f64>::zeros(dof, dof);
-                for i in 0..dof {
-                    for j in 0..dof {
-                        a[(i, j)] = jac.get(i, j) + m[(i, j)] / dt;
-                    }
-                }
-                for k in 0..dof {
-                    if self.constraints.fixed[k] {
-                        for j in 0..dof {
-                            a[(k, j)] = 0.0;
-                            a[(j, k)] = 0.0;
-                        }
-                        a[(k, k)] = 1.0;
-                    }
-                }
-                let lu = LuFactor::new(a, Par::Seq).map_err(|_| self.failure(state.time))?;
-                rhs = lu.solve_vec(&rhs);
-            } else {
-                for k in 0..dof {
-                    let lo = k.saturating_sub(BANDWIDTH);
-                    let hi = (k + BANDWIDTH).min(dof - 1);
-                    for l in lo..=hi {
-                        let v = local.get(k, l);
-                        if v != 0.0 {
-                            jac.add(k, l, v / dt);
-                        }
-                    }
-                }
-                for k in 0..dof {
-                    if self.constraints.fixed[k] {
-                        jac.fix(k);
-                    }
-                }
-                jac.solve(&mut rhs).map_err(|_| self.failure(state.time))?;
-            }
-            let mut step_x = 0.0f64;
-            let mut step_t = 0.0f64;
-            for k in 0..dof {
-                q[k] += rhs[k];
-                if k % 4 == 3 {
-                    step_t = step_t.max(rhs[k].abs());
-                } else {
-                    step_x = step_x.max(rhs[k].abs());
-                }
-            }
-            if !q.iter().all(|v| v.is_finite()) {
-                return Err(self.failure(state.time));
-            }
-            if step_x < self.tolerance * edge && step_t < self.tolerance {
-                let config = state.config.moved_to(q);
-                state.velocity = (0..dof).map(|k| (config.q[k] - q_n[k]) / dt).collect();
-                state.config = config;
-                state.time += dt;
-                let v = &state.velocity;
-                let drag_v: Vec<f64> = match &dense {
-                    Some(m) => (0..dof)
-                        .map(|a| (0..dof).map(|b| m[(a, b)] * v[b]).sum())
-                        .collect(),
-                    None => local.mul_vec(v),
-                };
-                let fluid_forces = (0..=self.rod.rest_length.len())
-                    .map(|i| crate::Vec3::from_fn(|c, _| drag_v[4 * i + c] + lagged[4 * i + c]))
-                    .collect();
-                return Ok(StepReport {
-                    iterations: iteration,
-                    fluid_forces,
-                });
-            }
-        }
-        Err(self.failure(state.time))
+        };
+        let report = newton_step(
+            &[self],
+            std::slice::from_mut(state),
+            &[prescribed.to_vec()],
+            rss.as_ref(),
+            &[lagged],
+        )?;
+        Ok(StepReport {
+            iterations: report.iterations,
+            fluid_forces: report.fluid_forces.into_iter().next().unwrap_or_default(),
+        })
     }
 
-    fn failure(&self, time: f64) -> FlagellaError {
+    pub(super) fn failure(&self, time: f64) -> FlagellaError {
         FlagellaError::invalid(
             "time.dt",
             self.dt,

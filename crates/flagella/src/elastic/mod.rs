@@ -14,16 +14,21 @@
 //!   RSS drag), with the motor's prescribed frame angle at the clamped first edge.
 //! * [`hydro_coupling`]: the node resistance matrix of any hydrodynamic model and the
 //!   coupling choices (semi-implicit, lagged).
+//! * [`system`]: one implicit step of several rods together (all flagella of a robot).
+//! * [`flagellum`]: an elastic flagellum of the robot: material, load and rest shape.
 
 pub mod banded;
 pub mod bend;
 pub mod dynamics;
+pub mod flagellum;
 pub mod frames;
 pub mod hydro_coupling;
 pub mod rod;
 pub mod statics;
 pub mod stretch;
+pub mod system;
 pub mod twist;
 
 pub use banded::BandedMatrix;
+pub use flagellum::{ElasticFlagellum, ElasticShape};
 pub use rod::{ElasticRod, ReferenceFrames, RodConfiguration, RodMaterial};

@@ -32,6 +32,10 @@ pub fn write_frames(dir: &Path, stem: &str, robot: &Robot, frames: &[Frame]) -> 
             set.point_vectors.push(("force_density_N_per_m".into(), on_body));
             set.point_scalars
                 .push(("flagellum".into(), vec![(j + 1) as f64; filament.nodes.len()]));
+            // Elastic flagella: `twist` (rad/m) and `curvature` (1/m) at the nodes.
+            if let Some(scalars) = frame.point_scalars.get(j) {
+                set.point_scalars.extend(scalars.iter().cloned());
+            }
             pieces.push(set);
         }
         let centre = frame.translation;

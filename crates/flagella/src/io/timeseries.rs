@@ -2,7 +2,8 @@
 //! columns named with their units; per-flagellum columns carry the flagellum's number
 //! `i = 1..N` (`omega{i}_rad_s`, `f{i}x_N`, `t{i}x_N_m`). Forces and torques are those
 //! exerted on the body by each flagellum, body frame; torques are about the pivot (pivot),
-//! or the COG (free, clamped). docs/outputs.md lists every column.
+//! or the COG (free, clamped). docs/outputs.md lists every column; elastic flagella add
+//! their tips `tip{i}_x_m, tip{i}_y_m, tip{i}_z_m` (lab frame, docs/elastic.md).
 
 use super::table::{vector_columns, Table};
 use crate::dynamics::clamped::ClampedRun;
@@ -29,6 +30,13 @@ fn push_loads(row: &mut Vec<f64>, force: &[Vec3], torque: &[Vec3]) {
     for v in force.iter().chain(torque) {
         row.extend(v.iter());
     }
+}
+
+/// `tip1_x_m, tip1_y_m, tip1_z_m, tip2_x_m, ...` for `n` elastic flagella (lab frame).
+fn tip_columns(n: usize) -> Vec<String> {
+    (1..=n)
+        .flat_map(|i| vector_columns(&format!("tip{i}_"), "m"))
+        .collect()
 }
 
 /// `position_x_m, .., q_w, q_x, q_y, q_z`: the pose of a free body.
@@ -64,6 +72,7 @@ pub fn pivot(run: &PivotRun) -> Table {
     header.extend(load_columns(n));
     header.extend(vector_columns("torque_", "N_m"));
     header.extend(["torque_approx_y_N_m".to_string(), "damping_N_m_s".to_string()]);
+    header.extend(tip_columns(run.samples.first().map_or(0, |s| s.tips.len())));
     let mut table = Table::new(header);
     for s in &run.samples {
         let total = s.torque.iter().fold(Vec3::zeros(), |a, t| a + t);
@@ -71,6 +80,7 @@ pub fn pivot(run: &PivotRun) -> Table {
         row.extend(&s.omega);
         push_loads(&mut row, &s.force, &s.torque);
         row.extend([total.x, s.torque_y, total.z, s.torque_approx_y, s.damping]);
+        s.tips.iter().for_each(|t| row.extend(t.iter()));
         table.push(row);
     }
     table
@@ -113,6 +123,7 @@ pub fn clamped(run: &ClampedRun) -> Table {
     header.extend(load_columns(n));
     header.extend(vector_columns("force_", "N"));
     header.extend(vector_columns("torque_", "N_m"));
+    header.extend(tip_columns(run.samples.first().map_or(0, |s| s.tips.len())));
     let mut table = Table::new(header);
     for s in &run.samples {
         let mut row = vec![s.time];
@@ -120,6 +131,7 @@ pub fn clamped(run: &ClampedRun) -> Table {
         push_loads(&mut row, &s.force, &s.torque);
         row.extend(s.force.iter().fold(Vec3::zeros(), |a, f| a + f).iter());
         row.extend(s.torque.iter().fold(Vec3::zeros(), |a, t| a + t).iter());
+        s.tips.iter().for_each(|t| row.extend(t.iter()));
         table.push(row);
     }
     table
