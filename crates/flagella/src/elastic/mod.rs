@@ -16,17 +16,22 @@
 //!   its exact gradient and Hessian, and an R*-tree broad phase.
 //! * [`hydro_coupling`]: the node resistance matrix of any hydrodynamic model and the
 //!   coupling choices (semi-implicit, lagged).
+//! * [`system`]: one implicit step of several rods together (all flagella of a robot).
+//! * [`flagellum`]: an elastic flagellum of the robot: material, load and rest shape.
 
 pub mod banded;
 pub mod bend;
 pub mod contact;
 pub mod dynamics;
+pub mod flagellum;
 pub mod frames;
 pub mod hydro_coupling;
 pub mod rod;
 pub mod statics;
 pub mod stretch;
+pub mod system;
 pub mod twist;
 
 pub use banded::BandedMatrix;
+pub use flagellum::{ElasticFlagellum, ElasticShape};
 pub use rod::{ElasticRod, ReferenceFrames, RodConfiguration, RodMaterial};
