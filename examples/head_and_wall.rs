@@ -1,12 +1,16 @@
 //! The paper robot with its head as a regularized Stokeslet surface and with a tank wall:
 //! the head's drag factors the full model predicts (the equivalents of the paper's fitted
 //! `C_t = 4`, `C_r = 2.3`), and how head and wall change the thrust and the turnover torque
-//! of the counter-rotating flagella (docs/bodies.md section 5).
+//! of the counter-rotating flagella (docs/bodies.md section 5); then the dynamics: the
+//! steady pitch on the pivot and the free swimmer's speed with the head as the fitted drag
+//! and as a surface (`[head] hydrodynamics`), free and near a wall (section 8).
 //!
 //!     cargo run --release -p flagella --example head_and_wall [HEAD_RESOLUTION]
 
 use flagella::body::head::HeadShape;
 use flagella::body::Robot;
+use flagella::config::{RunConfig, Setup};
+use flagella::dynamics::loads::LoadProvider;
 use flagella::geometry::{Body, BodyShape, Filament};
 use flagella::hydro::scene::{Scene, SceneSystem, SceneVelocities};
 use flagella::hydro::wall::Wall;
@@ -153,6 +157,87 @@ fn main() -> flagella::Result<()> {
         "\nC_t in units of 6 pi mu r_h, C_r of 8 pi mu h^3 (the paper's normalisation); the paper's fitted \
          factors: C_t = {}, C_r = {}. Flagella alone: thrust {:.4e} N, turnover torque {:.4e} N m.",
         robot.head.c_t, robot.head.c_r, flagella_alone.thrust, flagella_alone.torque.y
+    );
+    let floor = format!(
+        "[wall]\npoint = [0.0, 0.0, {}]\nnormal = [0.0, 0.0, -1.0]\n",
+        tip + 0.025
+    );
+    let side = "[wall]\npoint = [0.0, 0.05, 0.0]\nnormal = [0.0, -1.0, 0.0]\n".to_string();
+    dynamics(
+        head.resolution,
+        &[("", "no wall"), (&floor, "floor"), (&side, "side wall")],
+    )
+}
+
+/// Period-averaged phases of the dynamics table.
+const PHASES: usize = 16;
+
+/// The pivot (counter-rotating at 20.94 rad/s, paper_robot.toml) and the free swimmer
+/// (co-rotating, phases 0 and pi, free_swimmer.toml) with the head as the fitted drag and
+/// as a surface, through the run configs' own load providers.
+fn dynamics(resolution: usize, walls: &[(&str, &str)]) -> flagella::Result<()> {
+    println!(
+        "\n| head | coupling | wall | pivot: thrust <F_z> of flagellum 1 (N) | of flagellum 2 (N) | head axial load (N) | turnover torque <T_y> (N m) | \
+         damping c (N m s) | steady pitch (deg) | free swimmer speed (mm/s) |"
+    );
+    println!("|---|---|---|---|---|---|---|---|---|---|");
+    let cases = [
+        ("drag", "paper", 0),
+        ("drag", "coupled", 0),
+        ("surface", "paper", 0),
+        ("surface", "coupled", 0),
+        ("surface", "coupled", 1),
+        ("surface", "coupled", 2),
+    ];
+    for (head, coupling, w) in cases {
+        let (wall, wall_name) = walls[w];
+        let head_keys = if head == "surface" {
+            format!("[head]\nhydrodynamics = \"surface\"\nresolution = {resolution}\n")
+        } else {
+            String::new()
+        };
+        let pivot = RunConfig::from_toml(&format!("coupling = \"{coupling}\"\n{head_keys}{wall}"))?
+            .build()?
+            .simulation();
+        let Setup::Pivot(setup) = &pivot.setup else {
+            unreachable!("the default set-up")
+        };
+        let model = pivot.pivot_model(setup);
+        let mut loads = pivot.direct_loads(model.load_request());
+        let omega = pivot.spin.omega(0.0);
+        // With a wall the loads depend on the pitch: iterate the steady state twice.
+        let mut beta = 0.0;
+        let mut average = None;
+        for _ in 0..if wall.is_empty() { 1 } else { 3 } {
+            loads.set_pose(&model.pose(beta));
+            let a = model.period_average(&mut loads, &omega, PHASES)?;
+            beta = model.steady_state(&a).map_or(f64::NAN, |s| s.pitch);
+            average = Some(a);
+        }
+        let average = average.expect("one iteration");
+        let free = RunConfig::from_toml(&format!(
+            "setup = \"free\"\ncoupling = \"{coupling}\"\n{head_keys}{wall}\
+             [flagella]\nphase = [0.0, 3.141592653589793]\n[spin]\nomega = [-20.94, -20.94]\n"
+        ))?
+        .build()?
+        .simulation();
+        let modes = free.modes(20.94, &[vec![-1.0, -1.0]], PHASES)?;
+        let v = modes.modes[0].velocity;
+        let speed = (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();
+        println!(
+            "| {head} | {coupling} | {wall_name} | {:.4e} | {:.4e} | {:.4e} | {:.4e} | {:.4e} | {:.2} | {:.3} |",
+            average.thrust[0],
+            average.thrust[1],
+            average.head_thrust,
+            average.torque_y,
+            average.damping,
+            beta.to_degrees(),
+            speed * 1e3
+        );
+    }
+    println!(
+        "\nPeriod averages over {PHASES} phases; the steady pitch from m g r_m sin(beta) = <tau/c>/<1/c> (near a \
+         wall at the pitch itself); the free speed is the period-averaged overdamped velocity at the start pose."
     );
     Ok(())
 }

@@ -405,15 +405,15 @@ fn the_flow_around_the_paper_robot_is_finite_and_bad_grids_are_refused() {
     use flagella::studies::flow::robot_flow;
     let robot = flagella::body::Robot::paper();
     let options = RssOptions::default();
-    let field = robot_flow(&robot, &options, 1.0, 0.005, 0.1, 8).unwrap();
+    let field = robot_flow(&robot, &options, 1.0, 0.005, 0.1, 8, None).unwrap();
     let [nx, ny, nz] = field.grid.dims;
     assert_eq!(field.velocity.len(), nx * ny * nz);
     assert!(field.velocity.iter().all(|u| u.iter().all(|c| c.is_finite())));
     assert!(field.velocity.iter().any(|u| u.norm() > 1e-3));
     let document = flagella::io::image_data::flow_document(&field);
     assert!(document.contains(&format!("WholeExtent=\"0 {} 0 {} 0 {}\"", nx - 1, ny - 1, nz - 1)));
-    let e = robot_flow(&robot, &options, 1.0, 0.005, 0.0, 2).unwrap_err();
+    let e = robot_flow(&robot, &options, 1.0, 0.005, 0.0, 2, None).unwrap_err();
     assert_eq!(e.field(), Some("flow.points"));
-    let e = robot_flow(&robot, &options, 1.0, 0.005, -1.0, 8).unwrap_err();
+    let e = robot_flow(&robot, &options, 1.0, 0.005, -1.0, 8, None).unwrap_err();
     assert_eq!(e.field(), Some("flow.time"));
 }

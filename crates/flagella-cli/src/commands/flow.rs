@@ -2,7 +2,8 @@
 //! around the robot held at rest with its motors spinning, at time `T` (the flagella at the
 //! phase their motors have turned to), the head a regularized Stokeslet surface: `flow.vti`
 //! (ParaView: velocity and speed on a uniform grid), `flow_slice.{png,svg}` (the speed in
-//! the body-frame plane `y = 0` with arrows of the in-plane velocity) and `flow.json`.
+//! the body-frame plane `y = 0` with arrows of the in-plane velocity) and `flow.json`; a
+//! `[wall]` of the config is in the solve, placed at the set-up's initial pose.
 
 use crate::commands::run::load;
 use flagella::hydro::HydroModel;
@@ -19,6 +20,13 @@ pub fn run(path: Option<&Path>, out: &Path, time: f64, points: usize) -> miette:
             "hydrodynamics.model: `flagella flow` needs \"rss\" (the flow field of the regularized Stokeslets)"
         ));
     };
+    // The wall in the body frame at the set-up's initial pose.
+    let pose = flagella::config::initial_pose(&problem.setup);
+    let wall = problem
+        .wall
+        .map(|w| w.transformed(&pose.inverse()))
+        .transpose()
+        .map_err(|e| miette::miette!("{e}"))?;
     let field = robot_flow(
         &problem.robot,
         &options,
@@ -26,6 +34,7 @@ pub fn run(path: Option<&Path>, out: &Path, time: f64, points: usize) -> miette:
         problem.segment_length,
         time,
         points,
+        wall,
     )
     .map_err(|e| miette::miette!("{e}"))?;
     let dir = OutputDir::create(out).map_err(|e| miette::miette!("{e}"))?;

@@ -20,9 +20,16 @@
 //! coefficients: for the cylinder by default those of the sphere of equal volume
 //! (`r_eq = (3 r_h^2 h / 4)^(1/3)`: `C_t = r_eq / r_h`, `C_r = (r_eq / h)^3`); for the sphere
 //! and spheroid the exact drag (factor 1).
+//!
+//! Or, with [`HeadHydrodynamics::Surface`] (`[head] hydrodynamics = "surface"`), no fitted
+//! drag at all: the head is a regularized Stokeslet surface ([`Head::surface_body`]) in the
+//! same Stokes solve as the flagella (docs/bodies.md), so the flagella feel the head, the
+//! head feels the flow they drive, and its resistance is predicted.
 
+use crate::geometry::{Body, BodyShape};
 use crate::limits::{self, require_length};
 use crate::{FlagellaError, Result, Vec3};
+use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
 
 /// The head's shape.
@@ -164,6 +171,49 @@ impl HeadShape {
         }
     }
 
+    /// The head as a rigid body surface centred on the COG along `z_B` with `resolution`
+    /// force cells per quarter circumference (cylinder) or cube-face edge, and the default
+    /// quadrature and regularization of `[[body]]` tables (docs/bodies.md).
+    pub fn surface_body(&self, resolution: usize) -> Body {
+        let shape = match *self {
+            HeadShape::Cylinder { radius, height } => BodyShape::Cylinder { radius, height },
+            HeadShape::Sphere { radius } => BodyShape::Sphere { radius },
+            HeadShape::Spheroid {
+                semi_major,
+                semi_minor,
+            } => BodyShape::Spheroid {
+                semi_major,
+                semi_minor,
+            },
+        };
+        let mut body = Body {
+            shape,
+            center: Vec3::zeros(),
+            axis: Vec3::z(),
+            resolution,
+            refinement: crate::geometry::surface::DEFAULT_REFINEMENT,
+            epsilon: 1.0,
+        };
+        body.epsilon = crate::config::DEFAULT_EPSILON_OVER_CELL * body.cell_size();
+        body
+    }
+
+    /// The largest extent of the head from its centre along the unit vector `u` (body
+    /// frame, m): its support function, `h/2 |u_z| + r_h |u_perp|` for the cylinder, `a` for
+    /// the sphere, `sqrt(a^2 u_z^2 + b^2 |u_perp|^2)` for the spheroid.
+    pub fn extent_along(&self, u: &Vec3) -> f64 {
+        let along = u.z.abs();
+        let across = (u.x * u.x + u.y * u.y).sqrt();
+        match *self {
+            HeadShape::Cylinder { radius, height } => 0.5 * height * along + radius * across,
+            HeadShape::Sphere { radius } => radius,
+            HeadShape::Spheroid {
+                semi_major,
+                semi_minor,
+            } => ((semi_major * along).powi(2) + (semi_minor * across).powi(2)).sqrt(),
+        }
+    }
+
     /// Range checks; `field` prefixes the key names (`head`).
     pub fn validate(&self, field: &str) -> Result<()> {
         let f = |k: &str| format!("{field}.{k}");
@@ -226,6 +276,34 @@ pub fn prolate_spheroid_resistance(a: f64, b: f64, mu: f64) -> SpheroidResistanc
     }
 }
 
+/// How the head enters the hydrodynamics (`[head] hydrodynamics`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "lowercase")]
+pub enum HeadHydrodynamics {
+    /// A separate diagonal drag with the factors `C_t`, `C_r` ([`Head::drag`]); the flagella
+    /// do not feel the head (the paper's model).
+    #[default]
+    Drag,
+    /// The head discretised as a regularized Stokeslet surface in the flagella's Stokes
+    /// solve: its drag, and its interaction with the flagella, are predicted.
+    Surface,
+}
+
+impl HeadHydrodynamics {
+    /// The config word.
+    pub fn name(self) -> &'static str {
+        match self {
+            HeadHydrodynamics::Drag => "drag",
+            HeadHydrodynamics::Surface => "surface",
+        }
+    }
+}
+
+/// Default force cells of the head surface per quarter circumference (cylinder) or per
+/// cube-face edge (sphere, spheroid): resolutions 4 and 9 change the paper head's drag
+/// factors by less than 1 % (docs/bodies.md).
+pub const DEFAULT_HEAD_RESOLUTION: usize = 6;
+
 /// Head parameters.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Head {
@@ -247,6 +325,11 @@ pub struct Head {
     pub gravity: f64,
     /// Moments of inertia about the body axes through the COG (kg m^2).
     pub inertia: [f64; 3],
+    /// Fitted drag or a surface in the Stokes solve.
+    pub hydrodynamics: HeadHydrodynamics,
+    /// Force cells of the head surface per quarter circumference (cylinder) or cube-face
+    /// edge (sphere, spheroid), for the surface model and `flagella flow`.
+    pub resolution: usize,
 }
 
 impl Head {
@@ -289,6 +372,8 @@ impl Head {
             c_r_coupled,
             gravity,
             inertia: shape.inertia(mass),
+            hydrodynamics: HeadHydrodynamics::Drag,
+            resolution: DEFAULT_HEAD_RESOLUTION,
         }
     }
 
@@ -314,6 +399,17 @@ impl Head {
         for (i, v) in self.inertia.iter().enumerate() {
             within(&format!("head.inertia[{i}]"), *v, limits::INERTIA, "kg m^2")?;
         }
+        let (low, high) = (
+            crate::geometry::surface::MIN_RESOLUTION,
+            crate::geometry::surface::MAX_RESOLUTION,
+        );
+        if !(low..=high).contains(&self.resolution) {
+            return Err(FlagellaError::invalid(
+                "head.resolution",
+                self.resolution,
+                format!("an integer in [{low}, {high}] (force cells of the head surface)"),
+            ));
+        }
         let half = self.shape.half_length();
         if self.com_offset >= half {
             return Err(FlagellaError::invalid(
@@ -338,6 +434,17 @@ impl Head {
             Vec3::from(translation.map(|v| c_t * v)),
             Vec3::from(rotation.map(|v| c_r * v)),
         )
+    }
+
+    /// Whether the head is a surface in the Stokes solve.
+    pub fn is_surface(&self) -> bool {
+        self.hydrodynamics == HeadHydrodynamics::Surface
+    }
+
+    /// The head as a rigid body surface at its [`resolution`](Self::resolution)
+    /// ([`HeadShape::surface_body`]).
+    pub fn surface_body(&self) -> Body {
+        self.shape.surface_body(self.resolution)
     }
 
     /// Righting stiffness `m g r_m` (N m): the righting moment is `-m g r_m sin(beta)`.

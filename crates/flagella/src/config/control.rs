@@ -249,6 +249,13 @@ impl ControlConfig {
     pub fn from_toml(source: &str) -> Result<Self> {
         let control: ControlOnly = super::from_toml_str(source)?;
         let run: RunConfig = super::from_toml_str(&without_section(source, "control"))?;
+        if run.wall.is_some() {
+            return Err(FlagellaError::invalid(
+                "wall",
+                "given",
+                "`flagella control` runs without a wall (its plant models assume loads independent of the pose)",
+            ));
+        }
         let duration_given = control
             .rest
             .get("time")

@@ -12,6 +12,8 @@ mod hydro;
 mod locate;
 mod robot;
 mod run;
+mod run_wall;
+pub use run_wall::{check_clearance, initial_pose};
 
 pub use body::{BodyConfig, BodyShapeName, WallConfig, DEFAULT_EPSILON_OVER_CELL, DEFAULT_RESOLUTION};
 pub use control::{ControlConfig, ControlProblem, ControlSection, ControllerName};

@@ -2,6 +2,7 @@
 //! (`[flagella]` + `[spin]`, the shorthand) or as one `[[flagellum]]` table per flagellum.
 //! Without either, the robot is the paper's (Table I), counter-rotating at 20.94 rad/s.
 
+use crate::body::head::HeadHydrodynamics;
 use crate::body::{
     Flagellum, FlagellumDesign, Head, HeadShape, Motor, MotorFields, Robot, SpinInterpolation,
 };
@@ -55,6 +56,11 @@ pub struct HeadConfig {
     /// Moments of inertia about the body axes (kg m^2); default: the solid shape.
     #[serde(deserialize_with = "super::arrays::exact_option")]
     pub inertia: Option<[f64; 3]>,
+    /// `"drag"` (default: fitted `C_t`, `C_r`) or `"surface"` (in the Stokes solve, docs/bodies.md).
+    pub hydrodynamics: HeadHydrodynamics,
+    /// Head-surface force cells per quarter circumference (cylinder) or cube-face edge, in
+    /// [3, 40]; default 6 (`hydrodynamics = "surface"`, `flagella flow`).
+    pub resolution: Option<usize>,
 }
 
 impl Default for HeadConfig {
@@ -74,6 +80,8 @@ impl Default for HeadConfig {
             c_r_coupled: None,
             gravity: h.gravity,
             inertia: None,
+            hydrodynamics: HeadHydrodynamics::Drag,
+            resolution: None,
         }
     }
 }
@@ -166,6 +174,20 @@ impl HeadConfig {
         }
         if let Some(i) = self.inertia {
             head.inertia = i;
+        }
+        if self.hydrodynamics == HeadHydrodynamics::Surface {
+            let what = "hydrodynamics = \"surface\" (the surface model predicts the head's drag)";
+            let fitted = [self.c_t, self.c_r, self.c_t_coupled, self.c_r_coupled];
+            for (key, value) in ["c_t", "c_r", "c_t_coupled", "c_r_coupled"]
+                .into_iter()
+                .zip(fitted)
+            {
+                reject("head", key, value.is_some(), what)?;
+            }
+        }
+        head.hydrodynamics = self.hydrodynamics;
+        if let Some(n) = self.resolution {
+            head.resolution = n;
         }
         head.validate()?;
         Ok(head)

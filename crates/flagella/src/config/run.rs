@@ -140,6 +140,9 @@ pub struct RunConfig {
     /// `flagella modes`.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub modes: Option<ModesConfig>,
+    /// A no-slip plane wall, inertial frame (docs/bodies.md).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub wall: Option<super::WallConfig>,
 }
 
 pub use crate::dynamics::simulation::Setup;
@@ -178,6 +181,8 @@ pub struct RunProblem {
     pub vtk_every: usize,
     /// Set-up.
     pub setup: Setup,
+    /// A no-slip plane wall, inertial frame.
+    pub wall: Option<crate::hydro::wall::Wall>,
 }
 
 impl RunConfig {
@@ -361,8 +366,20 @@ impl RunConfig {
             SetupName::Free => Setup::Free(self.free_setup()?),
             SetupName::Clamped => Setup::Clamped,
         };
+        let model = self.discretization.model(self.model)?;
+        let wall = self.wall.as_ref().map(|w| w.wall()).transpose()?;
+        if robot.head.is_surface() || wall.is_some() {
+            crate::dynamics::loads::scene::scene_options(&model)?;
+            super::run_wall::check_clearance(
+                &robot,
+                &setup,
+                wall.as_ref(),
+                self.discretization.segment_length,
+            )?;
+        }
         Ok(RunProblem {
-            model: self.discretization.model(self.model)?,
+            model,
+            wall,
             coupling: self.coupling,
             viscosity: self.fluid.viscosity,
             density: self.fluid.density,
@@ -390,6 +407,7 @@ impl RunProblem {
             spin: self.spin.clone(),
             time: self.time,
             frame_every: self.vtk_every,
+            wall: self.wall,
         }
     }
 }

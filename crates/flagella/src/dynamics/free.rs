@@ -7,7 +7,10 @@
 //! `m g r_m (z_B x z_I)` of the offset centre of mass (neutral buoyancy: no net force).
 //! `D` is the head's diagonal drag (paper: the isotropic `diag(c_t, c_t, c_t, c_r, c_r, c_r)`
 //! of the fitted cylinder) or, coupled, the head-only drag plus the flagella's resistance
-//! matrix about the COG. The wrench sums over all flagella.
+//! matrix about the COG. The wrench sums over all flagella. With the head as a surface
+//! (`[head] hydrodynamics = "surface"`), the head's share of the robot's resistance (a full
+//! 6x6 block from the Stokes solve) replaces its diagonal drag, and the wrench includes the
+//! flow's load on the head; with a wall the loads are those at the current pose.
 //!
 //! Step (semi-implicit Euler, first order, stable for any `dt c / m`):
 //! `(M/dt + D) nu_{n+1} = M nu_n / dt + W_spin(t_{n+1}) + W_g(q_n) - gyro(nu_n)`, then
@@ -61,6 +64,11 @@ impl FreeState {
     /// The body axis `z_B` in the inertial frame.
     pub fn axis(&self) -> Vec3 {
         self.orientation * Vec3::z()
+    }
+
+    /// The pose, body to inertial frame: `x_I = R(q) x_B + x`.
+    pub fn pose(&self) -> nalgebra::Isometry3<f64> {
+        nalgebra::Isometry3::from_parts(self.position.into(), self.orientation)
     }
 
     /// Pitch angle between `z_B` and `z_I` (rad).
@@ -123,8 +131,13 @@ impl FreeModel {
     /// The drag matrix `D` of the body at a phase response (body frame, about the COG).
     pub fn drag_matrix(&self, response: &PhaseResponse) -> Mat6 {
         let coupled = self.coupling == Coupling::Coupled;
-        let (t, r) = self.robot.head.drag(self.viscosity, coupled);
-        let mut d = Mat6::from_diagonal(&Vector6::new(t.x, t.y, t.z, r.x, r.y, r.z));
+        let mut d = match &response.head {
+            Some(head) => head.resistance,
+            None => {
+                let (t, r) = self.robot.head.drag(self.viscosity, coupled);
+                Mat6::from_diagonal(&Vector6::new(t.x, t.y, t.z, r.x, r.y, r.z))
+            }
+        };
         if let Some(k) = response.resistance {
             d += k;
         }
@@ -179,11 +192,14 @@ impl FreeModel {
             velocity: Vec3::zeros(),
             angular_velocity: Vec3::zeros(),
         };
-        let evaluate = |loads: &mut dyn LoadProvider, t: f64| -> Result<(PhaseResponse, Vec<f64>)> {
-            let omega = self.spin.omega(t);
-            let phase = self.robot.phase_after(&self.spin.turned(t));
-            Ok((loads.response(&phase)?, omega))
-        };
+        // With a wall the loads at a new time level use the pose of the current one.
+        let evaluate =
+            |loads: &mut dyn LoadProvider, t: f64, state: &FreeState| -> Result<(PhaseResponse, Vec<f64>)> {
+                loads.set_pose(&state.pose());
+                let omega = self.spin.omega(t);
+                let phase = self.robot.phase_after(&self.spin.turned(t));
+                Ok((loads.response(&phase)?, omega))
+            };
         let sample = |t: f64, state: &FreeState, response: &PhaseResponse, omega: &[f64]| {
             let l = response.loads(omega);
             FreeSample {
@@ -195,7 +211,7 @@ impl FreeModel {
             }
         };
         let mut frames = Vec::new();
-        let (response, omega) = evaluate(loads, 0.0)?;
+        let (response, omega) = evaluate(loads, 0.0, &state)?;
         if frame_every > 0 {
             frames.push(self.frame(0.0, &state, &response, &omega));
         }
@@ -208,7 +224,7 @@ impl FreeModel {
         for n in 1..=steps {
             let t = (n as f64 * dt).min(self.time.duration);
             let h = t - (n - 1) as f64 * dt;
-            let (response, omega) = evaluate(loads, t)?;
+            let (response, omega) = evaluate(loads, t, &state)?;
             state = self.advance(&state, &response, &omega, h, t)?;
             if n % self.time.output_every == 0 || n == steps {
                 samples.push(sample(t, &state, &response, &omega));

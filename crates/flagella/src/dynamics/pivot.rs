@@ -7,7 +7,10 @@
 //!   the COG in the `x_B z_B` plane);
 //! * `c = D_r,y + D_t,x p_z^2 + D_t,z p_x^2` from the head's drag (paper coupling: the fitted
 //!   `C_r 8 pi mu h^3 + C_t 6 pi mu r_h |p|^2` of the cylinder) or, coupled, the head-only
-//!   drag plus the flagella's own resistance `K_{yy}` to rotation about the pivot;
+//!   drag plus the flagella's own resistance `K_{yy}` to rotation about the pivot; with the
+//!   head as a surface (`[head] hydrodynamics = "surface"`) the head's share of the robot's
+//!   resistance about the pivot, `K_head,yy`, replaces the drag, and the torque of the flow
+//!   the flagella drive on the head joins `tau`;
 //! * `tau(t)` the exact `y_B` torque about the pivot of the spin-induced flagellar forces of
 //!   all flagella. The paper's approximation, point forces at the flagella's axes
 //!   (`((f1 - f2) x d/2)_y` for its pair), is reported beside it.
@@ -111,7 +114,13 @@ impl PivotModel {
         self.robot.head.inertia[1] + self.robot.head.mass * (p.x * p.x + p.z * p.z)
     }
 
-    /// Head damping about the pivot axis (N m s).
+    /// The robot's pose at pitch `beta`: body to inertial, `x_I = R_y(beta) (x_B - p)`.
+    pub fn pose(&self, beta: f64) -> nalgebra::Isometry3<f64> {
+        let rotation = nalgebra::UnitQuaternion::from_axis_angle(&Vec3::y_axis(), beta);
+        nalgebra::Isometry3::from_parts((-(rotation * self.setup.pivot)).into(), rotation)
+    }
+
+    /// Head damping about the pivot axis (N m s) of the drag model.
     pub fn head_damping(&self) -> f64 {
         let coupled = self.coupling == Coupling::Coupled;
         let p = self.setup.pivot;
@@ -124,7 +133,10 @@ impl PivotModel {
         let loads = response.loads(omega);
         let tau = loads.torque.iter().fold(0.0, |s, t| s + t.y);
         let flagella = response.resistance.map_or(0.0, |k| k[(4, 4)]);
-        (tau, self.head_damping() + flagella)
+        match &response.head {
+            Some(head) => (tau + loads.head.1.y, head.resistance[(4, 4)] + flagella),
+            None => (tau, self.head_damping() + flagella),
+        }
     }
 
     /// The paper's approximate tail torque about `y_B`: each flagellum's force applied at
@@ -203,11 +215,11 @@ impl PivotModel {
 
     /// The snapshot at pitch `beta`: the inertial origin is the pivot, `x_I = R_y(beta) (x_B - p)`.
     pub fn frame(&self, time: f64, beta: f64, response: &PhaseResponse, omega: &[f64]) -> Frame {
-        let rotation = nalgebra::UnitQuaternion::from_axis_angle(&Vec3::y_axis(), beta);
+        let pose = self.pose(beta);
         Frame {
             time,
-            rotation,
-            translation: -(rotation * self.setup.pivot),
+            rotation: pose.rotation,
+            translation: pose.translation.vector,
             filaments: response.filaments.clone(),
             densities: response.densities(omega),
         }
@@ -241,13 +253,18 @@ impl PivotModel {
         self.validate()?;
         let steps = self.time.steps();
         let dt = self.time.dt;
-        let evaluate =
-            |loads: &mut dyn LoadProvider, t: f64| -> Result<(PhaseResponse, Vec<f64>, PitchCoefficients)> {
-                let omega = self.spin.omega(t);
-                let response = loads.response(&self.robot.phase_after(&self.spin.turned(t)))?;
-                let coefficients = self.coefficients(&response, &omega, 0.0);
-                Ok((response, omega, coefficients))
-            };
+        // With a wall the loads depend on the pitch: the new level's use the pitch of the
+        // current one (lagged by a step).
+        let evaluate = |loads: &mut dyn LoadProvider,
+                        t: f64,
+                        beta: f64|
+         -> Result<(PhaseResponse, Vec<f64>, PitchCoefficients)> {
+            loads.set_pose(&self.pose(beta));
+            let omega = self.spin.omega(t);
+            let response = loads.response(&self.robot.phase_after(&self.spin.turned(t)))?;
+            let coefficients = self.coefficients(&response, &omega, 0.0);
+            Ok((response, omega, coefficients))
+        };
         let record =
             |t: f64, state: &PitchState, response: &PhaseResponse, omega: &[f64], c: &PitchCoefficients| {
                 let l = response.loads(omega);
@@ -264,7 +281,7 @@ impl PivotModel {
                     damping: c.damping,
                 }
             };
-        let (mut response, mut omega, mut coefficients) = evaluate(loads, 0.0)?;
+        let (mut response, mut omega, mut coefficients) = evaluate(loads, 0.0, self.setup.initial_pitch)?;
         let mut state = self.initial_state(&coefficients);
         let mut samples = vec![record(0.0, &state, &response, &omega, &coefficients)];
         let mut frames = Vec::new();
@@ -275,7 +292,7 @@ impl PivotModel {
         for n in 1..=steps {
             let t = (n as f64 * dt).min(self.time.duration);
             let h = t - (n - 1) as f64 * dt;
-            let (new_response, new_omega, new_coefficients) = evaluate(loads, t)?;
+            let (new_response, new_omega, new_coefficients) = evaluate(loads, t, state.beta)?;
             let next = self.advance(previous, state, &coefficients, &new_coefficients, h, t)?;
             previous = Some(state);
             state = next;
@@ -311,6 +328,7 @@ impl PivotModel {
         let mut torque = Vec::new();
         let mut damping = Vec::new();
         let mut thrust = vec![0.0; n];
+        let mut head_thrust = 0.0;
         let mut push = |response: &PhaseResponse, this: &Self| {
             let (t, c) = this.torque_and_damping(response, omega);
             torque.push(t);
@@ -319,6 +337,7 @@ impl PivotModel {
             for (sum, f) in thrust.iter_mut().zip(&l.force) {
                 *sum += f.z;
             }
+            head_thrust += l.head.0.z;
         };
         let largest = omega.iter().fold(0.0f64, |m, w| m.max(w.abs()));
         let equal = omega
@@ -382,6 +401,7 @@ impl PivotModel {
             torque_over_damping: mean(&weighted),
             inverse_damping: mean(&inverse_damping),
             thrust: thrust.iter().map(|t| t / count).collect(),
+            head_thrust: head_thrust / count,
         })
     }
 
@@ -428,6 +448,9 @@ pub struct PeriodAverage {
     pub inverse_damping: f64,
     /// Mean thrust (`z_B` force on the body) of each flagellum (N).
     pub thrust: Vec<f64>,
+    /// Mean `z_B` force on the head surface from the flow the flagella drive (N; zero for
+    /// the drag model).
+    pub head_thrust: f64,
 }
 
 /// The analytic steady state.

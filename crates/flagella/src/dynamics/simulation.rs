@@ -69,6 +69,8 @@ pub struct Simulation {
     pub time: TimeStepping,
     /// A ParaView snapshot every this many steps (0: none).
     pub frame_every: usize,
+    /// A no-slip plane wall, inertial frame (`[wall]`; docs/bodies.md).
+    pub wall: Option<crate::hydro::wall::Wall>,
 }
 
 /// What a run produced.
@@ -159,6 +161,7 @@ impl Simulation {
                 output_every: 1,
             },
             frame_every: 0,
+            wall: None,
         }
     }
 
@@ -208,6 +211,7 @@ impl Simulation {
             self.segment_length,
             request,
         )
+        .with_wall(self.wall)
     }
 
     /// The fastest exact load provider of this simulation's motor schedule for `request`.

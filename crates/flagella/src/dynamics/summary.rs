@@ -80,6 +80,10 @@ pub struct PivotSummary {
     /// Period-averaged thrust (`z_B` force on the body) of each flagellum (N).
     #[serde(rename = "mean_thrust_N")]
     pub mean_thrust: Vec<f64>,
+    /// Period-averaged `z_B` force on the head surface from the flow the flagella drive (N;
+    /// only with `[head] hydrodynamics = "surface"`).
+    #[serde(rename = "mean_head_force_z_N", skip_serializing_if = "Option::is_none")]
+    pub mean_head_force_z: Option<f64>,
     /// Period-averaged driving torque about the pivot, `y_B` (N m).
     #[serde(rename = "mean_torque_y_N_m")]
     pub mean_torque_y: f64,
@@ -161,6 +165,8 @@ pub fn pivot_summary(
     let last = last_window(samples, window);
     let mean = |f: &dyn Fn(&PivotSample) -> f64| last.iter().map(|s| f(s)).sum::<f64>() / last.len() as f64;
     let steady_simulated = mean(&|s| s.beta);
+    // With a wall, the period average at the final pitch.
+    super::loads::LoadProvider::set_pose(loads, &model.pose(samples.last().map_or(0.0, |s| s.beta)));
     let average = model.period_average(loads, &omega_end, 64)?;
     let steady = model.steady_state(&average);
     let (steady_analytic, time_constant, steady_error) = match &steady {
@@ -185,6 +191,7 @@ pub fn pivot_summary(
         steady_torque_balance:
             "m g r_m sin(beta_ss) = <tau / c> / <1 / c> (period averages over the spin phase)",
         mean_thrust: average.thrust.clone(),
+        mean_head_force_z: model.robot.head.is_surface().then_some(average.head_thrust),
         mean_torque_y: average.torque_y,
         torque_oscillation_amplitude: average.torque_amplitude,
         mean_torque_y_simulated_window: mean(&|s| s.torque.iter().fold(0.0, |a, t| a + t.y)),

@@ -67,6 +67,16 @@ impl Wall {
         })
     }
 
+    /// The same wall in another frame, `x' = frame * x` (e.g. the inertial wall in the body
+    /// frame of a moving robot).
+    pub fn transformed(&self, frame: &nalgebra::Isometry3<f64>) -> Result<Wall> {
+        Wall::new(
+            frame.transform_point(&self.point.into()).coords,
+            frame.rotation * self.normal,
+            "wall",
+        )
+    }
+
     /// Signed distance of `x` from the wall, positive in the fluid (m).
     pub fn height(&self, x: &Vec3) -> f64 {
         (x - self.point).dot(&self.normal)

@@ -12,13 +12,14 @@
 //! 8 pi mu u(x) = sum_k (A1 f_k + A2 f_{k+1}) + sum_q S_eps(x - X_q) f_q w_q
 //! ```
 //!
-//! Points inside the head are set to zero (the fluid there is not physical).
+//! Points inside the head, and beyond the wall (`[wall]`, given here in the body frame),
+//! are set to zero (the fluid there is not physical).
 
 use crate::body::head::HeadShape;
 use crate::body::Robot;
-use crate::config::DEFAULT_EPSILON_OVER_CELL;
-use crate::geometry::{Body, BodyShape, Filament};
+use crate::geometry::{Body, Filament};
 use crate::hydro::scene::{Scene, SceneSystem, SceneVelocities};
+use crate::hydro::wall::Wall;
 use crate::hydro::RssOptions;
 use crate::{FlagellaError, Result, Vec3};
 
@@ -63,36 +64,17 @@ pub struct FlowField {
     pub head: Body,
 }
 
-/// The head as a body surface at resolution `resolution`.
+/// The head as a body surface at resolution `resolution` ([`HeadShape::surface_body`]).
 pub fn head_body(shape: &HeadShape, resolution: usize) -> Body {
-    let shape = match *shape {
-        HeadShape::Cylinder { radius, height } => BodyShape::Cylinder { radius, height },
-        HeadShape::Sphere { radius } => BodyShape::Sphere { radius },
-        HeadShape::Spheroid {
-            semi_major,
-            semi_minor,
-        } => BodyShape::Spheroid {
-            semi_major,
-            semi_minor,
-        },
-    };
-    let mut body = Body {
-        shape,
-        center: Vec3::zeros(),
-        axis: Vec3::z(),
-        resolution,
-        refinement: crate::geometry::surface::DEFAULT_REFINEMENT,
-        epsilon: 1.0,
-    };
-    body.epsilon = DEFAULT_EPSILON_OVER_CELL * body.cell_size();
-    body
+    shape.surface_body(resolution)
 }
 
 /// Largest number of grid points along one axis.
 pub const MAX_POINTS_PER_AXIS: usize = 200;
 
 /// The flow around `robot` held at rest at time `time` (s), on a grid of about `points`
-/// points along the robot's length, covering the robot with a margin of one head size.
+/// points along the robot's length, covering the robot with a margin of one head size; the
+/// head a surface at its `resolution`, `wall` (body frame) a no-slip plane.
 pub fn robot_flow(
     robot: &Robot,
     options: &RssOptions,
@@ -100,6 +82,7 @@ pub fn robot_flow(
     segment_length: f64,
     time: f64,
     points: usize,
+    wall: Option<Wall>,
 ) -> Result<FlowField> {
     crate::limits::require_in("flow.time", time, 0.0, 1e9, "s")?;
     if !(4..=MAX_POINTS_PER_AXIS).contains(&points) {
@@ -111,8 +94,9 @@ pub fn robot_flow(
     }
     let turned: Vec<f64> = robot.flagella.iter().map(|f| f.motor.turned(time)).collect();
     let filaments = robot.flagella_at(&robot.phase_after(&turned), segment_length)?;
-    let head = head_body(&robot.head.shape, 6);
-    let scene = Scene::new(&filaments, std::slice::from_ref(&head), None, options)?;
+    let head = robot.head.surface_body();
+    let scene = Scene::new(&filaments, std::slice::from_ref(&head), wall, options)
+        .map_err(crate::dynamics::loads::scene::run_config_field)?;
     let system = SceneSystem::new(scene, options, viscosity, faer::Par::Seq)?;
     let spin = SceneVelocities {
         filaments: robot
@@ -151,7 +135,7 @@ pub fn robot_flow(
     let grid_points = grid.points();
     let mut velocity = system.velocity(&forces, &grid_points);
     for (u, x) in velocity.iter_mut().zip(&grid_points) {
-        if head.contains(x, 0.0) {
+        if head.contains(x, 0.0) || wall.is_some_and(|w| w.height(x) <= 0.0) {
             *u = Vec3::zeros();
         }
     }

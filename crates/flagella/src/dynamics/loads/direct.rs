@@ -1,10 +1,13 @@
-//! The direct load provider: discretise, assemble and factorise at the requested phases.
+//! The direct load provider: discretise, assemble and factorise at the requested phases
+//! (and, with a wall, the robot's pose).
 
-use super::{phase_response_from, LoadProvider, LoadRequest, PhaseResponse};
+use super::{phase_response_from, scene_response, LoadProvider, LoadRequest, PhaseResponse};
 use crate::body::Robot;
 use crate::hydro::solver::HydroTiming;
+use crate::hydro::wall::Wall;
 use crate::hydro::HydroModel;
 use crate::Result;
+use nalgebra::Isometry3;
 
 /// The direct path: a fresh hydrodynamic solve at every new set of phases (the last one is
 /// kept, so a robot whose flagella do not turn costs one solve for a whole run).
@@ -20,8 +23,12 @@ pub struct DirectLoads {
     pub segment_length: f64,
     /// Reference point and options.
     pub request: LoadRequest,
+    /// A no-slip plane wall, inertial frame.
+    pub wall: Option<Wall>,
+    /// The robot's pose (body to inertial frame), for the wall.
+    pose: Isometry3<f64>,
     checked: bool,
-    last: Option<(Vec<f64>, PhaseResponse)>,
+    last: Option<(Vec<f64>, Isometry3<f64>, PhaseResponse)>,
     timing: HydroTiming,
 }
 
@@ -41,10 +48,23 @@ impl DirectLoads {
             viscosity,
             segment_length,
             request,
+            wall: None,
+            pose: Isometry3::identity(),
             checked: !request.check_condition,
             last: None,
             timing: HydroTiming::default(),
         }
+    }
+
+    /// The same provider with a no-slip plane `wall` (inertial frame) in the solve.
+    pub fn with_wall(mut self, wall: Option<Wall>) -> Self {
+        self.wall = wall;
+        self
+    }
+
+    /// Whether the solve is that of a scene (head surface or wall, [`scene_response`]).
+    pub fn uses_scene(&self) -> bool {
+        self.robot.head.is_surface() || self.wall.is_some()
     }
 
     /// The response at `phase` with the condition number estimated (whatever the request).
@@ -59,6 +79,21 @@ impl DirectLoads {
             check_condition: check,
             ..self.request
         };
+        if self.uses_scene() {
+            let wall = match &self.wall {
+                Some(w) => Some(w.transformed(&self.pose.inverse())?),
+                None => None,
+            };
+            return scene_response(
+                &self.robot,
+                &self.model,
+                self.viscosity,
+                self.segment_length,
+                phase,
+                &request,
+                wall,
+            );
+        }
         phase_response_from(
             &self.robot,
             &self.model,
@@ -66,23 +101,27 @@ impl DirectLoads {
             self.segment_length,
             phase,
             &request,
-            self.last.as_ref().map(|(_, r)| r),
+            self.last.as_ref().map(|(_, _, r)| r),
         )
     }
 }
 
 impl LoadProvider for DirectLoads {
     fn response(&mut self, phase: &[f64]) -> Result<PhaseResponse> {
-        if let Some((p, r)) = &self.last {
-            if p.as_slice() == phase {
+        if let Some((p, pose, r)) = &self.last {
+            if p.as_slice() == phase && (self.wall.is_none() || *pose == self.pose) {
                 return Ok(r.clone());
             }
         }
         let r = self.solve(phase, !self.checked)?;
         self.timing.accumulate(&r.timing);
         self.checked = true;
-        self.last = Some((phase.to_vec(), r.clone()));
+        self.last = Some((phase.to_vec(), self.pose, r.clone()));
         Ok(r)
+    }
+
+    fn set_pose(&mut self, pose: &Isometry3<f64>) {
+        self.pose = *pose;
     }
 
     fn hydro_timing(&self) -> HydroTiming {

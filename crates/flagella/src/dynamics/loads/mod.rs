@@ -15,11 +15,18 @@
 //! Providers ([`LoadProvider`]): [`DirectLoads`] solves at every call (caching the last
 //! phases); [`TabulatedLoads`] interpolates a spectral table along the line of the phase
 //! torus that the motors follow; [`provider_for`] picks the fastest exact one.
+//!
+//! With the head as a surface (`[head] hydrodynamics = "surface"`) or a wall, the solve is
+//! that of [`crate::hydro::scene`] ([`scene`]): the response then also holds the head's
+//! loads and its share of the resistance ([`HeadLoads`]), and with a wall it depends on the
+//! robot's pose ([`LoadProvider::set_pose`]).
 
 mod direct;
+pub mod scene;
 mod tabulated;
 
 pub use direct::DirectLoads;
+pub use scene::{scene_response, HeadLoads};
 pub use tabulated::{provider_for, PhaseLine, TabulatedLoads};
 
 use crate::body::Robot;
@@ -58,6 +65,9 @@ pub struct PhaseResponse {
     pub condition: Option<f64>,
     /// Time the hydrodynamic solve took (zero for interpolated responses).
     pub timing: HydroTiming,
+    /// The head surface's loads and resistance (`hydrodynamics = "surface"`; `None` for the
+    /// drag model).
+    pub head: Option<HeadLoads>,
 }
 
 /// The loads of every flagellum for given spin rates.
@@ -67,14 +77,17 @@ pub struct Loads {
     pub force: Vec<Vec3>,
     /// Torque on the body from each flagellum about the reference (N m), body frame.
     pub torque: Vec<Vec3>,
+    /// Force and torque on the head surface from the flow the flagella drive (N, N m; zero
+    /// for the drag model).
+    pub head: (Vec3, Vec3),
 }
 
 impl Loads {
-    /// Sum over the flagella: (force, torque).
+    /// Sum over the flagella and the head surface: (force, torque).
     pub fn total(&self) -> (Vec3, Vec3) {
         (
-            self.force.iter().fold(Vec3::zeros(), |s, f| s + f),
-            self.torque.iter().fold(Vec3::zeros(), |s, t| s + t),
+            self.force.iter().fold(self.head.0, |s, f| s + f),
+            self.torque.iter().fold(self.head.1, |s, t| s + t),
         )
     }
 }
@@ -96,7 +109,14 @@ impl PhaseResponse {
                 torque[i] += *w * self.torque[i][j];
             }
         }
-        Loads { force, torque }
+        let mut head = (Vec3::zeros(), Vec3::zeros());
+        if let Some(h) = &self.head {
+            for (j, w) in omega.iter().enumerate() {
+                head.0 += *w * h.force[j];
+                head.1 += *w * h.torque[j];
+            }
+        }
+        Loads { force, torque, head }
     }
 
     /// Force densities on the fluid for spin rates `omega`, per flagellum (N/m).
@@ -221,6 +241,7 @@ pub fn response_from_system(
         filaments,
         condition: system.condition_estimate(),
         timing: system.timing(),
+        head: None,
     })
 }
 
@@ -233,4 +254,8 @@ pub trait LoadProvider {
     fn hydro_timing(&self) -> HydroTiming {
         HydroTiming::default()
     }
+
+    /// Sets the robot's pose (body to inertial frame) for the responses that follow: only
+    /// a wall (fixed in the inertial frame) makes the body-frame loads depend on it.
+    fn set_pose(&mut self, _pose: &nalgebra::Isometry3<f64>) {}
 }

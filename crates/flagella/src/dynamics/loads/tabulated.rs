@@ -127,6 +127,11 @@ impl TabulatedLoads {
         let mut force = vec![vec![Vec3::zeros(); n]; n];
         let mut torque = vec![vec![Vec3::zeros(); n]; n];
         let mut resistance = first.resistance.map(|_| Mat6::zeros());
+        let mut head = first.head.as_ref().map(|h| super::HeadLoads {
+            force: vec![Vec3::zeros(); h.force.len()],
+            torque: vec![Vec3::zeros(); h.torque.len()],
+            resistance: Mat6::zeros(),
+        });
         let mut density = first.density.clone();
         for d in density.iter_mut() {
             for f in d.iter_mut() {
@@ -146,6 +151,13 @@ impl TabulatedLoads {
             if let (Some(acc), Some(k)) = (resistance.as_mut(), r.resistance) {
                 *acc += *wm * k;
             }
+            if let (Some(acc), Some(h)) = (head.as_mut(), r.head.as_ref()) {
+                for j in 0..h.force.len() {
+                    acc.force[j] += *wm * h.force[j];
+                    acc.torque[j] += *wm * h.torque[j];
+                }
+                acc.resistance += *wm * h.resistance;
+            }
             for (dj, rj) in density.iter_mut().zip(&r.density) {
                 for (di, ri) in dj.iter_mut().zip(rj) {
                     for (a, b) in di.iter_mut().zip(ri) {
@@ -162,6 +174,7 @@ impl TabulatedLoads {
             filaments: self.direct.robot.flagella_at(phase, self.direct.segment_length)?,
             condition: first.condition,
             timing: Default::default(),
+            head,
         })
     }
 }
@@ -180,11 +193,15 @@ impl LoadProvider for TabulatedLoads {
     fn hydro_timing(&self) -> crate::hydro::solver::HydroTiming {
         self.direct.hydro_timing()
     }
+
+    fn set_pose(&mut self, pose: &nalgebra::Isometry3<f64>) {
+        self.direct.set_pose(pose);
+    }
 }
 
 /// The fastest exact provider for a run with `spin`: a table along the phase line when the
 /// motors keep one sign pattern of one schedule for the whole run, the direct solve
-/// otherwise.
+/// otherwise (always with a wall: the loads then depend on the robot's pose too).
 pub fn provider_for(
     direct: DirectLoads,
     spin: &SpinSchedule,
@@ -196,6 +213,9 @@ pub fn provider_for(
         .iter()
         .map(|f| f.design.handedness.chirality())
         .collect();
+    if direct.wall.is_some() {
+        return Ok(Box::new(direct));
+    }
     let line = spin
         .sign_pattern()
         .and_then(|signs| PhaseLine::new(&direct.robot.initial_phases(), &signs, &chirality));

@@ -63,6 +63,13 @@ pub(crate) fn evaluate_config(
     phase_samples: usize,
 ) -> Result<Vec<(String, f64)>> {
     let problem = config.build()?;
+    if problem.wall.is_some() {
+        return Err(FlagellaError::invalid(
+            "wall",
+            "given",
+            "sweeps evaluate robots without a wall (run `flagella run` for a robot near a wall)",
+        ));
+    }
     let setup = match &problem.setup {
         Setup::Pivot(s) => s.clone(),
         Setup::Free(_) | Setup::Clamped => {
