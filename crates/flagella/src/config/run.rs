@@ -140,6 +140,9 @@ pub struct RunConfig {
     /// `flagella modes`.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub modes: Option<ModesConfig>,
+    /// A no-slip plane wall, inertial frame (docs/bodies.md).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub wall: Option<super::WallConfig>,
 }
 
 pub use crate::dynamics::simulation::Setup;
@@ -180,6 +183,8 @@ pub struct RunProblem {
     pub setup: Setup,
     /// Elastic flagella (`[flagellum.elastic]`, one per flagellum), empty when rigid.
     pub elastic: Vec<crate::elastic::ElasticFlagellum>,
+    /// A no-slip plane wall, inertial frame.
+    pub wall: Option<crate::hydro::wall::Wall>,
 }
 
 impl RunConfig {
@@ -364,8 +369,20 @@ impl RunConfig {
             SetupName::Clamped => Setup::Clamped,
         };
         let elastic = super::elastic::elastic_flagella(&self.flagellum)?;
+        let model = self.discretization.model(self.model)?;
+        let wall = self.wall.as_ref().map(|w| w.wall()).transpose()?;
+        if robot.head.is_surface() || wall.is_some() {
+            crate::dynamics::loads::scene::scene_options(&model)?;
+            super::run_wall::check_clearance(
+                &robot,
+                &setup,
+                wall.as_ref(),
+                self.discretization.segment_length,
+            )?;
+        }
         Ok(RunProblem {
-            model: self.discretization.model(self.model)?,
+            model,
+            wall,
             coupling: self.coupling,
             viscosity: self.fluid.viscosity,
             density: self.fluid.density,
@@ -395,6 +412,7 @@ impl RunProblem {
             time: self.time,
             frame_every: self.vtk_every,
             elastic: self.elastic.clone(),
+            wall: self.wall,
         }
     }
 }

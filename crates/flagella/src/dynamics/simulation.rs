@@ -73,6 +73,8 @@ pub struct Simulation {
     /// Elastic flagella: one description per flagellum (`[flagellum.elastic]`), or empty for
     /// rigid flagella (docs/elastic.md).
     pub elastic: Vec<ElasticFlagellum>,
+    /// A no-slip plane wall, inertial frame (`[wall]`; docs/bodies.md).
+    pub wall: Option<crate::hydro::wall::Wall>,
 }
 
 /// What a run produced.
@@ -164,6 +166,7 @@ impl Simulation {
             },
             frame_every: 0,
             elastic: Vec::new(),
+            wall: None,
         }
     }
 
@@ -213,6 +216,7 @@ impl Simulation {
             self.segment_length,
             request,
         )
+        .with_wall(self.wall)
     }
 
     /// The fastest exact load provider of this simulation's motor schedule for `request`.
