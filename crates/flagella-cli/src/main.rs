@@ -7,7 +7,7 @@ mod output;
 mod progress;
 mod stdout;
 
-use clap::{Parser, Subcommand};
+use clap::{CommandFactory, Parser, Subcommand};
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -25,6 +25,14 @@ struct Cli {
     /// Runs that need more are refused before they start, naming the key to change.
     #[arg(long, global = true, value_name = "GB")]
     max_memory: Option<f64>,
+    /// Print the verb's machine-readable summary (JSON, docs/outputs.md) on stdout and nothing
+    /// else there; progress and messages stay on stderr.
+    #[arg(long, global = true)]
+    json: bool,
+    /// Worker threads; default SLURM_CPUS_PER_TASK, else the number of CPUs. Results do not
+    /// depend on it.
+    #[arg(long, global = true, value_name = "N")]
+    threads: Option<usize>,
     #[command(subcommand)]
     command: Command,
 }
@@ -35,6 +43,9 @@ enum Command {
     Resistance {
         /// TOML configuration (see examples/table1_flagellum.toml).
         config: PathBuf,
+        /// Also write resistance.json into this directory.
+        #[arg(long)]
+        out: Option<PathBuf>,
     },
     /// Simulate the robot (default: the paper's robot on the pivot, counter-rotating at
     /// 20.94 rad/s) and write timeseries.csv, summary.json, plots and a ParaView series.
@@ -59,9 +70,9 @@ enum Command {
     Modes {
         /// TOML configuration; the paper robot if absent.
         config: Option<PathBuf>,
-        /// Print JSON instead of a table.
+        /// Also write modes.json into this directory.
         #[arg(long)]
-        json: bool,
+        out: Option<PathBuf>,
     },
     /// Evaluate a grid over config parameters (docs/sweeps.md): one file per point under
     /// DIR/points, resumable; an unsharded sweep is merged into DIR/results.csv at the end.
@@ -75,9 +86,6 @@ enum Command {
         /// SLURM_ARRAY_TASK_ID and SLURM_ARRAY_TASK_COUNT (or _MIN/_MAX).
         #[arg(long, value_name = "I/K")]
         shard: Option<String>,
-        /// Worker threads; default SLURM_CPUS_PER_TASK, else the number of CPUs.
-        #[arg(long)]
-        threads: Option<usize>,
     },
     /// Regenerate the paper's figures (CSV with units, PNG, SVG), report.md (the paper's claims
     /// checked against our numbers) and figures.json; the parameter grids resume from
@@ -113,9 +121,15 @@ enum Command {
     Merge {
         /// Sweep output directory.
         dir: PathBuf,
-        /// Directory to write results.csv and results.json into; default DIR.
+        /// Directory to write results.csv and results.json into (a directory, like every
+        /// verb's --out); default DIR.
         #[arg(long)]
         out: Option<PathBuf>,
+    },
+    /// Print a shell completion script: `flagella completions bash > ~/.local/share/bash-completion/completions/flagella`.
+    Completions {
+        /// The shell.
+        shell: clap_complete::Shell,
     },
 }
 
@@ -128,17 +142,32 @@ fn main() -> ExitCode {
         }
         flagella::limits::set_memory_limit(Some((gb * 1e9) as u64));
     }
+    let threads = match cli.threads {
+        Some(0) => {
+            eprintln!("--threads must be at least 1");
+            return ExitCode::from(2);
+        }
+        Some(n) => Some(n),
+        None => match flagella::studies::sweep::threads_from_env() {
+            Ok(n) => n,
+            Err(e) => {
+                eprintln!("{e}");
+                return ExitCode::from(2);
+            }
+        },
+    };
+    if let Some(n) = threads {
+        // The first and only global pool: it cannot already exist.
+        let _ = rayon::ThreadPoolBuilder::new().num_threads(n).build_global();
+    }
     let result = match &cli.command {
-        Command::Resistance { config } => commands::resistance::run(config),
+        Command::Resistance { config, out } => commands::resistance::run(config, out.as_deref()),
         Command::Run { config, out } => commands::run::run(config.as_deref(), out),
         Command::Control { config, out } => commands::control::run(config.as_deref(), out),
-        Command::Modes { config, json } => commands::modes::run(config.as_deref(), *json),
-        Command::Sweep {
-            sweep,
-            out,
-            shard,
-            threads,
-        } => commands::sweep::run(sweep, out.as_deref(), shard.as_deref(), *threads),
+        Command::Modes { config, out } => commands::modes::run(config.as_deref(), out.as_deref()),
+        Command::Sweep { sweep, out, shard } => {
+            commands::sweep::run(sweep, out.as_deref(), shard.as_deref(), threads)
+        }
         Command::Figures { only, out } => commands::figures::run(only.as_deref(), out),
         Command::Flow {
             config,
@@ -147,7 +176,13 @@ fn main() -> ExitCode {
             points,
         } => commands::flow::run(config.as_deref(), out, *time, *points),
         Command::Merge { dir, out } => commands::sweep::merge(dir, out.as_deref()),
+        Command::Completions { shell } => {
+            let mut text = Vec::new();
+            clap_complete::generate(*shell, &mut Cli::command(), "flagella", &mut text);
+            Ok(output::Report::text(String::from_utf8_lossy(&text).into_owned()))
+        }
     };
+    let result = result.and_then(|report| report.print(cli.json));
     match result {
         Ok(()) => ExitCode::SUCCESS,
         Err(report) => {

@@ -27,6 +27,9 @@
 //! `crates/flagella/tests/figure_maps.rs` on a coarse grid and by the full run reported in
 //! the figure report.)
 
+mod common;
+
+use common::outputs_doc::{check, csv_names, json_file_names};
 use flagella::body::{FlagellumDesign, Robot};
 use flagella::hydro::pair::PairSolver;
 use flagella::hydro::totals::{total_force, total_torque};
@@ -123,6 +126,18 @@ fn generate(names: &str) -> PathBuf {
         out.join(format!("report_{label}.md")).exists() && out.join(format!("figures_{label}.json")).exists(),
         "report_{label}.md"
     );
+    // Every column of every CSV and every summary key are documented in docs/outputs.md.
+    for entry in std::fs::read_dir(&out).unwrap() {
+        let path = entry.unwrap().path();
+        if path.extension().is_some_and(|e| e == "csv") {
+            let file = path.file_name().unwrap().to_string_lossy().into_owned();
+            check(&format!("`figures`: `{file}`"), &csv_names(&path));
+        }
+    }
+    check(
+        "`figures`: `figures.json`",
+        &json_file_names(&out.join(format!("figures_{label}.json"))),
+    );
     out
 }
 
@@ -174,9 +189,9 @@ fn fig4_mode_signs() {
 fn fig5cd_interaction_ratios_and_torque_trend() {
     let out = generate("fig5c_torque_vs_spacing,fig5d_thrust_vs_spacing");
     let d = read_csv(&out.join("fig5d_thrust_vs_spacing.csv"));
-    let x = col(&d, "d_over_r_1");
-    let counter = col(&d, "thrust_ratio_counter_over_isolated_1");
-    let co = col(&d, "thrust_ratio_co_over_isolated_1");
+    let x = col(&d, "d_over_r_dimensionless");
+    let counter = col(&d, "thrust_ratio_counter_over_isolated_dimensionless");
+    let co = col(&d, "thrust_ratio_co_over_isolated_dimensionless");
     assert!(x[0] < 2.5 && *x.last().unwrap() >= 19.9);
     // Interaction escalates the counter-rotating thrust and reduces the co-rotating one.
     assert!(counter.iter().all(|r| *r > 1.0), "{counter:?}");
@@ -190,13 +205,13 @@ fn fig5cd_interaction_ratios_and_torque_trend() {
     }
     assert!(counter[0] > 1.5 && co[0] < 0.8, "strong interaction at small d/R");
     let c = read_csv(&out.join("fig5c_torque_vs_spacing.csv"));
-    let t = col(&c, "t_bar_abs_1");
+    let t = col(&c, "t_bar_abs_dimensionless");
     assert!(
         t.windows(2).all(|w| w[1] > w[0]),
         "T_bar increases with d/R: {t:?}"
     );
     // The paper's (f1 - f2) d/2 overestimates, less so as d grows.
-    let ratio = col(&c, "approx_over_exact_1");
+    let ratio = col(&c, "approx_over_exact_dimensionless");
     assert!(ratio.iter().all(|r| *r > 1.0) && ratio[0] > *ratio.last().unwrap());
 }
 
@@ -241,7 +256,7 @@ fn fig6_steady_pitch_balances_an_independently_solved_torque() {
     // Fewer turns (larger lambda/l at fixed lambda) give less torque: a falling trend (not
     // strictly monotonic: a non-integer number of turns changes the end's orientation).
     let d = read_csv(&out.join("fig6d_steady_vs_pitch.csv"));
-    let x = col(&d, "lambda_over_l_1");
+    let x = col(&d, "lambda_over_l_dimensionless");
     let b = col(&d, "steady_pitch_deg");
     let (mx, mb) = (
         x.iter().sum::<f64>() / x.len() as f64,
@@ -261,12 +276,12 @@ fn fig_rss_forces_are_periodic_and_opposite() {
     let shift = (period / dt).round() as usize;
     assert!(t.len() > 2 * shift && (t[shift] - period).abs() < 1e-9);
     for name in [
-        "f1_bar_x_1",
-        "f1_bar_y_1",
-        "f1_bar_z_1",
-        "f2_bar_x_1",
-        "f2_bar_y_1",
-        "f2_bar_z_1",
+        "f1_bar_x_dimensionless",
+        "f1_bar_y_dimensionless",
+        "f1_bar_z_dimensionless",
+        "f2_bar_x_dimensionless",
+        "f2_bar_y_dimensionless",
+        "f2_bar_z_dimensionless",
     ] {
         let v = col(&c, name);
         let scale = v.iter().fold(0.0f64, |m, x| m.max(x.abs()));
@@ -279,9 +294,12 @@ fn fig_rss_forces_are_periodic_and_opposite() {
     }
     // Counter-rotation: opposite thrusts on average; the lateral forces oscillate.
     let mean = |v: &[f64]| v[..shift].iter().sum::<f64>() / shift as f64;
-    let (z1, z2) = (mean(col(&c, "f1_bar_z_1")), mean(col(&c, "f2_bar_z_1")));
+    let (z1, z2) = (
+        mean(col(&c, "f1_bar_z_dimensionless")),
+        mean(col(&c, "f2_bar_z_dimensionless")),
+    );
     assert!(z1 < 0.0 && z2 > 0.0 && ((z1 + z2) / z1).abs() < 1e-6);
-    let x1 = col(&c, "f1_bar_x_1");
+    let x1 = col(&c, "f1_bar_x_dimensionless");
     let amp = x1.iter().cloned().fold(f64::MIN, f64::max) - x1.iter().cloned().fold(f64::MAX, f64::min);
     assert!(amp > 0.1 * z1.abs(), "lateral force oscillates");
 }

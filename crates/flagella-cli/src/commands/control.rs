@@ -5,6 +5,7 @@
 //! (PNG + SVG) and, on the pivot, a ParaView series.
 
 use crate::diagnostics::load_config;
+use crate::output::Report;
 use crate::progress::bar;
 use flagella::config::{ControlConfig, ControlProblem};
 use flagella::control::session::{self, ControlOutcome};
@@ -19,18 +20,64 @@ pub fn load(path: Option<&Path>) -> miette::Result<(ControlConfig, ControlProble
 }
 
 /// Runs the verb.
-pub fn run(path: Option<&Path>, out: &Path) -> miette::Result<()> {
+pub fn run(path: Option<&Path>, out: &Path) -> miette::Result<Report> {
     let (config, problem) = load(path)?;
     let dir = OutputDir::create(out).map_err(|e| miette::miette!("{e}"))?;
-    write_outcome(&problem, dir.path()).map_err(|e| miette::miette!("{e:#}"))?;
+    let summary = write_outcome(&problem, dir.path()).map_err(|e| miette::miette!("{e:#}"))?;
     let text = config.used_toml(&problem).map_err(|e| miette::miette!("{e}"))?;
     run_files::write_config_used(dir.path(), &text).map_err(|e| miette::miette!("{e}"))?;
     dir.commit().map_err(|e| miette::miette!("{e}"))?;
     eprintln!("wrote {}", out.display());
-    Ok(())
+    let text = headline(&summary);
+    Ok(Report::new(summary, text))
 }
 
-fn write_outcome(problem: &ControlProblem, out: &Path) -> anyhow::Result<()> {
+/// The numbers a user looks at first (the rest is in `summary.json`).
+pub fn headline(summary: &serde_json::Value) -> String {
+    let number = |v: &serde_json::Value, unit: &str| {
+        v.as_f64()
+            .map_or("none".to_string(), |x| format!("{x:.4} {unit}"))
+    };
+    if summary["setup"] == "pivot" {
+        let mut text = format!(
+            "pivot, {}: peak spin rate {}, motor limits {}",
+            summary["controller"].as_str().unwrap_or(""),
+            number(&summary["metrics"]["peak_spin_rate_rad_s"], "rad/s"),
+            if summary["saturation_exceeded"] == true {
+                "exceeded"
+            } else {
+                "respected"
+            }
+        );
+        for (k, s) in summary["metrics"]["segments"]
+            .as_array()
+            .into_iter()
+            .flatten()
+            .enumerate()
+        {
+            let target = s["target_rad"].as_f64().unwrap_or(f64::NAN).to_degrees();
+            text.push_str(&format!(
+                "\nsegment {} ({}, target {target:.2} deg): settling time {}, overshoot {}, steady error {:.3} deg",
+                k + 1,
+                s["kind"].as_str().unwrap_or(""),
+                number(&s["settling_time_s"], "s"),
+                number(&s["overshoot_percent"], "%"),
+                s["steady_error_rad"].as_f64().unwrap_or(f64::NAN).to_degrees()
+            ));
+        }
+        text
+    } else {
+        format!(
+            "free: aligned at {} (final angle to the target {}), swim distance along the target {}, energy {}",
+            number(&summary["aligned_at_s"], "s"),
+            number(&summary["final_angle_to_target_deg"], "deg"),
+            number(&summary["swim_distance_along_target_m"], "m"),
+            number(&summary["energy_J"], "J")
+        )
+    }
+}
+
+fn write_outcome(problem: &ControlProblem, out: &Path) -> anyhow::Result<serde_json::Value> {
     let progress = bar(problem.run.time.steps() as u64, "control");
     let outcome =
         session::run(problem, &mut |n, _| progress.set_position(n as u64)).map_err(anyhow::Error::msg)?;
@@ -46,10 +93,11 @@ fn write_outcome(problem: &ControlProblem, out: &Path) -> anyhow::Result<()> {
     let n = problem.run.robot.count();
     match &outcome {
         ControlOutcome::Pivot { summary, .. } => {
-            pivot_plots(out, &table, summary["controller"].as_str().unwrap_or(""), n)
+            pivot_plots(out, &table, summary["controller"].as_str().unwrap_or(""), n)?
         }
-        ControlOutcome::Free { .. } => free_plots(out, &table, n),
+        ControlOutcome::Free { .. } => free_plots(out, &table, n)?,
     }
+    Ok(outcome.summary().clone())
 }
 
 /// Column `y` against `time_s`, times `scale`.
@@ -173,5 +221,5 @@ fn free_plots(out: &Path, table: &Table, n: usize) -> anyhow::Result<()> {
         },
         &out.join("position"),
     )?;
-    Ok(())
+    crate::commands::run::path_plots(out, table)
 }

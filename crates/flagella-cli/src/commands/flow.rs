@@ -5,6 +5,7 @@
 //! the body-frame plane `y = 0` with arrows of the in-plane velocity) and `flow.json`.
 
 use crate::commands::run::load;
+use crate::output::Report;
 use flagella::hydro::HydroModel;
 use flagella::io::output::OutputDir;
 use flagella::studies::flow::{robot_flow, FlowField};
@@ -12,7 +13,7 @@ use flagella_plot::{heat_map, quiver_panels, Arrow, HeatMap, QuiverPanel};
 use std::path::Path;
 
 /// Runs the verb.
-pub fn run(path: Option<&Path>, out: &Path, time: f64, points: usize) -> miette::Result<()> {
+pub fn run(path: Option<&Path>, out: &Path, time: f64, points: usize) -> miette::Result<Report> {
     let (_, problem) = load(path)?;
     let HydroModel::Rss(options) = problem.model else {
         return Err(miette::miette!(
@@ -45,8 +46,12 @@ pub fn run(path: Option<&Path>, out: &Path, time: f64, points: usize) -> miette:
     flagella::io::atomic::write_json(&dir.path().join("flow.json"), &summary)
         .map_err(|e| miette::miette!("{e}"))?;
     dir.commit().map_err(|e| miette::miette!("{e}"))?;
-    eprintln!("wrote {} (max speed {max_speed:.3e} m/s)", out.display());
-    Ok(())
+    eprintln!("wrote {}", out.display());
+    let text = format!(
+        "flow at t = {time} s: largest speed {max_speed:.4e} m/s on a {:?} grid",
+        field.grid.dims
+    );
+    Ok(Report::new(summary, text))
 }
 
 /// The plane `y = 0` (nearest grid row): speed as a heat map (`flow_slice_speed`) and the

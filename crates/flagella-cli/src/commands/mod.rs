@@ -7,3 +7,4 @@ pub mod modes;
 pub mod resistance;
 pub mod run;
 pub mod sweep;
+pub mod sweep_plots;

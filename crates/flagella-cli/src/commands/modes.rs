@@ -1,12 +1,13 @@
-//! `flagella modes [CONFIG] [--json]`: the locomotion modes of the spin-sign patterns (paper
+//! `flagella modes [CONFIG] [--json] [--out DIR]`: the locomotion modes of the spin-sign patterns (paper
 //! Fig. 4 for two flagella; every pattern, or the `[modes]` list, for N).
 
 use crate::diagnostics::load_config;
+use crate::output::Report;
 use flagella::config::RunConfig;
 use std::path::Path;
 
 /// Runs the verb.
-pub fn run(path: Option<&Path>, json: bool) -> miette::Result<()> {
+pub fn run(path: Option<&Path>, out: Option<&Path>) -> miette::Result<Report> {
     let (_, (problem, spec)) = load_config(path, RunConfig::from_toml, |c: &RunConfig| {
         let problem = c.build()?;
         let spec = c.modes_spec(&problem.robot)?;
@@ -17,10 +18,11 @@ pub fn run(path: Option<&Path>, json: bool) -> miette::Result<()> {
         .modes(spec.omega, &spec.patterns, spec.samples)
         .map_err(|e| miette::miette!("{e}"))?;
     let results = &report.modes;
-    if json {
-        let text = serde_json::to_string_pretty(&report.json()).map_err(|e| miette::miette!("{e}"))?;
-        crate::stdout::print(&(text + "\n"))?;
-    } else {
+    let json = report.json();
+    if let Some(out) = out {
+        crate::commands::resistance::write_summary(out, "modes.json", &json)?;
+    }
+    {
         let mut text = String::new();
         use std::fmt::Write as _;
         let _ = writeln!(
@@ -76,7 +78,6 @@ pub fn run(path: Option<&Path>, json: bool) -> miette::Result<()> {
                 m.motion
             );
         }
-        crate::stdout::print(&text)?;
+        Ok(Report::new(json, text))
     }
-    Ok(())
 }

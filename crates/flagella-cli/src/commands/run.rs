@@ -1,14 +1,15 @@
 //! `flagella run [CONFIG.toml] [--out DIR]`: simulate the robot (pivot, free or clamped) with
 //! the library's [`Simulation`] and write `timeseries.csv`, `summary.json`, plots (PNG + SVG)
-//! and a ParaView time series.
+//! and a ParaView time series; prints the headline numbers (or, with `--json`, the summary).
 
 use crate::diagnostics::load_config;
+use crate::output::Report;
 use crate::progress::bar;
 use flagella::config::{RunConfig, RunProblem};
 use flagella::dynamics::simulation::{Simulation, SimulationRun};
 use flagella::io::output::OutputDir;
 use flagella::io::{run_files, Table};
-use flagella_plot::{line_plot, LinePlot, Series, Style};
+use flagella_plot::{line_plot, quiver_panels, Arrow, LinePlot, QuiverPanel, Series, Style};
 use std::path::Path;
 
 /// Loads a run configuration, or the built-in paper robot when `path` is `None`.
@@ -17,17 +18,61 @@ pub fn load(path: Option<&Path>) -> miette::Result<(RunConfig, RunProblem)> {
 }
 
 /// Runs the verb.
-pub fn run(path: Option<&Path>, out: &Path) -> miette::Result<()> {
+pub fn run(path: Option<&Path>, out: &Path) -> miette::Result<Report> {
     let (config, problem) = load(path)?;
     let simulation = problem.simulation();
     // Everything goes to a staging directory that replaces `out` only when complete.
     let dir = OutputDir::create(out).map_err(|e| miette::miette!("{e}"))?;
-    simulate_and_write(&simulation, dir.path()).map_err(|e| miette::miette!("{e:#}"))?;
+    let result = simulate_and_write(&simulation, dir.path()).map_err(|e| miette::miette!("{e:#}"))?;
     let config_copy = config.to_toml_string().map_err(|e| miette::miette!("{e}"))?;
     run_files::write_config_used(dir.path(), &config_copy).map_err(|e| miette::miette!("{e}"))?;
     dir.commit().map_err(|e| miette::miette!("{e}"))?;
     eprintln!("wrote {}", out.display());
-    Ok(())
+    Ok(Report::new(result.summary_json(), headline(&result)))
+}
+
+/// The numbers a user looks at first (the rest is in `summary.json`).
+pub fn headline(result: &SimulationRun) -> String {
+    let list = |v: &[f64]| {
+        v.iter()
+            .map(|x| format!("{x:.4e}"))
+            .collect::<Vec<_>>()
+            .join(", ")
+    };
+    match result {
+        SimulationRun::Pivot { summary, .. } => {
+            let analytic = summary
+                .steady_pitch_analytic_rad
+                .map_or("none (see steady_state_note)".to_string(), |b| {
+                    format!("{:.2} deg", b.to_degrees())
+                });
+            let rise = summary
+                .rise_time_63_percent_s
+                .map_or("not reached".to_string(), |t| format!("{t:.2} s"));
+            format!(
+                "pivot: steady pitch {:.2} deg (mean over the last period; analytic {analytic}), \
+                 63 % rise time {rise}\nmean thrust per flagellum (N): {}; mean torque about the pivot {:.4e} N m",
+                summary.steady_pitch_deg,
+                list(&summary.mean_thrust),
+                summary.mean_torque_y
+            )
+        }
+        SimulationRun::Free { summary, .. } => format!(
+            "free: mean speed {:.4e} m/s, {:.4e} m along the initial axis, lateral drift {:.4e} m, \
+             final tilt {:.2} deg\nmean thrust per flagellum (N): {}",
+            summary.mean_speed_m_s,
+            summary.distance_along_initial_axis_m,
+            summary.lateral_drift_m,
+            summary.final_tilt_rad.to_degrees(),
+            list(&summary.mean_thrust)
+        ),
+        SimulationRun::Clamped { summary, .. } => format!(
+            "clamped: mean thrust per flagellum (N): {}; mean force on the head (N): {}; mean torque about the COG (N m): {}",
+            list(&summary.mean_thrust),
+            list(&summary.mean_force),
+            list(&summary.mean_torque)
+        ),
+    }
 }
 
 /// Runs `simulation` with a progress bar and writes its outputs into `out`.
@@ -193,5 +238,97 @@ fn free_plots(out: &Path, simulation: &Simulation, table: &Table) -> anyhow::Res
         },
         &out.join("position"),
     )?;
+    path_plots(out, table)?;
     force_plot(out, simulation, table)
+}
+
+/// The head's path projected on the three inertial coordinate planes (`path`, equal aspect,
+/// mm), with the body axis drawn as arrows at ten instants, and its speed against time
+/// (`speed`: the magnitude of the body-frame velocity, which is the inertial speed; only when
+/// the table has the velocity columns).
+pub fn path_plots(out: &Path, table: &Table) -> anyhow::Result<()> {
+    let mm = 1e3;
+    let column = |c: &str| table.column(c).unwrap_or_default();
+    let p = [
+        column("position_x_m"),
+        column("position_y_m"),
+        column("position_z_m"),
+    ];
+    let a = [
+        column("axis_x_dimensionless"),
+        column("axis_y_dimensionless"),
+        column("axis_z_dimensionless"),
+    ];
+    let n = p[0].len();
+    let extent = (0..3)
+        .map(|c| {
+            let (lo, hi) = p[c]
+                .iter()
+                .fold((f64::MAX, f64::MIN), |(lo, hi), v| (lo.min(*v), hi.max(*v)));
+            hi - lo
+        })
+        .fold(0.0, f64::max);
+    let arrow_length = if extent > 0.0 { 0.1 * mm * extent } else { 1.0 };
+    let panel = |i: usize, j: usize, title: &str| {
+        let names = ["x", "y", "z"];
+        let arrows = if a[0].len() == n && n > 1 {
+            (0..10)
+                .map(|k| k * (n - 1) / 9)
+                .map(|k| Arrow {
+                    x: mm * p[i][k],
+                    y: mm * p[j][k],
+                    dx: arrow_length * a[i][k],
+                    dy: arrow_length * a[j][k],
+                    emphasis: k == n - 1,
+                })
+                .collect()
+        } else {
+            Vec::new()
+        };
+        QuiverPanel {
+            title: title.to_string(),
+            polylines: vec![(0..n).map(|k| (mm * p[i][k], mm * p[j][k])).collect()],
+            arrows,
+            x_label: format!("{} (mm)", names[i]),
+            y_label: format!("{} (mm)", names[j]),
+        }
+    };
+    quiver_panels(
+        &[
+            panel(0, 1, "path, top view (x-y); arrows: body axis"),
+            panel(0, 2, "side view (x-z)"),
+            panel(1, 2, "side view (y-z)"),
+        ],
+        3,
+        &out.join("path"),
+        (1800, 700),
+    )?;
+    let t = column("time_s");
+    let v = [
+        column("velocity_body_x_m_s"),
+        column("velocity_body_y_m_s"),
+        column("velocity_body_z_m_s"),
+    ];
+    if v[0].is_empty() {
+        return Ok(());
+    }
+    let speed = (0..t.len().min(v[0].len()))
+        .map(|k| {
+            (
+                t[k],
+                mm * (v[0][k].powi(2) + v[1][k].powi(2) + v[2][k].powi(2)).sqrt(),
+            )
+        })
+        .collect();
+    line_plot(
+        &LinePlot {
+            title: "Free swimmer: speed of the head".into(),
+            x_label: "time t (s)".into(),
+            y_label: "speed (mm/s)".into(),
+            series: vec![Series::new("speed", speed, Style::Line)],
+            ..LinePlot::default()
+        },
+        &out.join("speed"),
+    )?;
+    Ok(())
 }

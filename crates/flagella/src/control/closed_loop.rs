@@ -56,10 +56,13 @@ impl ControllerKind {
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
 pub struct Disturbance {
     /// Start (s).
+    #[serde(rename = "start_s")]
     pub start: f64,
     /// End (s).
+    #[serde(rename = "end_s")]
     pub end: f64,
     /// Torque (N m).
+    #[serde(rename = "torque_N_m")]
     pub torque: f64,
 }
 
@@ -169,24 +172,32 @@ pub struct ControlSample {
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct SegmentMetrics {
     /// Segment start (s).
+    #[serde(rename = "start_s")]
     pub start: f64,
     /// Segment end (s).
+    #[serde(rename = "end_s")]
     pub end: f64,
     /// `"step"` (the reference jumps at the start, then holds), `"hold"` (no jump) or `"ramp"`.
     pub kind: String,
     /// Reference at the end of the segment (rad).
+    #[serde(rename = "target_rad")]
     pub target: f64,
     /// Change of the reference at the start (steps; from the initial pitch for the first).
+    #[serde(rename = "step_size_rad")]
     pub step_size: f64,
     /// Time from the start until `|beta - beta_ref|` stays within the tolerance (s).
+    #[serde(rename = "settling_time_s")]
     pub settling_time: Option<f64>,
     /// Overshoot beyond the target in the direction of the step, percent of the step.
     pub overshoot_percent: Option<f64>,
     /// Mean `beta - beta_ref` over the last second (at most half the segment) (rad).
+    #[serde(rename = "steady_error_rad")]
     pub steady_error: f64,
     /// Largest `|beta - beta_ref|` after settling, or over a ramp (rad).
+    #[serde(rename = "max_tracking_error_rad")]
     pub max_tracking_error: f64,
     /// Largest applied `|omega|` on the segment (rad/s).
+    #[serde(rename = "peak_spin_rate_rad_s")]
     pub peak_spin_rate: f64,
 }
 
@@ -196,17 +207,22 @@ pub struct TrackingMetrics {
     /// Per segment.
     pub segments: Vec<SegmentMetrics>,
     /// Largest applied `|omega|` (rad/s).
+    #[serde(rename = "peak_spin_rate_rad_s")]
     pub peak_spin_rate: f64,
     /// Largest applied `|d omega/dt|` (rad/s^2).
+    #[serde(rename = "peak_spin_acceleration_rad_s2")]
     pub peak_spin_acceleration: f64,
     /// Fraction of the controller updates with the raw command beyond the motor limit.
+    #[serde(rename = "saturated_fraction_dimensionless")]
     pub saturated_fraction: f64,
     /// Fraction of the controller updates with the motor rate-limited (command further than
     /// `max_spin_acceleration * sample_period` from the applied rate).
+    #[serde(rename = "rate_limited_fraction_dimensionless")]
     pub rate_limited_fraction: f64,
     /// The applied rates stayed within `max_spin_rate` and `max_spin_acceleration`.
     pub limits_respected: bool,
     /// Settling band (rad).
+    #[serde(rename = "settle_tolerance_rad")]
     pub settle_tolerance: f64,
 }
 

@@ -46,31 +46,40 @@ impl MotorLimits {
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct InverseSolution {
     /// Reference pitch (rad).
+    #[serde(rename = "beta_ref_rad")]
     pub beta_ref: f64,
     /// Spin rates `u p_j` (rad/s).
+    #[serde(rename = "omega_rad_s")]
     pub omega: Vec<f64>,
     /// `|u|` in rpm.
     pub rpm: f64,
     /// Thrusts `K omega_j` of the driven motors (N).
+    #[serde(rename = "thrust_N")]
     pub thrust: Vec<f64>,
     /// Steady torque `G u = k sin(beta_ref)` (N m).
+    #[serde(rename = "torque_N_m")]
     pub torque: f64,
     /// `u` of the linearised model `G u = k beta_ref` (rad/s).
+    #[serde(rename = "omega_linearised_rad_s")]
     pub omega_linearised: f64,
     /// `u` of the paper's formula `K u d = k beta_ref` with our simulated `K` (rad/s); the
     /// paper's pair only.
+    #[serde(rename = "omega_paper_formula_rad_s")]
     pub omega_paper_formula: Option<f64>,
     /// The same in rpm.
     pub rpm_paper_formula: Option<f64>,
     /// `u` of the paper's formula with the paper's `K = 6e-4 N s/rad` (rad/s).
+    #[serde(rename = "omega_paper_formula_paper_k_rad_s")]
     pub omega_paper_formula_paper_k: Option<f64>,
     /// The same in rpm.
     pub rpm_paper_formula_paper_k: Option<f64>,
     /// The paper's stated 201.6 rpm (not derived).
     pub rpm_paper_stated: f64,
     /// Steady pitch the paper's 201.6 rpm gives in our model (rad).
+    #[serde(rename = "beta_at_paper_rpm_rad")]
     pub beta_at_paper_rpm: f64,
     /// Largest pitch reachable within the limits (rad).
+    #[serde(rename = "max_reachable_pitch_rad")]
     pub max_reachable_pitch: f64,
 }
 

@@ -365,9 +365,10 @@ fn run_optimal(
 /// The free table with the plan's predicted axis and its angles.
 fn with_plan_columns(table: Table, run: &FreeControlRun, axes: &[crate::Vec3]) -> Table {
     let mut header = table.header.clone();
-    header.extend(vector_columns("plan_axis_", "1"));
+    header.extend(vector_columns("plan_axis_", "dimensionless"));
     header.push("plan_vs_simulated_axis_rad".into());
     let mut out = Table::new(header);
+    out.integer_columns = table.integer_columns.clone();
     for ((row, s), p) in table.rows.iter().zip(&run.samples).zip(axes) {
         let mut row = row.clone();
         row.extend(p.iter());
@@ -434,7 +435,7 @@ pub fn free_table(run: &FreeControlRun) -> Table {
     let n = run.samples.first().map_or(0, |s| s.omega.len());
     let mut header: Vec<String> = vec!["time_s".into()];
     header.extend(crate::io::timeseries::pose_columns());
-    header.extend(vector_columns("axis_", "1"));
+    header.extend(vector_columns("axis_", "dimensionless"));
     header.extend([
         "angle_to_target_rad".to_string(),
         "roll_error_rad".into(),
@@ -443,7 +444,7 @@ pub fn free_table(run: &FreeControlRun) -> Table {
     header.extend(command_columns(n));
     header.extend((1..=n).flat_map(|i| vector_columns(&format!("f{i}"), "N")));
     header.extend(vector_columns("torque_", "N_m"));
-    let mut table = Table::new(header);
+    let mut table = Table::new(header).with_integer_column("phase_0turn_1swim");
     for s in &run.samples {
         let mut row = vec![s.time];
         row.extend(crate::io::timeseries::pose_values(&s.state));

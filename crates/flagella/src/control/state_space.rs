@@ -29,27 +29,36 @@ use nalgebra::{Matrix2, Vector2};
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct Identification {
     /// Rates used for the fit (rad/s).
+    #[serde(rename = "omegas_rad_s")]
     pub omegas: Vec<f64>,
     /// The actuation pattern the gains refer to.
+    #[serde(rename = "pattern_dimensionless")]
     pub pattern: Vec<f64>,
     /// `G`: effective period-averaged torque about the pivot (`<tau/c>/<1/c>`, equal to
     /// `<tau>` in the paper coupling) per unit differential rate `u`, `omega_j = u p_j`
     /// (N m s/rad).
+    #[serde(rename = "differential_gain_N_m_s_per_rad")]
     pub differential_gain: f64,
     /// `C`: the same per unit common rate, `omega_j = u |sgn p_j|` (N m s/rad).
+    #[serde(rename = "common_gain_N_m_s_per_rad")]
     pub common_gain: f64,
     /// `K`: period-averaged thrust (`z_B` force on the body) of one driven flagellum per unit
     /// of its own rate in the differential pattern, averaged over the driven flagella
     /// (N s/rad); negative: `omega > 0` pushes towards `-z_B`.
+    #[serde(rename = "thrust_slope_N_s_per_rad")]
     pub thrust_slope: f64,
     /// The paper's approximate torque `((f1 - f2) x d/2)_y` per unit `u` (N m s/rad),
     /// `= -d K` in our frame (the paper's pair only).
+    #[serde(rename = "paper_torque_gain_N_m_s_per_rad")]
     pub paper_torque_gain: Option<f64>,
     /// Half peak-to-peak torque oscillation per unit `u` (N m s/rad).
+    #[serde(rename = "torque_oscillation_per_rate_N_m_s_per_rad")]
     pub torque_oscillation_per_rate: f64,
     /// Largest relative deviation of the per-rate values from the fitted slope (linearity).
+    #[serde(rename = "linearity_deviation_dimensionless")]
     pub linearity_deviation: f64,
     /// Mean damping `<c>` (N m s).
+    #[serde(rename = "damping_N_m_s")]
     pub damping: f64,
 }
 

@@ -53,6 +53,7 @@ pub struct ModeResult {
     /// Index in the pattern list, from 1 (the paper's numbering for two flagella).
     pub mode: usize,
     /// Spin rates (rad/s).
+    #[serde(rename = "omega_rad_s")]
     pub omega: Vec<f64>,
     /// Period-averaged force on the body, body frame (N).
     #[serde(rename = "force_N")]

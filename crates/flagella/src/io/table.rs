@@ -13,6 +13,9 @@ pub struct Table {
     pub header: Vec<String>,
     /// Rows.
     pub rows: Vec<Vec<f64>>,
+    /// Columns that hold counts or codes (`phase_0turn_1swim`): written as integers (`1`, not
+    /// `1e0`).
+    pub integer_columns: Vec<String>,
 }
 
 impl Table {
@@ -21,7 +24,14 @@ impl Table {
         Table {
             header,
             rows: Vec::new(),
+            integer_columns: Vec::new(),
         }
+    }
+
+    /// Marks column `name` as integer-valued (a count or a code): written as an integer.
+    pub fn with_integer_column(mut self, name: &str) -> Self {
+        self.integer_columns.push(name.to_string());
+        self
     }
 
     /// Appends a row (its length must equal the header's).
@@ -40,8 +50,23 @@ impl Table {
     pub fn to_csv(&self) -> String {
         let mut out = self.header.join(",");
         out.push('\n');
+        let integer: Vec<bool> = self
+            .header
+            .iter()
+            .map(|h| self.integer_columns.contains(h))
+            .collect();
         for row in &self.rows {
-            let cells: Vec<String> = row.iter().map(|v| format_cell(*v)).collect();
+            let cells: Vec<String> = row
+                .iter()
+                .zip(&integer)
+                .map(|(v, int)| {
+                    if *int && v.is_finite() && v.fract() == 0.0 {
+                        format!("{v:.0}")
+                    } else {
+                        format_cell(*v)
+                    }
+                })
+                .collect();
             out.push_str(&cells.join(","));
             out.push('\n');
         }
@@ -73,14 +98,13 @@ pub fn serialize_cell<S: serde::Serializer>(
     serializer.serialize_str(&format_cell(*value))
 }
 
-/// [`serialize_cell`] for a count (mode numbers, node counts): the same exponent form as every
-/// other cell (`3e0`), so a column reads the same whether its producer kept it as an integer
-/// or not.
+/// Serde `serialize_with` for a count (mode numbers, node counts, flagellum numbers): written
+/// as an integer (`3`, never `3e0`), as a count is not a measured value.
 pub fn serialize_count_cell<S: serde::Serializer>(
     value: &usize,
     serializer: S,
 ) -> std::result::Result<S::Ok, S::Error> {
-    serializer.serialize_str(&format_cell(*value as f64))
+    serializer.serialize_str(&value.to_string())
 }
 
 /// Column names for a 3-vector: `<prefix>x_<unit>`, `<prefix>y_<unit>`, `<prefix>z_<unit>`.
@@ -107,5 +131,22 @@ mod tests {
         assert_eq!(cells, vec![0.1 + 0.2, -1e-300]);
         assert_eq!(lines[2], ",3e0");
         assert_eq!(t.column("b_m"), Some(vec![-1e-300, 3.0]));
+    }
+
+    #[test]
+    fn counts_are_written_as_integers() {
+        let mut t = Table::new(vec!["time_s".into(), "phase".into()]).with_integer_column("phase");
+        t.push(vec![1.0, 1.0]);
+        t.push(vec![2.5, 0.0]);
+        assert_eq!(t.to_csv(), "time_s,phase\n1e0,1\n2.5e0,0\n");
+        #[derive(serde::Serialize)]
+        struct Row {
+            #[serde(serialize_with = "serialize_count_cell")]
+            mode: usize,
+            #[serde(serialize_with = "serialize_cell")]
+            x_m: f64,
+        }
+        let row = serde_json::to_value(Row { mode: 3, x_m: 2.0 }).unwrap();
+        assert_eq!(row, serde_json::json!({ "mode": "3", "x_m": "2e0" }));
     }
 }

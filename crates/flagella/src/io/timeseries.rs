@@ -84,7 +84,7 @@ pub fn free(run: &FreeRun) -> Table {
     header.extend(pose_columns());
     header.extend(vector_columns("velocity_body_", "m_s"));
     header.extend(vector_columns("angular_velocity_body_", "rad_s"));
-    header.extend(vector_columns("axis_", "1"));
+    header.extend(vector_columns("axis_", "dimensionless"));
     header.push("tilt_rad".into());
     header.extend(rate_columns(n));
     header.extend(load_columns(n));

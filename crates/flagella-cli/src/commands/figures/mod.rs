@@ -18,7 +18,7 @@ mod fig6;
 mod fig7;
 mod fig_rss;
 
-use crate::output::write_json;
+use crate::output::{write_json, Report};
 use crate::progress::bar;
 use anyhow::{Context, Result};
 use flagella::studies::figures::report::{self, regularization_words, ReportMeta};
@@ -29,26 +29,38 @@ use std::path::Path;
 use std::time::Instant;
 
 /// Runs the verb.
-pub fn run(only: Option<&str>, out: &Path) -> miette::Result<()> {
+pub fn run(only: Option<&str>, out: &Path) -> miette::Result<Report> {
     let selection = match only {
         Some(list) => Some(Selection::parse(list).map_err(|e| miette::miette!("--only: {e}"))?),
         None => None,
     };
     std::fs::create_dir_all(out)
         .map_err(|e| miette::miette!("cannot create output directory {}: {e}", out.display()))?;
-    run_all(selection.as_ref(), out).map_err(|e| miette::miette!("{e:#}"))?;
+    let summary = run_all(selection.as_ref(), out).map_err(|e| miette::miette!("{e:#}"))?;
     eprintln!("wrote {}", out.display());
-    Ok(())
+    let checks = summary["checks"].as_array().map_or(0, Vec::len);
+    let text = format!(
+        "figures: {} checks of the paper's claims in {}; {:.1} s",
+        checks,
+        out.join(summary["report"].as_str().unwrap_or("report.md"))
+            .display(),
+        summary["total_seconds"].as_f64().unwrap_or(0.0)
+    );
+    Ok(Report::new(summary, text))
 }
 
-fn run_all(only: Option<&Selection>, out: &Path) -> Result<()> {
+fn run_all(only: Option<&Selection>, out: &Path) -> Result<serde_json::Value> {
     let ctx = FigureContext::default();
     let selection = only.cloned().unwrap_or_else(Selection::all);
     let groups = selection.groups();
-    let progress = bar(selection.names().len() as u64, "figures");
+    // The bar follows the points of the grid being computed (the maps take minutes), and
+    // otherwise the figure groups.
+    let progress = bar(groups.len() as u64, "figures");
     let grids = out.join("grids");
     let grid_progress = |grid: &str, n: usize, total: usize| {
-        progress.set_message(format!("figures: {grid} {n}/{total} points"));
+        let message = format!("figures: {grid} points");
+        progress.restart(total as u64, &message);
+        progress.set_position(n as u64);
     };
     let runner = GridRunner {
         root: Some(&grids),
@@ -60,8 +72,9 @@ fn run_all(only: Option<&Selection>, out: &Path) -> Result<()> {
     let mut keys = serde_json::Map::new();
     let mut checks = Vec::new();
     let mut sections = Vec::new();
-    for (group, figures) in &groups {
-        progress.set_message(format!("figures: {}", group.name));
+    for (k, (group, figures)) in groups.iter().enumerate() {
+        progress.restart(groups.len() as u64, &format!("figures: group {}", group.name));
+        progress.set_position(k as u64);
         let t0 = Instant::now();
         let data = produce(group, figures, &ctx, &runner)
             .map_err(anyhow::Error::msg)
@@ -76,7 +89,6 @@ fn run_all(only: Option<&Selection>, out: &Path) -> Result<()> {
             json!({ "seconds": seconds, "figures": figures }),
         );
         keys.insert(group.name.to_string(), data.key(figures));
-        progress.inc(figures.len() as u64);
     }
     progress.finish_and_clear();
     let total_seconds = start.elapsed().as_secs_f64();
@@ -84,8 +96,10 @@ fn run_all(only: Option<&Selection>, out: &Path) -> Result<()> {
     // A partial run (`--only`) writes its own report and summary, leaving the full set's intact.
     let suffix = only.map_or(String::new(), |s| format!("_{}", s.label()));
     let json_name = format!("figures{suffix}.json");
+    let report_name = format!("report{suffix}.md");
     let summary = json!({
         "only": only.map(|s| s.names().to_vec()),
+        "report": report_name,
         "total_seconds": total_seconds,
         "threads": threads,
         "timings_s": timings,
@@ -108,9 +122,9 @@ fn run_all(only: Option<&Selection>, out: &Path) -> Result<()> {
         json_name,
     };
     let text = report::render(&ctx, &meta, &checks, &sections);
-    flagella::io::atomic::write(&out.join(format!("report{suffix}.md")), text.as_bytes())
+    flagella::io::atomic::write(&out.join(&report_name), text.as_bytes())
         .context("cannot write the report")?;
-    Ok(())
+    Ok(summary)
 }
 
 /// Writes the CSVs and plots of the selected `figures` of a group.

@@ -193,13 +193,13 @@ pub struct Fig4FieldRow {
     #[serde(serialize_with = "serialize_cell")]
     pub z_m: f64,
     /// Force density on the body, `x_B`.
-    #[serde(rename = "density_on_body_x_N_m", serialize_with = "serialize_cell")]
+    #[serde(rename = "density_on_body_x_N_per_m", serialize_with = "serialize_cell")]
     pub density_x: f64,
     /// Force density on the body, `y_B`.
-    #[serde(rename = "density_on_body_y_N_m", serialize_with = "serialize_cell")]
+    #[serde(rename = "density_on_body_y_N_per_m", serialize_with = "serialize_cell")]
     pub density_y: f64,
     /// Force density on the body, `z_B`.
-    #[serde(rename = "density_on_body_z_N_m", serialize_with = "serialize_cell")]
+    #[serde(rename = "density_on_body_z_N_per_m", serialize_with = "serialize_cell")]
     pub density_z: f64,
 }
 

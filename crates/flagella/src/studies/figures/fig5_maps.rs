@@ -281,22 +281,22 @@ impl MapKind {
 pub struct Fig5aRow {
     /// `lambda/l`.
     #[serde(serialize_with = "serialize_cell")]
-    pub lambda_over_l_1: f64,
+    pub lambda_over_l_dimensionless: f64,
     /// `R/lambda`.
     #[serde(serialize_with = "serialize_cell")]
-    pub r_over_lambda_1: f64,
+    pub r_over_lambda_dimensionless: f64,
     /// `l/R = 1 / ((lambda/l)(R/lambda))`.
     #[serde(serialize_with = "serialize_cell")]
-    pub l_over_r_1: f64,
+    pub l_over_r_dimensionless: f64,
     /// Signed `F_bar`.
     #[serde(serialize_with = "serialize_cell")]
-    pub f_bar_signed_1: f64,
+    pub f_bar_signed_dimensionless: f64,
     /// `|F_bar|`.
     #[serde(serialize_with = "serialize_cell")]
-    pub f_bar_abs_1: f64,
+    pub f_bar_abs_dimensionless: f64,
     /// Nodes of one flagellum.
     #[serde(serialize_with = "serialize_count_cell")]
-    pub nodes_per_flagellum_1: usize,
+    pub nodes_per_flagellum: usize,
 }
 
 /// One row of `fig5b_torque_map.csv`.
@@ -304,25 +304,25 @@ pub struct Fig5aRow {
 pub struct Fig5bRow {
     /// `lambda/l`.
     #[serde(serialize_with = "serialize_cell")]
-    pub lambda_over_l_1: f64,
+    pub lambda_over_l_dimensionless: f64,
     /// `R/lambda`.
     #[serde(serialize_with = "serialize_cell")]
-    pub r_over_lambda_1: f64,
+    pub r_over_lambda_dimensionless: f64,
     /// `l/R`.
     #[serde(serialize_with = "serialize_cell")]
-    pub l_over_r_1: f64,
+    pub l_over_r_dimensionless: f64,
     /// Signed `T_bar`.
     #[serde(serialize_with = "serialize_cell")]
-    pub t_bar_signed_1: f64,
+    pub t_bar_signed_dimensionless: f64,
     /// `|T_bar|`.
     #[serde(serialize_with = "serialize_cell")]
-    pub t_bar_abs_1: f64,
+    pub t_bar_abs_dimensionless: f64,
     /// Normalised half peak-to-peak oscillation of the torque.
     #[serde(serialize_with = "serialize_cell")]
-    pub t_bar_oscillation_amplitude_1: f64,
+    pub t_bar_oscillation_amplitude_dimensionless: f64,
     /// Nodes of one flagellum.
     #[serde(serialize_with = "serialize_count_cell")]
-    pub nodes_per_flagellum_1: usize,
+    pub nodes_per_flagellum: usize,
 }
 
 impl Fig5Maps {
@@ -353,12 +353,12 @@ impl Fig5Maps {
             .map(|(ix, iy, x, y)| {
                 let v = self.value(MapKind::Thrust, ix, iy);
                 Fig5aRow {
-                    lambda_over_l_1: x,
-                    r_over_lambda_1: y,
-                    l_over_r_1: 1.0 / (x * y),
-                    f_bar_signed_1: v,
-                    f_bar_abs_1: v.abs(),
-                    nodes_per_flagellum_1: self.node_count(ix, iy),
+                    lambda_over_l_dimensionless: x,
+                    r_over_lambda_dimensionless: y,
+                    l_over_r_dimensionless: 1.0 / (x * y),
+                    f_bar_signed_dimensionless: v,
+                    f_bar_abs_dimensionless: v.abs(),
+                    nodes_per_flagellum: self.node_count(ix, iy),
                 }
             })
             .collect()
@@ -380,13 +380,13 @@ impl Fig5Maps {
                     .copied()
                     .unwrap_or(f64::NAN);
                 Fig5bRow {
-                    lambda_over_l_1: x,
-                    r_over_lambda_1: y,
-                    l_over_r_1: 1.0 / (x * y),
-                    t_bar_signed_1: v,
-                    t_bar_abs_1: v.abs(),
-                    t_bar_oscillation_amplitude_1: a,
-                    nodes_per_flagellum_1: self.node_count(ix, iy),
+                    lambda_over_l_dimensionless: x,
+                    r_over_lambda_dimensionless: y,
+                    l_over_r_dimensionless: 1.0 / (x * y),
+                    t_bar_signed_dimensionless: v,
+                    t_bar_abs_dimensionless: v.abs(),
+                    t_bar_oscillation_amplitude_dimensionless: a,
+                    nodes_per_flagellum: self.node_count(ix, iy),
                 }
             })
             .collect()

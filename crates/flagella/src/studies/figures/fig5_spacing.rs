@@ -257,28 +257,28 @@ pub fn fig5_spacing(
 pub struct Fig5cRow {
     /// `d/R`.
     #[serde(serialize_with = "serialize_cell")]
-    pub d_over_r_1: f64,
+    pub d_over_r_dimensionless: f64,
     /// `d`.
     #[serde(serialize_with = "serialize_cell")]
     pub d_m: f64,
     /// Signed `T_bar`.
     #[serde(serialize_with = "serialize_cell")]
-    pub t_bar_signed_1: f64,
+    pub t_bar_signed_dimensionless: f64,
     /// `|T_bar|`.
     #[serde(serialize_with = "serialize_cell")]
-    pub t_bar_abs_1: f64,
+    pub t_bar_abs_dimensionless: f64,
     /// The paper's `((f1 - f2) x d/2)_y`, normalised.
     #[serde(serialize_with = "serialize_cell")]
-    pub t_bar_paper_approx_1: f64,
+    pub t_bar_paper_approx_dimensionless: f64,
     /// Approximate over exact.
     #[serde(serialize_with = "serialize_cell")]
-    pub approx_over_exact_1: f64,
+    pub approx_over_exact_dimensionless: f64,
     /// Inset: `|F|` counter-rotating over isolated.
     #[serde(serialize_with = "serialize_cell")]
-    pub inset_force_ratio_counter_over_isolated_1: f64,
+    pub inset_force_ratio_counter_over_isolated_dimensionless: f64,
     /// Inset: `|F|` co-rotating over isolated.
     #[serde(serialize_with = "serialize_cell")]
-    pub inset_force_ratio_co_over_isolated_1: f64,
+    pub inset_force_ratio_co_over_isolated_dimensionless: f64,
 }
 
 /// One row of `fig5d_thrust_vs_spacing.csv`.
@@ -286,34 +286,34 @@ pub struct Fig5cRow {
 pub struct Fig5dRow {
     /// `d/R`.
     #[serde(serialize_with = "serialize_cell")]
-    pub d_over_r_1: f64,
+    pub d_over_r_dimensionless: f64,
     /// `d`.
     #[serde(serialize_with = "serialize_cell")]
     pub d_m: f64,
     /// Signed `F_bar` of flagellum 1, counter-rotation.
     #[serde(serialize_with = "serialize_cell")]
-    pub f_bar_counter_1: f64,
+    pub f_bar_counter_dimensionless: f64,
     /// Signed `F_bar` of flagellum 1, co-rotation.
     #[serde(serialize_with = "serialize_cell")]
-    pub f_bar_co_1: f64,
+    pub f_bar_co_dimensionless: f64,
     /// Signed `F_bar` of the isolated flagellum.
     #[serde(serialize_with = "serialize_cell")]
-    pub f_bar_isolated_1: f64,
+    pub f_bar_isolated_dimensionless: f64,
     /// Counter-rotating thrust over isolated.
     #[serde(serialize_with = "serialize_cell")]
-    pub thrust_ratio_counter_over_isolated_1: f64,
+    pub thrust_ratio_counter_over_isolated_dimensionless: f64,
     /// Co-rotating thrust over isolated.
     #[serde(serialize_with = "serialize_cell")]
-    pub thrust_ratio_co_over_isolated_1: f64,
+    pub thrust_ratio_co_over_isolated_dimensionless: f64,
     /// `|F|` normalised, counter-rotation.
     #[serde(serialize_with = "serialize_cell")]
-    pub force_magnitude_bar_counter_1: f64,
+    pub force_magnitude_bar_counter_dimensionless: f64,
     /// `|F|` normalised, co-rotation.
     #[serde(serialize_with = "serialize_cell")]
-    pub force_magnitude_bar_co_1: f64,
+    pub force_magnitude_bar_co_dimensionless: f64,
     /// `|F|` normalised, isolated.
     #[serde(serialize_with = "serialize_cell")]
-    pub force_magnitude_bar_isolated_1: f64,
+    pub force_magnitude_bar_isolated_dimensionless: f64,
 }
 
 /// Key numbers of Fig. 5c, d (`figures.json`), also the inputs of the checks and report.
@@ -405,14 +405,14 @@ impl Fig5Spacing {
         let (fc, fo) = (self.force_ratio_counter(), self.force_ratio_co());
         (0..self.d_over_r.len())
             .map(|i| Fig5cRow {
-                d_over_r_1: self.d_over_r[i],
+                d_over_r_dimensionless: self.d_over_r[i],
                 d_m: self.d_over_r[i] * self.design.helix_radius,
-                t_bar_signed_1: at(&self.torque_bar, i),
-                t_bar_abs_1: at(&self.torque_bar, i).abs(),
-                t_bar_paper_approx_1: at(&self.torque_approx_bar, i),
-                approx_over_exact_1: at(&self.torque_approx_bar, i) / at(&self.torque_bar, i),
-                inset_force_ratio_counter_over_isolated_1: at(&fc, i),
-                inset_force_ratio_co_over_isolated_1: at(&fo, i),
+                t_bar_signed_dimensionless: at(&self.torque_bar, i),
+                t_bar_abs_dimensionless: at(&self.torque_bar, i).abs(),
+                t_bar_paper_approx_dimensionless: at(&self.torque_approx_bar, i),
+                approx_over_exact_dimensionless: at(&self.torque_approx_bar, i) / at(&self.torque_bar, i),
+                inset_force_ratio_counter_over_isolated_dimensionless: at(&fc, i),
+                inset_force_ratio_co_over_isolated_dimensionless: at(&fo, i),
             })
             .collect()
     }
@@ -422,16 +422,16 @@ impl Fig5Spacing {
         let (rc, ro) = (self.thrust_ratio_counter(), self.thrust_ratio_co());
         (0..self.d_over_r.len())
             .map(|i| Fig5dRow {
-                d_over_r_1: self.d_over_r[i],
+                d_over_r_dimensionless: self.d_over_r[i],
                 d_m: self.d_over_r[i] * self.design.helix_radius,
-                f_bar_counter_1: at(&self.counter_thrust_bar, i),
-                f_bar_co_1: at(&self.co_thrust_bar, i),
-                f_bar_isolated_1: self.isolated_thrust_bar,
-                thrust_ratio_counter_over_isolated_1: at(&rc, i),
-                thrust_ratio_co_over_isolated_1: at(&ro, i),
-                force_magnitude_bar_counter_1: at(&self.counter_force_bar, i),
-                force_magnitude_bar_co_1: at(&self.co_force_bar, i),
-                force_magnitude_bar_isolated_1: self.isolated_force_bar,
+                f_bar_counter_dimensionless: at(&self.counter_thrust_bar, i),
+                f_bar_co_dimensionless: at(&self.co_thrust_bar, i),
+                f_bar_isolated_dimensionless: self.isolated_thrust_bar,
+                thrust_ratio_counter_over_isolated_dimensionless: at(&rc, i),
+                thrust_ratio_co_over_isolated_dimensionless: at(&ro, i),
+                force_magnitude_bar_counter_dimensionless: at(&self.counter_force_bar, i),
+                force_magnitude_bar_co_dimensionless: at(&self.co_force_bar, i),
+                force_magnitude_bar_isolated_dimensionless: self.isolated_force_bar,
             })
             .collect()
     }

@@ -245,7 +245,7 @@ pub struct Fig6bRow {
 pub struct Fig6cRow {
     /// `R/lambda`.
     #[serde(serialize_with = "serialize_cell")]
-    pub r_over_lambda_1: f64,
+    pub r_over_lambda_dimensionless: f64,
     /// `lambda`.
     #[serde(serialize_with = "serialize_cell")]
     pub pitch_lambda_m: f64,
@@ -262,7 +262,7 @@ pub struct Fig6cRow {
 pub struct Fig6dRow {
     /// `lambda/l`.
     #[serde(serialize_with = "serialize_cell")]
-    pub lambda_over_l_1: f64,
+    pub lambda_over_l_dimensionless: f64,
     /// `l`.
     #[serde(serialize_with = "serialize_cell")]
     pub axial_length_m: f64,
@@ -369,7 +369,7 @@ impl Fig6Pitch {
         let r = self.sweep_design.helix_radius;
         (0..self.r_over_lambda.len())
             .map(|i| Fig6cRow {
-                r_over_lambda_1: self.r_over_lambda[i],
+                r_over_lambda_dimensionless: self.r_over_lambda[i],
                 pitch_lambda_m: r / self.r_over_lambda[i],
                 steady_pitch_deg: deg(super::at(&self.steady_vs_radius, i)),
                 mean_torque_y: super::at(&self.torque_vs_radius, i),
@@ -382,7 +382,7 @@ impl Fig6Pitch {
         let lambda = self.sweep_design.helix_radius / SWEEP_R_OVER_LAMBDA;
         (0..self.lambda_over_l.len())
             .map(|i| Fig6dRow {
-                lambda_over_l_1: self.lambda_over_l[i],
+                lambda_over_l_dimensionless: self.lambda_over_l[i],
                 axial_length_m: lambda / self.lambda_over_l[i],
                 steady_pitch_deg: deg(super::at(&self.steady_vs_length, i)),
                 mean_torque_y: super::at(&self.torque_vs_length, i),

@@ -120,22 +120,22 @@ pub struct FigRssRow {
     pub time_s: f64,
     /// `F_bar_x` of flagellum 1.
     #[serde(serialize_with = "serialize_cell")]
-    pub f1_bar_x_1: f64,
+    pub f1_bar_x_dimensionless: f64,
     /// `F_bar_y` of flagellum 1.
     #[serde(serialize_with = "serialize_cell")]
-    pub f1_bar_y_1: f64,
+    pub f1_bar_y_dimensionless: f64,
     /// `F_bar_z` of flagellum 1.
     #[serde(serialize_with = "serialize_cell")]
-    pub f1_bar_z_1: f64,
+    pub f1_bar_z_dimensionless: f64,
     /// `F_bar_x` of flagellum 2.
     #[serde(serialize_with = "serialize_cell")]
-    pub f2_bar_x_1: f64,
+    pub f2_bar_x_dimensionless: f64,
     /// `F_bar_y` of flagellum 2.
     #[serde(serialize_with = "serialize_cell")]
-    pub f2_bar_y_1: f64,
+    pub f2_bar_y_dimensionless: f64,
     /// `F_bar_z` of flagellum 2.
     #[serde(serialize_with = "serialize_cell")]
-    pub f2_bar_z_1: f64,
+    pub f2_bar_z_dimensionless: f64,
     /// `F_x` of flagellum 1.
     #[serde(rename = "f1_x_N", serialize_with = "serialize_cell")]
     pub f1_x: f64,
@@ -200,12 +200,12 @@ impl FigRssForces {
         (0..self.time.len())
             .map(|k| FigRssRow {
                 time_s: self.time[k],
-                f1_bar_x_1: b(0, 0, k),
-                f1_bar_y_1: b(0, 1, k),
-                f1_bar_z_1: b(0, 2, k),
-                f2_bar_x_1: b(1, 0, k),
-                f2_bar_y_1: b(1, 1, k),
-                f2_bar_z_1: b(1, 2, k),
+                f1_bar_x_dimensionless: b(0, 0, k),
+                f1_bar_y_dimensionless: b(0, 1, k),
+                f1_bar_z_dimensionless: b(0, 2, k),
+                f2_bar_x_dimensionless: b(1, 0, k),
+                f2_bar_y_dimensionless: b(1, 1, k),
+                f2_bar_z_dimensionless: b(1, 2, k),
                 f1_x: f(0, 0, k),
                 f1_y: f(0, 1, k),
                 f1_z: f(0, 2, k),
