@@ -113,3 +113,24 @@ def test_an_unreachable_reference_is_a_control_error():
             }
         )
     assert caught.value.achievable is not None
+
+
+def test_a_target_beyond_the_largest_held_tilt_is_refused_with_that_tilt():
+    # The paper's 2 mm offset: the torque balance holds at most ~20 deg of tilt at 30 rad/s
+    # (docs/optimal_control.md section 5); (1, 1, 1) is 54.7 deg away.
+    with pytest.raises(flagella.ControlError) as caught:
+        flagella.control(
+            {
+                "setup": "free",
+                "head": {"com_offset": 0.002},
+                "time": {"duration": 1.0},
+                "control": {
+                    "controller": "optimal",
+                    "target_direction": [1.0, 1.0, 1.0],
+                    "planning_samples": 4,
+                },
+            }
+        )
+    tilt = caught.value.achievable
+    assert tilt is not None and 0.25 < tilt < 0.45
+    assert "largest tilt that can be held" in str(caught.value)

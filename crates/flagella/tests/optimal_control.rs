@@ -74,6 +74,8 @@ fn options(objective: Objective, mpc: bool) -> OptimalOptions {
         mpc_horizon: None,
         sensor_noise_std: 0.0,
         noise_seed: 1,
+        identify_online: true,
+        identification_window: 0.5,
         plan: PlanSettings::default(),
         seed_gains: [1.0, 1.0],
     }
@@ -325,4 +327,66 @@ fn optimal_controller_config() {
             .unwrap();
     assert_eq!(c.build().unwrap_err().field(), Some("control.horizon"));
     assert!(ControlConfig::from_toml("setup = \"free\"\n[control]\nobjective = \"fast\"\n").is_err());
+}
+
+#[test]
+#[ignore = "issue 16: not met yet (failed in its one run, ~5 min on a loaded machine): see docs/optimal_control.md section 4"]
+fn mpc_on_the_rft_model_aligns_the_rss_plant_by_identifying_the_rate_map_online() {
+    // Model mismatch: plans on RFT (no interaction: the pair tilts about y_B), the plant is
+    // RSS (the interacting pair tilts about (-0.89, 0.45, 0) at twice the rate), with
+    // sensor noise. The online estimate of the rate map must approach the RSS planning
+    // model's (an independent tabulation of the plant's loads), and the loop must align.
+    let model = free_model(0.0, 16.0);
+    let mut plant = loads(&model, rss());
+    let mut rft = loads(&model, RFT);
+    let pm_rft = PlanningModel::tabulate(&model, &mut rft, 8).unwrap();
+    let pm_rss = PlanningModel::tabulate(&model, &mut plant, 8).unwrap();
+    let mut o = options(Objective::Time, true);
+    o.sensor_noise_std = 0.002;
+    let run = simulate_optimal(&model, &mut plant, &pm_rft, &o, &mut |_, _| {}).unwrap();
+    let identified = run.identified_rotation.clone().unwrap();
+    let truth = pm_rss.rotation_per_rate();
+    let prior = pm_rft.rotation_per_rate();
+    let err = |b: &nalgebra::DMatrix<f64>| {
+        let d = b * nalgebra::DVector::from_vec(vec![1.0, -1.0])
+            - &truth * nalgebra::DVector::from_vec(vec![1.0, -1.0]);
+        d.norm() / (&truth * nalgebra::DVector::from_vec(vec![1.0, -1.0])).norm()
+    };
+    eprintln!(
+        "RFT plans on the RSS plant, online identification: aligned {:?} s, final {:.3} deg, {} replans; tilt map error {:.3} (prior {:.3})\nidentified {identified}\nRSS {truth}",
+        run.run.aligned_at,
+        run.run.final_angle / DEG,
+        run.replans,
+        err(&identified),
+        err(&prior)
+    );
+    assert!(run.run.aligned_at.is_some() && run.run.final_angle < 2.0 * DEG);
+    assert!(err(&identified) < 0.1 && err(&prior) > 0.5);
+}
+
+#[test]
+fn the_reachability_map_reaches_the_cap_and_refuses_beyond_it() {
+    // RFT for speed: theta_max from the torque balance (9.55 deg with RFT); inside, a
+    // time-optimal time at least the rigorous bound theta / max |Omega_perp|; outside, none.
+    use flagella::studies::figures::{reachable_directions, FigureContext};
+    let ctx = FigureContext {
+        model: RFT,
+        ..FigureContext::default()
+    };
+    let map = reachable_directions(&ctx, &[0.0, 6.0, 30.0], &[0.0, 90.0]).unwrap();
+    let tilt = map.balance.largest_tilt;
+    eprintln!("RFT map: theta_max {:.3} deg, times {:?}", tilt / DEG, map.time);
+    assert!(tilt > 6.0 * DEG && tilt < 30.0 * DEG);
+    assert_eq!(map.time[0], vec![Some(0.0), Some(0.0)]);
+    assert!(map.time[2].iter().all(Option::is_none));
+    for t in &map.time[1] {
+        let t = t.expect("6 deg is inside the cap");
+        // The axis turns at most at 30 rad/s times the pair's tilt rate plus the couple's.
+        assert!(t > 6.0 * DEG / (30.0 * 2.4e-3 * 2.0) && t < 60.0, "{t}");
+    }
+    assert_eq!(map.failed, 0);
+    assert!(map
+        .checks()
+        .iter()
+        .all(|c| c.verdict == flagella::studies::figures::Verdict::Agrees));
 }

@@ -28,7 +28,6 @@
 //! balanced robot (`com_offset = 0`) can point anywhere.
 
 use super::inverse::MotorLimits;
-use super::optimal::motor_power;
 use super::Actuation;
 use crate::dynamics::free::{FreeModel, FreeState};
 use crate::dynamics::loads::LoadProvider;
@@ -291,96 +290,47 @@ pub fn simulate_free(
         (theta, psi, 0.0, w)
     };
     let z = Vec3::z();
-    let dw_max = options.limits.max_spin_acceleration;
     let dt = model.time.dt;
     let steps = model.time.steps();
-    let mut state = FreeState {
-        position: model.setup.position,
-        orientation: model.setup.orientation,
-        velocity: Vec3::zeros(),
-        angular_velocity: Vec3::zeros(),
-    };
+    let mut plant = super::free_plant::FreePlant::new(model, loads, options.limits.max_spin_acceleration)?;
     let n_motors = model.robot.count();
-    let mut turned = vec![0.0; n_motors];
-    let mut omega = vec![0.0; n_motors];
-    let response = loads.response(&model.robot.phase_after(&turned))?;
-    let mut power = motor_power(model, &response, &omega);
-    let mut energy = 0.0;
     let mut energy_to_align = None;
     let mut swimming = false;
-    let (theta0, psi0, _, _) = law(&state, false);
-    let l = response.loads(&omega);
-    let mut samples = vec![FreeControlSample {
-        time: 0.0,
-        state,
-        omega_cmd: vec![0.0; n_motors],
-        omega: omega.clone(),
-        angle_to_target: theta0,
-        roll_error: psi0,
-        phase: 0,
-        torque: l.total().1,
-        force: l.force,
-    }];
+    let (theta0, psi0, _, _) = law(&plant.state, false);
+    let mut samples = vec![plant.sample(0.0, &vec![0.0; n_motors], theta0, psi0, 0)];
     let mut aligned_at = None;
     let mut swim_start: Option<(f64, Vec3)> = None;
     let mut next_sample = 0.0;
     let mut command = vec![0.0; n_motors];
-    let mut theta = theta0;
     let mut psi = psi0;
-    let mut peak: f64 = 0.0;
-    let mut peak_acc: f64 = 0.0;
     for step_index in 1..=steps {
         let t_old = (step_index - 1) as f64 * dt;
         let t = (step_index as f64 * dt).min(model.time.duration);
         let h = t - t_old;
         if t_old >= next_sample - 1e-9 * dt {
-            let (th, ps, _, w) = law(&state, swimming);
-            theta = th;
+            let (theta, ps, _, w) = law(&plant.state, swimming);
             psi = ps;
             if !swimming && theta < options.align_tolerance {
                 swimming = true;
                 aligned_at = Some(t_old);
-                energy_to_align = Some(energy);
-                swim_start = Some((t_old, state.position));
-                command = law(&state, true).3;
+                energy_to_align = Some(plant.energy);
+                swim_start = Some((t_old, plant.state.position));
+                command = law(&plant.state, true).3;
             } else {
                 command = w;
             }
             next_sample = super::next_sample_after(next_sample, t_old, options.sample_period, dt);
         }
-        let mut new_omega = vec![0.0; n_motors];
-        for j in 0..n_motors {
-            let d = (command[j] - omega[j]).clamp(-dw_max * h, dw_max * h);
-            new_omega[j] = omega[j] + d;
-            peak_acc = peak_acc.max(d.abs() / h);
-            turned[j] += 0.5 * (omega[j] + new_omega[j]) * h;
-            peak = peak.max(new_omega[j].abs());
-        }
-        omega = new_omega;
-        let response = loads.response(&model.robot.phase_after(&turned))?;
-        state = model.advance(&state, &response, &omega, h, t)?;
-        let new_power = motor_power(model, &response, &omega);
-        energy += 0.5 * (power + new_power) * h;
-        power = new_power;
+        plant.step(loads, &command, h, t)?;
         if step_index % model.time.output_every == 0 || step_index == steps {
-            let l = response.loads(&omega);
-            let t_b = state.orientation.inverse() * target;
-            samples.push(FreeControlSample {
-                time: t,
-                state,
-                omega_cmd: command.clone(),
-                omega: omega.clone(),
-                angle_to_target: z.dot(&t_b).clamp(-1.0, 1.0).acos(),
-                roll_error: psi,
-                phase: u8::from(swimming),
-                torque: l.total().1,
-                force: l.force,
-            });
+            let t_b = plant.state.orientation.inverse() * target;
+            let angle = z.dot(&t_b).clamp(-1.0, 1.0).acos();
+            samples.push(plant.sample(t, &command, angle, psi, u8::from(swimming)));
         }
         progress(step_index, steps);
         crate::interrupt::check()?;
     }
-    let _ = theta;
+    let state = plant.state;
     let final_angle = (state.orientation * z).dot(&target).clamp(-1.0, 1.0).acos();
     let (swim_distance, swim_direction_error) = match swim_start {
         Some((t0, p0)) if model.time.duration > t0 => {
@@ -400,9 +350,9 @@ pub fn simulate_free(
         final_angle,
         swim_distance,
         swim_direction_error,
-        peak_spin_rate: peak,
-        peak_spin_acceleration: peak_acc,
-        energy,
+        peak_spin_rate: plant.peak_rate,
+        peak_spin_acceleration: plant.peak_acceleration,
+        energy: plant.energy,
         energy_to_align,
     })
 }

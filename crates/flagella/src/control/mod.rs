@@ -25,6 +25,7 @@
 //! uses `p = (1, -1)`.
 
 pub mod closed_loop;
+mod free_plant;
 pub mod free_swimming;
 pub mod inverse;
 pub mod lqr;

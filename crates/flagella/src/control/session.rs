@@ -341,6 +341,9 @@ fn run_optimal(
             "scp_iterations": out.plan.iterations,
         },
         "replans": out.replans,
+        "identified_rotation_per_rate": out.identified_rotation.as_ref().map(|b| {
+            b.column_iter().map(|c| c.iter().copied().collect::<Vec<f64>>()).collect::<Vec<_>>()
+        }),
         "plan_check": check,
         "aligned_at_s": run.aligned_at,
         "final_angle_to_target_deg": run.final_angle.to_degrees(),

@@ -5,8 +5,8 @@
 //! `flagella::studies::figures`; this verb selects, reports progress, times, and writes.
 //!
 //! `--only` takes a comma-separated list of figure names
-//! ([`figure_names`](flagella::studies::figures::figure_names): the twelve figures and
-//! `fig5cd_inset_force_ratio`); only those figures' files are written, and a partial run
+//! ([`figure_names`](flagella::studies::figures::figure_names): the twelve figures,
+//! `fig5cd_inset_force_ratio` and `reachable_directions`); only those figures' files are written, and a partial run
 //! writes `report_<names>.md` and `figures_<names>.json`, the names in output order joined
 //! by `+`, beside (not over) the full set's. The parameter grids run on the sweep engine
 //! with their point files under `DIR/grids/<group>/<grid>/`, so an interrupted run resumes
@@ -17,6 +17,7 @@ mod fig5;
 mod fig6;
 mod fig7;
 mod fig_rss;
+mod reachable;
 
 use crate::output::write_json;
 use crate::progress::bar;
@@ -122,6 +123,7 @@ fn write(data: &GroupData, figures: &[&str], out: &Path) -> Result<()> {
         GroupData::Fig6(f) => fig6::write(f, figures, out),
         GroupData::Rss(f) => fig_rss::write(f, out),
         GroupData::Fig7(f) => fig7::write(f, figures, out),
+        GroupData::Reachable(f) => reachable::write(f, out),
     }
 }
 

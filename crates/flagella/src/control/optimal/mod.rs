@@ -7,10 +7,12 @@
 //!   sequential convex programming on the planning model, the convex subproblems solved by
 //!   Clarabel ([`qp`]), under the motors' rate and acceleration limits.
 //! * [`mpc`]: the plans applied to the full simulation, open loop or re-planned every
-//!   sample period from the (noisy) measured attitude (model-predictive control).
+//!   sample period from the (noisy) measured attitude (model-predictive control), with
+//!   the rate map re-identified online from the plant's response ([`estimator`]).
 //! * [`reachability`]: the directions that can be turned to and held against the righting
 //!   couple, from the torque balance, and the time to reach them.
 
+pub mod estimator;
 pub mod mpc;
 pub mod planning_model;
 pub mod qp;

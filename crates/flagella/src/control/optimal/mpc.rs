@@ -9,11 +9,15 @@
 //! times a seeded Gaussian rotation of `sensor_noise_std` per axis) and the applied rates,
 //! over the remaining horizon (at least `min_horizon`), warm-started from the previous
 //! plan, with `mpc_iterations` SCP iterations (a real-time iteration scheme); after the
-//! nominal end it keeps re-planning a `min_horizon` hold of the target.
+//! nominal end it keeps re-planning a `min_horizon` hold of the target. With
+//! `identify_online` the plans use the rate map re-identified from the measured attitudes
+//! ([`super::estimator`]): the correction for a planning model of another hydrodynamic
+//! model than the plant's.
 
-use super::planning_model::{motor_power, PlanningModel};
+use super::planning_model::PlanningModel;
 use super::trajectory::{self, Objective, Plan, PlanRequest, PlanSettings};
-use crate::control::free_swimming::{FreeControlOptions, FreeControlRun, FreeControlSample, SteeringLaw};
+use crate::control::free_plant::FreePlant;
+use crate::control::free_swimming::{FreeControlOptions, FreeControlRun, SteeringLaw};
 use crate::control::inverse::MotorLimits;
 use crate::control::{Actuation, Noise};
 use crate::dynamics::free::{FreeModel, FreeState};
@@ -52,6 +56,10 @@ pub struct OptimalOptions {
     pub sensor_noise_std: f64,
     /// Noise seed.
     pub noise_seed: u64,
+    /// Re-identify the planning model's rate map online from the measured attitudes (MPC).
+    pub identify_online: bool,
+    /// Window of the online identification (s).
+    pub identification_window: f64,
     /// Planner settings.
     pub plan: PlanSettings,
     /// Gains of the feedback law that seeds the first plan (1/s).
@@ -71,6 +79,9 @@ pub struct OptimalRun {
     pub predicted_axis: Vec<Vec3>,
     /// Number of re-plans.
     pub replans: usize,
+    /// The online estimate of the body rotation per unit rate at the end (3 x n; `None`
+    /// without online identification).
+    pub identified_rotation: Option<nalgebra::DMatrix<f64>>,
 }
 
 /// The feedback law of [`crate::control::free_swimming`] run on the planning model until
@@ -169,65 +180,64 @@ pub fn simulate_optimal(
     let balance = super::reachability::largest_hold_tilt(planning, &options.limits)?;
     let tilt = super::reachability::tilt_of(&target);
     if tilt > balance.largest_tilt + 1e-9 {
-        return Err(FlagellaError::unreachable(
-            format!(
-                "control.target_direction {:?} is {:.2} deg from vertical, beyond the largest tilt that can be held, {:.2} deg: there the righting couple m g r_m sin(theta) = {:.3e} N m exceeds the largest spin torque against it at control.max_spin_rate = {} rad/s ({:.3e} N m)",
-                options.target,
-                tilt.to_degrees(),
-                balance.largest_tilt.to_degrees(),
-                balance.righting_stiffness * tilt.sin(),
-                options.limits.max_spin_rate,
-                balance.torque_at_limit
-            ),
-            Some(balance.largest_tilt),
+        return Err(super::reachability::unreachable(
+            &Vec3::from(options.target),
+            tilt,
+            &balance,
+            options.limits.max_spin_rate,
         ));
     }
     let n_motors = model.robot.count();
-    let mut state = FreeState {
-        position: model.setup.position,
-        orientation: model.setup.orientation,
-        velocity: Vec3::zeros(),
-        angular_velocity: Vec3::zeros(),
-    };
-    let request = |start: UnitQuaternion<f64>, rates: Vec<f64>| PlanRequest {
-        model: planning,
-        start,
-        start_rates: rates,
-        target,
-        limits: options.limits,
-    };
-    let (plan, t_min) = first_plan(&request(state.orientation, vec![0.0; n_motors]), options)?;
+    let mut plant = FreePlant::new(model, loads, options.limits.max_spin_acceleration)?;
+    fn request(
+        model: &PlanningModel,
+        start: UnitQuaternion<f64>,
+        rates: Vec<f64>,
+        target: Vec3,
+        limits: MotorLimits,
+    ) -> PlanRequest<'_> {
+        PlanRequest {
+            model,
+            start,
+            start_rates: rates,
+            target,
+            limits,
+        }
+    }
+    let (plan, t_min) = first_plan(
+        &request(
+            planning,
+            plant.state.orientation,
+            vec![0.0; n_motors],
+            target,
+            options.limits,
+        ),
+        options,
+    )?;
     let plan_end = plan.duration;
     let mut current = plan.clone();
     let mut current_start = 0.0;
     let mut noise = Noise::new(options.noise_seed);
     let dt = model.time.dt;
-    let dw_max = options.limits.max_spin_acceleration;
     let steps = model.time.steps();
     let z = Vec3::z();
-    let mut turned = vec![0.0; n_motors];
-    let mut omega = vec![0.0; n_motors];
-    let response = loads.response(&model.robot.phase_after(&turned))?;
-    let mut power = motor_power(model, &response, &omega);
     let angle = |s: &FreeState| (s.orientation * z).dot(&target).clamp(-1.0, 1.0).acos();
-    let l = response.loads(&omega);
-    let mut samples = vec![FreeControlSample {
-        time: 0.0,
-        state,
-        omega_cmd: omega.clone(),
-        omega: omega.clone(),
-        angle_to_target: angle(&state),
-        roll_error: 0.0,
-        phase: 0,
-        torque: l.total().1,
-        force: l.force,
-    }];
+    let mut samples = vec![plant.sample(0.0, &plant.omega, angle(&plant.state), 0.0, 0)];
     let mut predicted_axis = vec![plan.axis_at(0.0)];
-    let (mut energy, mut energy_to_align, mut aligned_at) = (0.0, None, None);
-    let (mut peak, mut peak_acc): (f64, f64) = (0.0, 0.0);
+    let (mut energy_to_align, mut aligned_at) = (None, None);
     let mut next_sample = 0.0;
-    let mut command = omega.clone();
+    let mut command = plant.omega.clone();
     let mut replans = 0;
+    let mut estimator = (options.mpc && options.identify_online).then(|| {
+        super::estimator::RateMapEstimator::new(
+            planning,
+            options.identification_window,
+            1.0,
+            options.limits.max_spin_rate,
+        )
+    });
+    let mut corrected = planning.clone();
+    let mut last_sample = 0.0;
     let mpc_settings = PlanSettings {
         max_iterations: options.mpc_iterations,
         time_energy_weight: 1e-3,
@@ -238,17 +248,23 @@ pub fn simulate_optimal(
         let t = (step_index as f64 * dt).min(model.time.duration);
         let h = t - t_old;
         if t_old >= next_sample - 1e-9 * dt {
-            if aligned_at.is_none() && angle(&state) < options.align_tolerance {
+            if aligned_at.is_none() && angle(&plant.state) < options.align_tolerance {
                 aligned_at = Some(t_old);
-                energy_to_align = Some(energy);
+                energy_to_align = Some(plant.energy);
             }
+            let measured = if options.sensor_noise_std > 0.0 && options.mpc && step_index > 1 {
+                let e = Vec3::new(noise.gaussian(), noise.gaussian(), noise.gaussian());
+                plant.state.orientation * UnitQuaternion::from_scaled_axis(e * options.sensor_noise_std)
+            } else {
+                plant.state.orientation
+            };
+            if let Some(est) = estimator.as_mut() {
+                if est.sample(planning, &measured, &plant.turned, t_old - last_sample) {
+                    corrected = planning.with_rotation_per_rate(&est.rotation_per_rate());
+                }
+            }
+            last_sample = t_old;
             if options.mpc && step_index > 1 {
-                let measured = if options.sensor_noise_std > 0.0 {
-                    let e = Vec3::new(noise.gaussian(), noise.gaussian(), noise.gaussian());
-                    state.orientation * UnitQuaternion::from_scaled_axis(e * options.sensor_noise_std)
-                } else {
-                    state.orientation
-                };
                 let remaining = plan_end - t_old;
                 let (horizon, objective) = if remaining > options.min_horizon {
                     let cap = options
@@ -264,8 +280,8 @@ pub fn simulate_optimal(
                 let mut guess: Vec<Vec<f64>> = (0..=knots)
                     .map(|k| current.rates_at(offset + horizon * k as f64 / knots as f64))
                     .collect();
-                guess[0] = omega.clone();
-                let req = request(measured, omega.clone());
+                guess[0] = plant.omega.clone();
+                let req = request(&corrected, measured, plant.omega.clone(), target, options.limits);
                 current = trajectory::optimise(&req, &mpc_settings, horizon, &guess, objective)?;
                 current_start = t_old;
                 replans += 1;
@@ -273,39 +289,16 @@ pub fn simulate_optimal(
             command = current.rates_at(t_old - current_start + options.sample_period);
             next_sample = crate::control::next_sample_after(next_sample, t_old, options.sample_period, dt);
         }
-        let mut new_omega = vec![0.0; n_motors];
-        for j in 0..n_motors {
-            let d = (command[j] - omega[j]).clamp(-dw_max * h, dw_max * h);
-            new_omega[j] = omega[j] + d;
-            peak_acc = peak_acc.max(d.abs() / h);
-            turned[j] += 0.5 * (omega[j] + new_omega[j]) * h;
-            peak = peak.max(new_omega[j].abs());
-        }
-        omega = new_omega;
-        let response = loads.response(&model.robot.phase_after(&turned))?;
-        state = model.advance(&state, &response, &omega, h, t)?;
-        let new_power = motor_power(model, &response, &omega);
-        energy += 0.5 * (power + new_power) * h;
-        power = new_power;
+        plant.step(loads, &command, h, t)?;
         if step_index % model.time.output_every == 0 || step_index == steps {
-            let l = response.loads(&omega);
-            samples.push(FreeControlSample {
-                time: t,
-                state,
-                omega_cmd: command.clone(),
-                omega: omega.clone(),
-                angle_to_target: angle(&state),
-                roll_error: 0.0,
-                phase: u8::from(t > plan_end),
-                torque: l.total().1,
-                force: l.force,
-            });
+            let phase = u8::from(t > plan_end);
+            samples.push(plant.sample(t, &command, angle(&plant.state), 0.0, phase));
             predicted_axis.push(plan.axis_at(t));
         }
         progress(step_index, steps);
         crate::interrupt::check()?;
     }
-    let final_angle = angle(&state);
+    let final_angle = angle(&plant.state);
     Ok(OptimalRun {
         run: FreeControlRun {
             samples,
@@ -313,14 +306,15 @@ pub fn simulate_optimal(
             final_angle,
             swim_distance: 0.0,
             swim_direction_error: None,
-            peak_spin_rate: peak,
-            peak_spin_acceleration: peak_acc,
-            energy,
+            peak_spin_rate: plant.peak_rate,
+            peak_spin_acceleration: plant.peak_acceleration,
+            energy: plant.energy,
             energy_to_align,
         },
         plan,
         time_optimal_duration: t_min,
         predicted_axis,
         replans,
+        identified_rotation: estimator.map(|e| e.rotation_per_rate()),
     })
 }

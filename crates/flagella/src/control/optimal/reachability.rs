@@ -123,3 +123,60 @@ pub fn largest_hold_tilt(model: &PlanningModel, limits: &MotorLimits) -> Result<
 pub fn tilt_of(target: &Vec3) -> f64 {
     (target.z / target.norm()).clamp(-1.0, 1.0).acos()
 }
+
+/// The time-optimal time (s) to turn `z_B` from `start` (at rest, motors stopped) to the
+/// inertial direction `target` on `model` under `options`' limits: the horizon of
+/// [`super::trajectory::time_optimal`], seeded as the controller seeds it. A target beyond
+/// the largest held tilt is refused (`ControlError::Unreachable` with that tilt).
+pub fn time_to_reach(
+    model: &PlanningModel,
+    options: &super::OptimalOptions,
+    start: nalgebra::UnitQuaternion<f64>,
+    target: &Vec3,
+) -> Result<f64> {
+    let balance = largest_hold_tilt(model, &options.limits)?;
+    let tilt = tilt_of(target);
+    if tilt > balance.largest_tilt + 1e-9 {
+        return Err(unreachable(target, tilt, &balance, options.limits.max_spin_rate));
+    }
+    let start_axis = start * Vec3::z();
+    if start_axis.dot(&target.normalize()) >= 1.0 - 1e-15 {
+        return Ok(0.0);
+    }
+    let request = super::PlanRequest {
+        model,
+        start,
+        start_rates: vec![0.0; model.count()],
+        target: target.normalize(),
+        limits: options.limits,
+    };
+    let time = super::OptimalOptions {
+        objective: super::Objective::Time,
+        ..options.clone()
+    };
+    Ok(super::mpc::first_plan(&request, &time)?.1)
+}
+
+/// The error for a `target` at `tilt` beyond `balance.largest_tilt` (field
+/// `control.target_direction`; carries the largest reachable tilt).
+pub fn unreachable(
+    target: &Vec3,
+    tilt: f64,
+    balance: &HoldBalance,
+    max_spin_rate: f64,
+) -> crate::FlagellaError {
+    crate::FlagellaError::unreachable(
+        format!(
+            "control.target_direction [{:?}, {:?}, {:?}] is {:.2} deg from vertical, beyond the largest tilt that can be held, {:.2} deg: there the righting couple m g r_m sin(theta) = {:.3e} N m exceeds the largest spin torque against it at control.max_spin_rate = {} rad/s ({:.3e} N m)",
+            target.x,
+            target.y,
+            target.z,
+            tilt.to_degrees(),
+            balance.largest_tilt.to_degrees(),
+            balance.righting_stiffness * tilt.sin(),
+            max_spin_rate,
+            balance.torque_at_limit
+        ),
+        Some(balance.largest_tilt),
+    )
+}

@@ -11,6 +11,7 @@
 //! | `fig6` | [`fig6`] | pitch against time on the pivot; steady pitch against `omega`, `R/lambda`, `lambda/l` |
 //! | `rss` | [`fig_rss`] | the normalised force components of the counter-rotating pair against time (Fig. RSS a.2) |
 //! | `fig7` | [`fig7`] | thrust against `omega` with the fitted slopes; the controlled pitch |
+//! | `reachable` | [`reachable`] | the directions the free swimmer can turn to and hold, and the time to reach each (beyond the paper: its future work) |
 //!
 //! [`checks`] turns the data into verdicts on the paper's claims, [`report`] renders
 //! `report.md` from the data and the checks; [`grid`] runs the parameter grids on the sweep
@@ -52,6 +53,7 @@ pub mod fig7;
 pub mod fig_rss;
 pub mod grid;
 pub mod pivot;
+pub mod reachable;
 pub mod report;
 pub mod set;
 
@@ -65,6 +67,7 @@ pub use fig_rss::{fig_rss_forces, FigRssForces};
 pub(crate) use grid::outputs;
 pub use grid::{column, Grid, GridEvaluator, GridRunner};
 pub use pivot::PitchRun;
+pub use reachable::{reachable_directions, ReachableDirections};
 pub use set::{produce, GroupData, Selection};
 
 use crate::body::{FlagellumDesign, Head, Motor, Robot};
@@ -147,7 +150,7 @@ pub struct Group {
 }
 
 /// Every figure group, in output order.
-pub const GROUPS: [Group; 6] = [
+pub const GROUPS: [Group; 7] = [
     Group {
         name: "fig4",
         figures: &["fig4_modes"],
@@ -181,6 +184,10 @@ pub const GROUPS: [Group; 6] = [
     Group {
         name: "fig7",
         figures: &["fig7a_thrust_vs_omega", "fig7b_controlled_pitch"],
+    },
+    Group {
+        name: "reachable",
+        figures: &[reachable::NAME],
     },
 ];
 

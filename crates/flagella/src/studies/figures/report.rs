@@ -143,5 +143,6 @@ pub fn section(data: &GroupData, figures: &[&str], ctx: &FigureContext, checks: 
         GroupData::Fig6(f) => pitch::fig6(f, ctx, checks),
         GroupData::Rss(f) => loads::rss(f, checks),
         GroupData::Fig7(f) => pitch::fig7(f, checks),
+        GroupData::Reachable(f) => f.section(checks),
     }
 }

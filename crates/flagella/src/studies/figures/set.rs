@@ -120,6 +120,8 @@ pub enum GroupData {
     Rss(FigRssForces),
     /// `fig7`.
     Fig7(Fig7Control),
+    /// `reachable`.
+    Reachable(super::ReachableDirections),
 }
 
 /// Computes the data of `group` for its selected `figures` with the requests of the paper's
@@ -157,6 +159,11 @@ pub fn produce(
             0.01,
             runner,
         )?),
+        "reachable" => GroupData::Reachable(super::reachable_directions(
+            ctx,
+            &super::reachable::polar_grid(),
+            &super::reachable::azimuth_grid(),
+        )?),
         other => return Err(FlagellaError::invalid("group", other, "not a figure group")),
     })
 }
@@ -183,6 +190,7 @@ impl GroupData {
             GroupData::Fig6(f) => json(serde_json::to_value(f.summary())),
             GroupData::Rss(f) => json(serde_json::to_value(f.summary())),
             GroupData::Fig7(f) => json(serde_json::to_value(f.summary())),
+            GroupData::Reachable(f) => json(serde_json::to_value(f.summary())),
         }
     }
 
@@ -199,6 +207,7 @@ impl GroupData {
             GroupData::Fig6(f) => checks::fig6_checks(f),
             GroupData::Rss(f) => checks::rss_checks(f),
             GroupData::Fig7(f) => checks::fig7_checks(f),
+            GroupData::Reachable(f) => f.checks(),
         }
     }
 
@@ -215,14 +224,17 @@ mod tests {
     #[test]
     fn selections_parse_lists_and_refuse_unknown_names() {
         let all = Selection::all();
-        assert!(all.is_all() && all.names().len() == 13);
+        assert!(all.is_all() && all.names().len() == 14);
         let s = Selection::parse("fig6b_steady_vs_omega, fig4_modes,fig4_modes").unwrap();
         assert_eq!(s.names(), ["fig4_modes", "fig6b_steady_vs_omega"]);
         assert_eq!(s.label(), "fig4_modes+fig6b_steady_vs_omega");
         let whole = Selection::parse("fig7b_controlled_pitch,fig7a_thrust_vs_omega,fig4_modes").unwrap();
         assert_eq!(whole.label(), "fig4_modes+fig7");
         let long = Selection::parse(&figure_names()[1..].join(",")).unwrap();
-        assert_eq!(long.label(), "fig5ab+fig5cd+fig6+fig_rss_a2_forces+fig7");
+        assert_eq!(
+            long.label(),
+            "fig5ab+fig5cd+fig6+fig_rss_a2_forces+fig7+reachable_directions"
+        );
         let parts = "fig5a_thrust_map,fig5c_torque_vs_spacing,fig5d_thrust_vs_spacing,fig6a_pitch_vs_time,\
                      fig6b_steady_vs_omega,fig6c_steady_vs_radius,fig7a_thrust_vs_omega";
         let hashed = Selection::parse(parts).unwrap().label();
