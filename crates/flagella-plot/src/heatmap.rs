@@ -1,5 +1,6 @@
 //! Heat maps: [`HeatMap`], a colour map (viridis, linear or logarithmic) of values on a
-//! rectilinear grid, with its colour bar and labelled markers.
+//! rectilinear grid, with its colour bar, labelled markers and a key saying what each marker
+//! shape stands for.
 
 use std::path::Path;
 
@@ -9,7 +10,7 @@ use plotters::prelude::*;
 use crate::axis::{extent, label_areas, padded_range, tick_target, valid_coord, Axis};
 use crate::error::{DrawError, Result};
 use crate::grid::{cell_edges, check_grid, sorted_coords};
-use crate::marker::{draw_marker, Marker};
+use crate::marker::{draw_key, draw_marker, key_height, Marker, MarkerShape};
 use crate::render::{render, Figure};
 use crate::style::{text_size, text_style, viridis, with_title, Scale, MISSING};
 
@@ -38,6 +39,9 @@ pub struct HeatMap {
     pub log_color: bool,
     /// Labelled markers drawn over the map.
     pub markers: Vec<Marker>,
+    /// Key written below the map: each marker shape with what it marks (e.g. the numbers of
+    /// the labels spelled out); empty: no key.
+    pub key: Vec<(MarkerShape, String)>,
     /// Size in pixels `(width, height)`.
     pub size: (u32, u32),
 }
@@ -56,6 +60,7 @@ impl Default for HeatMap {
             log_y: false,
             log_color: false,
             markers: Vec::new(),
+            key: Vec::new(),
             size: (1200, 900),
         }
     }
@@ -104,8 +109,17 @@ fn draw_heat_map<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, map: &HeatMa
     };
 
     let body = with_title(root, &map.title, sc.title, &sc)?;
-    let (bw, bh) = body.dim_in_pixel();
     let margin = sc.px(14.0);
+    // The marker key takes a strip at the bottom.
+    let (bw, bh) = body.dim_in_pixel();
+    let key_width = bw as i32 - 2 * margin;
+    let key_h = key_height(&body, &sc, &map.key, key_width).min(bh as i32 / 3);
+    let (body, key_area) = body.split_vertically(bh as i32 - key_h);
+    if key_h > 0 {
+        let (kx, ky) = key_area.get_base_pixel();
+        draw_key(root, &sc, &map.key, (kx + bw as i32 / 2, ky), key_width)?;
+    }
+    let (bw, bh) = body.dim_in_pixel();
     let margin_top = margin + (sc.tick / 2.0) as i32;
     let tick = sc.px(8.0);
 
@@ -329,6 +343,7 @@ mod tests {
                     shape: MarkerShape::Circle,
                 },
             ],
+            key: vec![],
             size: (1200, 900),
         }
     }
@@ -348,6 +363,33 @@ mod tests {
                 "Efficiency η (-)",
                 "optimum",
                 "10⁻",
+            ],
+        );
+    }
+
+    #[test]
+    fn the_marker_key_is_written_below_the_map() {
+        let dir = OutDir::new("heat-key");
+        let map = HeatMap {
+            key: vec![
+                (
+                    MarkerShape::Triangle,
+                    "bacteria: 1 C. crescentus, 2 E. coli".into(),
+                ),
+                (MarkerShape::Circle, "the robot".into()),
+                (MarkerShape::Star, "grid corners".into()),
+            ],
+            ..demo_heat_map()
+        };
+        let stem = dir.path.join("key");
+        heat_map(&map, &stem).unwrap();
+        check_outputs(
+            &stem,
+            (1200, 900),
+            &[
+                "bacteria: 1 C. crescentus, 2 E. coli",
+                "the robot",
+                "grid corners",
             ],
         );
     }

@@ -33,6 +33,7 @@ mod axis;
 mod error;
 mod grid;
 mod heatmap;
+mod legend;
 mod line;
 mod marker;
 mod quiver;

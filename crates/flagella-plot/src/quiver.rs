@@ -1,5 +1,7 @@
 //! Quiver figures: grids of [`QuiverPanel`]s, each with outlines and [`Arrow`]s drawn with
-//! equal aspect ratio (light arrows first, emphasised ones on top).
+//! equal aspect ratio (light arrows first, emphasised ones on top). The panels of one figure
+//! share their scales: every panel shows the box around the data of all of them, so that
+//! lengths compare across panels.
 
 use std::path::Path;
 
@@ -42,7 +44,8 @@ pub struct QuiverPanel {
 }
 
 /// Writes `<stem>.png` and `<stem>.svg` with `panels` laid out in a grid of `columns`
-/// columns (row by row), each panel with equal aspect ratio, in a figure of `size` pixels.
+/// columns (row by row), each panel with equal aspect ratio and the same axes (the box around
+/// the data of every panel), in a figure of `size` pixels.
 pub fn quiver_panels(panels: &[QuiverPanel], columns: usize, stem: &Path, size: (u32, u32)) -> Result<()> {
     render(stem, size, &PanelGrid { panels, columns })
 }
@@ -79,8 +82,9 @@ fn draw_quiver_panels<DB: DrawingBackend>(
         return Ok(());
     }
     let areas = root.split_evenly(grid_shape(panels.len(), columns));
+    let shared = shared_frame(panels);
     for (panel, area) in panels.iter().zip(areas.iter()) {
-        draw_quiver_panel(area, panel)?;
+        draw_quiver_panel(area, panel, &shared)?;
     }
     Ok(())
 }
@@ -127,20 +131,38 @@ fn frame(p: &QuiverPanel) -> Frame {
     }
 }
 
+/// The box around the frames of all `panels` (their union), centred on its middle.
+fn shared_frame(panels: &[QuiverPanel]) -> Frame {
+    let frames: Vec<Frame> = panels.iter().map(frame).collect();
+    let lo = |f: fn(&Frame) -> f64| frames.iter().map(f).fold(f64::INFINITY, f64::min);
+    let hi = |f: fn(&Frame) -> f64| frames.iter().map(f).fold(f64::NEG_INFINITY, f64::max);
+    let (x0, x1) = (lo(|f| f.x.0), hi(|f| f.x.1));
+    let (y0, y1) = (lo(|f| f.y.0), hi(|f| f.y.1));
+    if !(x0 < x1 && y0 < y1) {
+        return frame(&QuiverPanel::default());
+    }
+    Frame {
+        x: (x0, x1),
+        y: (y0, y1),
+        centre: ((x0 + x1) / 2.0, (y0 + y1) / 2.0),
+    }
+}
+
 fn draw_quiver_panel<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
     p: &QuiverPanel,
+    shared: &Frame,
 ) -> Result<(), DrawError> {
     let (w, h) = area.dim_in_pixel();
     let sc = Scale::new((w as f64 / 600.0).min(h as f64 / 520.0));
     let body = with_title(area, &p.title, sc.title * 0.85, &sc)?;
 
-    // Data bounds: outlines, arrow tails and tips.
+    // Data bounds: outlines, arrow tails and tips of every panel.
     let Frame {
         x: (x0, x1),
         y: (y0, y1),
         centre: (cx, cy),
-    } = frame(p);
+    } = *shared;
 
     // Label areas from the provisional ticks, plus room for one more character.
     let (bw, bh) = body.dim_in_pixel();
@@ -369,6 +391,26 @@ mod tests {
         let f = frame(&outline(vec![(f64::NAN, 1.0)]));
         assert_close(f.x, (-1.16, 1.16));
         assert_close(f.y, (-1.16, 1.16));
+    }
+
+    #[test]
+    fn panels_share_one_frame() {
+        let outline = |pts: Vec<(f64, f64)>| QuiverPanel {
+            polylines: vec![pts],
+            ..QuiverPanel::default()
+        };
+        let a = outline(vec![(0.0, 0.0), (4.0, 2.0)]);
+        let b = outline(vec![(-10.0, 1.0), (-6.0, 3.0)]);
+        let f = shared_frame(&[a.clone(), b.clone()]);
+        let (fa, fb) = (frame(&a), frame(&b));
+        assert_close(f.x, (fb.x.0, fa.x.1));
+        assert_close(f.y, (fa.y.0, fb.y.1));
+        assert_close(f.centre, ((fb.x.0 + fa.x.1) / 2.0, (fa.y.0 + fb.y.1) / 2.0));
+        let one = shared_frame(&[a]);
+        assert_close(one.x, fa.x);
+        assert_close(one.y, fa.y);
+        assert_close(one.centre, fa.centre);
+        assert_eq!(shared_frame(&[]), frame(&QuiverPanel::default()));
     }
 
     #[test]

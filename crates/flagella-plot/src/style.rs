@@ -23,6 +23,25 @@ pub enum Style {
     LinePoints,
     /// A dashed line through the points.
     Dashed,
+    /// A thin, pale solid line (e.g. the raw samples behind their running mean).
+    Faint,
+}
+
+impl Style {
+    /// The stroke of the series' line in `color` at scale `sc` (pale and thin for
+    /// [`Style::Faint`]).
+    pub(crate) fn line_style(self, color: RGBColor, sc: &Scale) -> ShapeStyle {
+        match self {
+            Style::Faint => pale(color, 0.6).stroke_width(sc.upx(1.5)),
+            _ => color.stroke_width(sc.upx(3.0)),
+        }
+    }
+}
+
+/// `color` blended towards white by the fraction `t` (0: unchanged, 1: white).
+pub(crate) fn pale(color: RGBColor, t: f64) -> RGBColor {
+    let mix = |c: u8| (c as f64 + (255.0 - c as f64) * t.clamp(0.0, 1.0)).round() as u8;
+    RGBColor(mix(color.0), mix(color.1), mix(color.2))
 }
 
 /// DejaVu Sans (Bitstream Vera licence, see `assets/DejaVu-LICENSE.txt`).
@@ -219,6 +238,14 @@ mod tests {
         assert_eq!(Scale::new(f64::NAN).s, 1.0);
         assert_eq!(sc.px(0.1), 1);
         assert_eq!(sc.upx(8.0), 8);
+    }
+
+    #[test]
+    fn pale_blends_towards_white() {
+        let RGBColor(r, g, b) = pale(RGBColor(0, 100, 255), 0.5);
+        assert_eq!((r, g, b), (128, 178, 255));
+        let RGBColor(r, g, b) = pale(RGBColor(10, 20, 30), 0.0);
+        assert_eq!((r, g, b), (10, 20, 30));
     }
 
     #[test]
