@@ -160,6 +160,7 @@ mod tests {
         assert_eq!(printed, (1..=10).map(|k| 100 * k).collect::<Vec<_>>());
         // A slow stretch inside one tenth still reports once the interval has passed.
         let mut l = lines(1000);
+        let t0 = l.start;
         assert!(l.advance(1, t0, hour).is_none());
         let later = t0 + LINE_INTERVAL;
         let line = l.advance(2, later, LINE_INTERVAL).unwrap();

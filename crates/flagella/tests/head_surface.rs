@@ -40,7 +40,12 @@ fn the_drag_model_is_the_default_and_unchanged() {
                     .iter()
                     .map(|s| (s.beta, s.torque_y))
                     .collect::<Vec<_>>(),
-                serde_json::to_string(&summary).unwrap(),
+                {
+                    // Everything but the wall-clock timings.
+                    let mut value = serde_json::to_value(&summary).unwrap();
+                    value.as_object_mut().unwrap().remove("timing_s");
+                    value.to_string()
+                },
             ),
             _ => unreachable!(),
         }

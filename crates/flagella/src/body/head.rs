@@ -290,6 +290,12 @@ pub enum HeadHydrodynamics {
 }
 
 impl HeadHydrodynamics {
+    /// Whether this is the default drag model (left out of written configs, so the sweep
+    /// plan hashes and `config_used.toml` of drag-model runs are unchanged).
+    pub fn is_drag(&self) -> bool {
+        *self == HeadHydrodynamics::Drag
+    }
+
     /// The config word.
     pub fn name(self) -> &'static str {
         match self {

@@ -9,6 +9,7 @@ mod arrays;
 mod body;
 mod control;
 mod elastic;
+mod head;
 mod hydro;
 mod locate;
 mod robot;

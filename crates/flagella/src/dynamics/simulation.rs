@@ -78,6 +78,8 @@ pub struct Simulation {
 }
 
 /// What a run produced.
+// One value per run, moved a handful of times: boxing the larger summaries would buy nothing.
+#[allow(clippy::large_enum_variant)]
 #[derive(Debug, Clone)]
 pub enum SimulationRun {
     /// A pivot run.
