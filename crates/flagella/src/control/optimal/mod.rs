@@ -5,7 +5,8 @@
 //!   the righting couple and the mean motor power.
 //! * [`trajectory`]: time-optimal and energy-optimal reorientation of `z_B` to a target by
 //!   sequential convex programming on the planning model, the convex subproblems solved by
-//!   Clarabel ([`qp`]), under the motors' rate and acceleration limits.
+//!   Clarabel ([`qp`]), under the motors' rate and acceleration limits (the SCP iteration
+//!   itself in the private `scp` module).
 //! * [`mpc`]: the plans applied to the full simulation, open loop or re-planned every
 //!   sample period from the (noisy) measured attitude (model-predictive control), with
 //!   the rate map re-identified online from the plant's response ([`estimator`]).
@@ -17,6 +18,7 @@ pub mod mpc;
 pub mod planning_model;
 pub mod qp;
 pub mod reachability;
+mod scp;
 pub mod trajectory;
 
 pub use mpc::{simulate_optimal, OptimalOptions, OptimalRun};
