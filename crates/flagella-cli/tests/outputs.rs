@@ -8,31 +8,18 @@
 
 mod common;
 
+use common::cli::{flagella_command, fresh_dir};
 use common::outputs_doc::{check, csv_names, expand, file_names, json_file_names, json_names, matches};
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+use std::process::Output;
 
 fn root(name: &str) -> PathBuf {
-    let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join(format!("outputs-{name}"));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
+    fresh_dir("outputs", name)
 }
 
 /// Runs the binary (no SLURM variables), asserting success; returns its output.
 fn flagella(args: &[&str]) -> Output {
-    let mut c = Command::new(env!("CARGO_BIN_EXE_flagella"));
-    c.args(args);
-    for v in [
-        "SLURM_ARRAY_TASK_ID",
-        "SLURM_ARRAY_TASK_COUNT",
-        "SLURM_ARRAY_TASK_MIN",
-        "SLURM_ARRAY_TASK_MAX",
-        "SLURM_CPUS_PER_TASK",
-    ] {
-        c.env_remove(v);
-    }
-    let out = c.output().unwrap();
+    let out = flagella_command(args).output().unwrap();
     assert!(
         out.status.success(),
         "flagella {args:?} failed:\n{}",

@@ -5,8 +5,12 @@
 //! merged with `flagella merge` equal the single run, and a different sweep file is refused
 //! in a directory holding another sweep.
 
+#[path = "common/cli.rs"]
+mod cli;
+
+use cli::{flagella_command as flagella, fresh_dir};
 use std::path::{Path, PathBuf};
-use std::process::{Command, Stdio};
+use std::process::Stdio;
 use std::time::{Duration, Instant};
 
 const SWEEP: &str = r#"
@@ -31,25 +35,7 @@ const POINTS: usize = 24;
 const KILL_AFTER: usize = 3;
 
 fn root(name: &str) -> PathBuf {
-    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join(format!("sweep-cli-{name}"));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
-}
-
-fn flagella(args: &[&str]) -> Command {
-    let mut c = Command::new(env!("CARGO_BIN_EXE_flagella"));
-    c.args(args);
-    for v in [
-        "SLURM_ARRAY_TASK_ID",
-        "SLURM_ARRAY_TASK_COUNT",
-        "SLURM_ARRAY_TASK_MIN",
-        "SLURM_ARRAY_TASK_MAX",
-        "SLURM_CPUS_PER_TASK",
-    ] {
-        c.env_remove(v);
-    }
-    c
+    fresh_dir("sweep-cli", name)
 }
 
 fn run_ok(args: &[&str]) -> String {

@@ -12,7 +12,6 @@
 use criterion::{criterion_group, criterion_main, Criterion};
 use faer::Par;
 use flagella::body::{FlagellumDesign, Robot, SpinSchedule};
-use flagella::dynamics::integrator::Integrator;
 use flagella::dynamics::integrator::TimeStepping;
 use flagella::dynamics::loads::{DirectLoads, LoadProvider};
 use flagella::dynamics::loads::{PhaseLine, TabulatedLoads};
@@ -32,12 +31,7 @@ fn pivot_model() -> PivotModel {
         viscosity: 1.0,
         setup: PivotSetup::default(),
         spin: SpinSchedule::constant(&[20.94, -20.94]),
-        time: TimeStepping {
-            dt: 0.01,
-            duration: 5.0,
-            integrator: Integrator::Bdf2,
-            output_every: 1,
-        },
+        time: TimeStepping::bdf2(0.01, 5.0, 1),
     }
 }
 

@@ -375,12 +375,7 @@ fn free_swimmer_turns_to_the_target_and_swims_along_it() {
         viscosity: 1.0,
         setup: FreeSetup::default(),
         spin: SpinSchedule::constant(&[0.0; 2]),
-        time: TimeStepping {
-            dt: 0.01,
-            duration: 20.0,
-            integrator: Integrator::Bdf2,
-            output_every: 10,
-        },
+        time: TimeStepping::bdf2(0.01, 20.0, 10),
     };
     let mut l = loads(&robot, model.load_request());
     let map = FreeTurnMap::identify(&model, &mut l, &Actuation::paper(), 20.94, 32).unwrap();

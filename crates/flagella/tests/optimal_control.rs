@@ -15,7 +15,7 @@ use flagella::body::{Robot, SpinSchedule};
 use flagella::control::optimal::*;
 use flagella::control::*;
 use flagella::dynamics::free::{FreeModel, FreeSetup};
-use flagella::dynamics::integrator::{Integrator, TimeStepping};
+use flagella::dynamics::integrator::TimeStepping;
 use flagella::dynamics::loads::DirectLoads;
 use flagella::dynamics::Coupling;
 use flagella::hydro::{HydroModel, RftCoefficients, RssOptions};
@@ -34,12 +34,7 @@ fn free_model(com_offset: f64, duration: f64) -> FreeModel {
         viscosity: 1.0,
         setup: FreeSetup::default(),
         spin: SpinSchedule::constant(&[0.0; 2]),
-        time: TimeStepping {
-            dt: 0.01,
-            duration,
-            integrator: Integrator::Bdf2,
-            output_every: 10,
-        },
+        time: TimeStepping::bdf2(0.01, duration, 10),
     }
 }
 
@@ -175,14 +170,8 @@ fn open_loop_plan_predicts_the_full_simulation_within_the_ripple_bound() {
     let model = free_model(0.0, 19.0);
     let mut l = loads(&model, RFT);
     let pm = PlanningModel::tabulate(&model, &mut l, 8).unwrap();
-    let run = simulate_optimal(
-        &model,
-        &mut l,
-        &pm,
-        &options(Objective::Time, false),
-        &mut |_, _| {},
-    )
-    .unwrap();
+    let time_optimal = options(Objective::Time, false);
+    let run = simulate_optimal(&model, &mut l, &pm, &time_optimal, &mut |_, _| {}).unwrap();
     let omega_max = run
         .plan
         .rates
@@ -226,22 +215,10 @@ fn optimal_plans_beat_the_feedback_law_on_the_example() {
     };
     let fb = simulate_free(&model, &mut l, &map, &feedback, &mut |_, _| {}).unwrap();
     let pm = PlanningModel::tabulate(&model, &mut l, 8).unwrap();
-    let fast = simulate_optimal(
-        &model,
-        &mut l,
-        &pm,
-        &options(Objective::Time, false),
-        &mut |_, _| {},
-    )
-    .unwrap();
-    let slow = simulate_optimal(
-        &model,
-        &mut l,
-        &pm,
-        &options(Objective::Energy, false),
-        &mut |_, _| {},
-    )
-    .unwrap();
+    let time_optimal = options(Objective::Time, false);
+    let fast = simulate_optimal(&model, &mut l, &pm, &time_optimal, &mut |_, _| {}).unwrap();
+    let energy_optimal = options(Objective::Energy, false);
+    let slow = simulate_optimal(&model, &mut l, &pm, &energy_optimal, &mut |_, _| {}).unwrap();
     let t_fb = fb.aligned_at.unwrap();
     let e_fb = fb.energy_to_align.unwrap();
     eprintln!(

@@ -24,12 +24,7 @@ fn free(omega: [f64; 2], coupling: Coupling, duration: f64) -> FreeModel {
         viscosity: 1.0,
         setup: FreeSetup::default(),
         spin: SpinSchedule::constant(&omega),
-        time: TimeStepping {
-            dt: 0.01,
-            duration,
-            integrator: Integrator::Bdf2,
-            output_every: 1,
-        },
+        time: TimeStepping::bdf2(0.01, duration, 1),
     }
 }
 

@@ -12,7 +12,7 @@
 use flagella::body::{Flagellum, FlagellumDesign, Head, Motor, Robot};
 use flagella::config::RunConfig;
 use flagella::dynamics::free::FreeSetup;
-use flagella::dynamics::loads::{phase_response, LoadRequest};
+use flagella::dynamics::loads::{phase_response, LoadRequest, LoadSolver};
 use flagella::dynamics::simulation::{Setup, Simulation, SimulationRun};
 use flagella::hydro::{HydroModel, RssOptions};
 use flagella::Vec3;
@@ -51,9 +51,11 @@ fn totals(robot: &Robot, phase: &[f64], omega: &[f64]) -> (Vec3, Vec3) {
     };
     let r = phase_response(
         robot,
-        &HydroModel::Rss(RssOptions::default()),
-        1.0,
-        0.005,
+        &LoadSolver {
+            model: HydroModel::Rss(RssOptions::default()),
+            viscosity: 1.0,
+            segment_length: 0.005,
+        },
         phase,
         &request,
     )

@@ -7,7 +7,7 @@
 use flagella::body::{Robot, SpinSchedule};
 use flagella::dynamics::integrator::Integrator;
 use flagella::dynamics::integrator::TimeStepping;
-use flagella::dynamics::loads::DirectLoads;
+use flagella::dynamics::loads::{DirectLoads, LoadSolver};
 use flagella::dynamics::pivot::{PivotModel, PivotSetup};
 use flagella::dynamics::Coupling;
 use flagella::hydro::{HydroModel, RssOptions};
@@ -26,6 +26,15 @@ fn pivot(omega: f64, coupling: Coupling, integrator: Integrator, dt: f64, durati
             integrator,
             output_every: 1,
         },
+    }
+}
+
+/// The load solve of these tests: `model` in glycerin (1 Pa s) at 5 mm segments.
+fn solver(model: HydroModel) -> LoadSolver {
+    LoadSolver {
+        model,
+        viscosity: 1.0,
+        segment_length: 0.005,
     }
 }
 
@@ -116,7 +125,7 @@ fn simulated_loads_equal_direct_solves_at_the_phases_they_pass_through() {
     for sample in run.samples.iter().step_by(7) {
         let t = sample.time;
         let phase = [-omega * t, omega * t];
-        let unit = phase_response(&model.robot, &rss, 1.0, 0.005, &phase, &request).unwrap();
+        let unit = phase_response(&model.robot, &solver(rss), &phase, &request).unwrap();
         for i in 0..2 {
             let expected = omega * unit.force[i][0] - omega * unit.force[i][1];
             worst = worst.max((sample.force[i] - expected).norm() / expected.norm());
@@ -309,7 +318,7 @@ fn coupled_resistance_equals_the_resistance_matrix_of_the_flagella() {
         resistance: true,
         check_condition: true,
     };
-    let response = phase_response(&robot, &model, 1.0, 0.005, &[0.4, -0.4], &request).unwrap();
+    let response = phase_response(&robot, &solver(model), &[0.4, -0.4], &request).unwrap();
     let system = HydroSystem::new(&model, &response.filaments, 1.0, faer::Par::Seq).unwrap();
     let k = resistance_matrix(&system, &reference).unwrap().matrix;
     let err = (response.resistance.unwrap() - k).norm() / k.norm();

@@ -1,1 +1,2 @@
+pub mod cli;
 pub mod outputs_doc;

@@ -238,31 +238,18 @@ fn run_free(
         problem.section.identification_samples,
     )?;
     let run = simulate_free(model, &mut loads, &map, options, progress)?;
-    let last = run.samples.last().map(|s| s.state);
-    let summary = json!({
-        "setup": "free",
-        "model": problem.run.model.name(),
-        "coupling": problem.run.coupling.name(),
-        "dt_s": problem.run.time.dt,
-        "duration_s": problem.run.time.duration,
-        "com_offset_m": model.robot.head.com_offset,
-        "options": options,
-        "turn_map": map,
-        "aligned_at_s": run.aligned_at,
-        "final_angle_to_target_deg": run.final_angle.to_degrees(),
-        "swim_distance_along_target_m": run.swim_distance,
-        "swim_direction_error_deg": run.swim_direction_error.map(f64::to_degrees),
-        "peak_spin_rate_rad_s": run.peak_spin_rate,
-        "peak_spin_acceleration_rad_s2": run.peak_spin_acceleration,
-        "energy_J": run.energy,
-        "energy_to_align_J": run.energy_to_align,
-        "saturation_exceeded": run.peak_spin_rate > options.limits.max_spin_rate * (1.0 + 1e-12)
-            || run.peak_spin_acceleration > options.limits.max_spin_acceleration * (1.0 + 1e-9),
-        "final_axis": last.map(|s| [s.axis().x, s.axis().y, s.axis().z]),
-        "final_position_m": last.map(|s| [s.position.x, s.position.y, s.position.z]),
-        "reynolds": reynolds(problem, run.peak_spin_rate),
-        "fluid_inertia": "neglected (Stokes flow); see reynolds",
-    });
+    let summary = free_run_summary(
+        problem,
+        model,
+        &run,
+        &options.limits,
+        json!({
+            "options": options,
+            "turn_map": map,
+            "swim_distance_along_target_m": run.swim_distance,
+            "swim_direction_error_deg": run.swim_direction_error.map(f64::to_degrees),
+        }),
+    );
     Ok(ControlOutcome::Free {
         run,
         summary,
@@ -290,7 +277,6 @@ fn run_optimal(
     let mut loads = simulation.direct_loads(model.load_request());
     let out = simulate_optimal(model, &mut loads, &planning, options, progress)?;
     let run = out.run;
-    let last = run.samples.last().map(|s| s.state);
     // Plan against the simulation, once per second of the plan.
     let check: Vec<_> = run
         .samples
@@ -311,53 +297,41 @@ fn run_optimal(
             })
         })
         .collect();
-    let summary = json!({
-        "setup": "free",
-        "controller": "optimal",
-        "objective": options.objective,
-        "model": problem.run.model.name(),
-        "planning_model": problem.planning_model.name(),
-        "coupling": problem.run.coupling.name(),
-        "dt_s": problem.run.time.dt,
-        "duration_s": problem.run.time.duration,
-        "com_offset_m": model.robot.head.com_offset,
-        "options": options,
-        "planning": {
-            "phase_samples_per_motor": planning.samples,
-            "velocity_per_rate": planning.velocity_per_rate.column_iter().map(|c| c.iter().copied().collect::<Vec<f64>>()).collect::<Vec<_>>(),
-            "power_matrix_W_s2": planning.power.row_iter().map(|r| r.iter().copied().collect::<Vec<f64>>()).collect::<Vec<_>>(),
-            "power_asymmetry": planning.power_asymmetry,
-            "ripple_angle_bound_rad": planning.ripple_angle,
-            "inertial_time_s": planning.inertial_time,
-        },
-        "hold_balance": balance,
-        "largest_reachable_tilt_deg": balance.largest_tilt.to_degrees(),
-        "plan": {
-            "duration_s": out.plan.duration,
-            "time_optimal_duration_s": out.time_optimal_duration,
-            "knots": out.plan.rates.len() - 1,
-            "predicted_energy_J": out.plan.energy,
-            "predicted_final_angle_deg": out.plan.final_angle.to_degrees(),
-            "scp_iterations": out.plan.iterations,
-        },
-        "replans": out.replans,
-        "identified_rotation_per_rate": out.identified_rotation.as_ref().map(|b| {
-            b.column_iter().map(|c| c.iter().copied().collect::<Vec<f64>>()).collect::<Vec<_>>()
+    let summary = free_run_summary(
+        problem,
+        model,
+        &run,
+        &options.limits,
+        json!({
+            "controller": "optimal",
+            "objective": options.objective,
+            "planning_model": problem.planning_model.name(),
+            "options": options,
+            "planning": {
+                "phase_samples_per_motor": planning.samples,
+                "velocity_per_rate": planning.velocity_per_rate.column_iter().map(|c| c.iter().copied().collect::<Vec<f64>>()).collect::<Vec<_>>(),
+                "power_matrix_W_s2": planning.power.row_iter().map(|r| r.iter().copied().collect::<Vec<f64>>()).collect::<Vec<_>>(),
+                "power_asymmetry": planning.power_asymmetry,
+                "ripple_angle_bound_rad": planning.ripple_angle,
+                "inertial_time_s": planning.inertial_time,
+            },
+            "hold_balance": balance,
+            "largest_reachable_tilt_deg": balance.largest_tilt.to_degrees(),
+            "plan": {
+                "duration_s": out.plan.duration,
+                "time_optimal_duration_s": out.time_optimal_duration,
+                "knots": out.plan.rates.len() - 1,
+                "predicted_energy_J": out.plan.energy,
+                "predicted_final_angle_deg": out.plan.final_angle.to_degrees(),
+                "scp_iterations": out.plan.iterations,
+            },
+            "replans": out.replans,
+            "identified_rotation_per_rate": out.identified_rotation.as_ref().map(|b| {
+                b.column_iter().map(|c| c.iter().copied().collect::<Vec<f64>>()).collect::<Vec<_>>()
+            }),
+            "plan_check": check,
         }),
-        "plan_check": check,
-        "aligned_at_s": run.aligned_at,
-        "final_angle_to_target_deg": run.final_angle.to_degrees(),
-        "energy_J": run.energy,
-        "energy_to_align_J": run.energy_to_align,
-        "peak_spin_rate_rad_s": run.peak_spin_rate,
-        "peak_spin_acceleration_rad_s2": run.peak_spin_acceleration,
-        "saturation_exceeded": run.peak_spin_rate > options.limits.max_spin_rate * (1.0 + 1e-12)
-            || run.peak_spin_acceleration > options.limits.max_spin_acceleration * (1.0 + 1e-9),
-        "final_axis": last.map(|s| [s.axis().x, s.axis().y, s.axis().z]),
-        "final_position_m": last.map(|s| [s.position.x, s.position.y, s.position.z]),
-        "reynolds": reynolds(problem, run.peak_spin_rate),
-        "fluid_inertia": "neglected (Stokes flow); see reynolds",
-    });
+    );
     Ok(ControlOutcome::Free {
         run,
         summary,
@@ -366,6 +340,43 @@ fn run_optimal(
 }
 
 /// The free table with the plan's predicted axis and its angles.
+/// The summary of a free-swimming control run: the keys every free controller writes
+/// (setup, model, time stepping, alignment, energy, saturation, final state, Reynolds
+/// numbers) with the controller's own `extra` keys added.
+fn free_run_summary(
+    problem: &ControlProblem,
+    model: &FreeModel,
+    run: &FreeControlRun,
+    limits: &MotorLimits,
+    extra: serde_json::Value,
+) -> serde_json::Value {
+    let last = run.samples.last().map(|s| s.state);
+    let mut summary = json!({
+        "setup": "free",
+        "model": problem.run.model.name(),
+        "coupling": problem.run.coupling.name(),
+        "dt_s": problem.run.time.dt,
+        "duration_s": problem.run.time.duration,
+        "com_offset_m": model.robot.head.com_offset,
+        "aligned_at_s": run.aligned_at,
+        "final_angle_to_target_deg": run.final_angle.to_degrees(),
+        "peak_spin_rate_rad_s": run.peak_spin_rate,
+        "peak_spin_acceleration_rad_s2": run.peak_spin_acceleration,
+        "energy_J": run.energy,
+        "energy_to_align_J": run.energy_to_align,
+        "saturation_exceeded": run.peak_spin_rate > limits.max_spin_rate * (1.0 + 1e-12)
+            || run.peak_spin_acceleration > limits.max_spin_acceleration * (1.0 + 1e-9),
+        "final_axis": last.map(|s| [s.axis().x, s.axis().y, s.axis().z]),
+        "final_position_m": last.map(|s| [s.position.x, s.position.y, s.position.z]),
+        "reynolds": reynolds(problem, run.peak_spin_rate),
+        "fluid_inertia": "neglected (Stokes flow); see reynolds",
+    });
+    if let (Some(map), serde_json::Value::Object(extra)) = (summary.as_object_mut(), extra) {
+        map.extend(extra);
+    }
+    summary
+}
+
 fn with_plan_columns(table: Table, run: &FreeControlRun, axes: &[crate::Vec3]) -> Table {
     let mut header = table.header.clone();
     header.extend(vector_columns("plan_axis_", "dimensionless"));

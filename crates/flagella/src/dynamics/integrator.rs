@@ -27,6 +27,17 @@ pub struct TimeStepping {
 }
 
 impl TimeStepping {
+    /// Steps of `dt` over `duration` with the default scheme (BDF2), recording every
+    /// `output_every` steps.
+    pub fn bdf2(dt: f64, duration: f64, output_every: usize) -> Self {
+        TimeStepping {
+            dt,
+            duration,
+            integrator: Integrator::Bdf2,
+            output_every,
+        }
+    }
+
     /// Range checks (fields `time.*`).
     pub fn validate(&self) -> Result<()> {
         use crate::limits::{require_in, MAX_DURATION, MIN_TIME_STEP};
@@ -147,16 +158,11 @@ pub fn step(
                 None => (dt, current.beta),
             };
             // beta = base + h (tau - k sin beta) / c, Newton on g(beta).
-            let mut beta = current.beta;
-            for _ in 0..50 {
+            let beta = newton(current.beta, |beta| {
                 let g = beta - base - h * (new.torque - new.stiffness * beta.sin()) / new.damping;
                 let dg = 1.0 + h * new.stiffness * beta.cos() / new.damping;
-                let delta = g / dg;
-                beta -= delta;
-                if delta.abs() < 1e-15 * (1.0 + beta.abs()) {
-                    break;
-                }
-            }
+                (g, dg)
+            });
             PitchState {
                 beta,
                 rate: (new.torque - new.stiffness * beta.sin()) / new.damping,
@@ -165,23 +171,33 @@ pub fn step(
     }
 }
 
-/// Solves `beta = base_beta + h v`, `v = base_rate + h (tau - c v - k sin beta) / I` for the
-/// new level by Newton on `beta` (the equations are linear in `v`).
-fn second_order_implicit(h: f64, base_beta: f64, base_rate: f64, new: &PitchCoefficients) -> PitchState {
-    let (inertia, c, k, tau) = (new.inertia, new.damping, new.stiffness, new.torque);
-    // v = (beta - base_beta) / h; residual
-    // g(beta) = I (v - base_rate) - h (tau - c v - k sin beta).
-    let mut beta = base_beta + h * base_rate;
+/// Newton's iteration for a root of `g` from `beta`: `residual(beta) = (g, dg/dbeta)`, to a
+/// step below 1e-15 relative (at most 50 iterations; the pitch equations are smooth and
+/// monotone for the steps the schemes take).
+fn newton(mut beta: f64, residual: impl Fn(f64) -> (f64, f64)) -> f64 {
     for _ in 0..50 {
-        let v = (beta - base_beta) / h;
-        let g = inertia * (v - base_rate) - h * (tau - c * v - k * beta.sin());
-        let dg = inertia / h + c + h * k * beta.cos();
+        let (g, dg) = residual(beta);
         let delta = g / dg;
         beta -= delta;
         if delta.abs() < 1e-15 * (1.0 + beta.abs()) {
             break;
         }
     }
+    beta
+}
+
+/// Solves `beta = base_beta + h v`, `v = base_rate + h (tau - c v - k sin beta) / I` for the
+/// new level by Newton on `beta` (the equations are linear in `v`).
+fn second_order_implicit(h: f64, base_beta: f64, base_rate: f64, new: &PitchCoefficients) -> PitchState {
+    let (inertia, c, k, tau) = (new.inertia, new.damping, new.stiffness, new.torque);
+    // v = (beta - base_beta) / h; residual
+    // g(beta) = I (v - base_rate) - h (tau - c v - k sin beta).
+    let beta = newton(base_beta + h * base_rate, |beta| {
+        let v = (beta - base_beta) / h;
+        let g = inertia * (v - base_rate) - h * (tau - c * v - k * beta.sin());
+        let dg = inertia / h + c + h * k * beta.cos();
+        (g, dg)
+    });
     PitchState {
         beta,
         rate: (beta - base_beta) / h,

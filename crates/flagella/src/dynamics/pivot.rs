@@ -269,26 +269,9 @@ impl PivotModel {
             let coefficients = self.coefficients(&response, &omega, 0.0);
             Ok((response, omega, coefficients))
         };
-        let record =
-            |t: f64, state: &PitchState, response: &PhaseResponse, omega: &[f64], c: &PitchCoefficients| {
-                let l = response.loads(omega);
-                let resistance_torque = response.resistance.map_or(0.0, |k| -k[(4, 4)] * state.rate);
-                PivotSample {
-                    time: t,
-                    beta: state.beta,
-                    rate: state.rate,
-                    omega: omega.to_vec(),
-                    torque_y: c.torque + resistance_torque,
-                    torque_approx_y: self.approximate_torque_y(&l.force),
-                    force: l.force,
-                    torque: l.torque,
-                    damping: c.damping,
-                    tips: Vec::new(),
-                }
-            };
         let (mut response, mut omega, mut coefficients) = evaluate(loads, 0.0, self.setup.initial_pitch)?;
         let mut state = self.initial_state(&coefficients);
-        let mut samples = vec![record(0.0, &state, &response, &omega, &coefficients)];
+        let mut samples = vec![self.sample(0.0, &state, &response, &omega, &coefficients, 0.0)];
         let mut frames = Vec::new();
         if frame_every > 0 {
             frames.push(self.frame(0.0, state.beta, &response, &omega));
@@ -305,7 +288,7 @@ impl PivotModel {
             omega = new_omega;
             coefficients = new_coefficients;
             if n % self.time.output_every == 0 || n == steps {
-                samples.push(record(t, &state, &response, &omega, &coefficients));
+                samples.push(self.sample(t, &state, &response, &omega, &coefficients, 0.0));
             }
             if frame_every > 0 && (n % frame_every == 0 || n == steps) {
                 frames.push(self.frame(t, state.beta, &response, &omega));
@@ -314,6 +297,33 @@ impl PivotModel {
             crate::interrupt::check()?;
         }
         Ok(PivotRun { samples, frames })
+    }
+
+    /// The sample at one time level; `torque_y` is the flagella's torque (without the
+    /// `external_torque` about `y_B`), with the coupled model's resistance to the pitch rate.
+    pub fn sample(
+        &self,
+        t: f64,
+        state: &PitchState,
+        response: &PhaseResponse,
+        omega: &[f64],
+        coefficients: &PitchCoefficients,
+        external_torque: f64,
+    ) -> PivotSample {
+        let l = response.loads(omega);
+        let resistance_torque = response.resistance.map_or(0.0, |k| -k[(4, 4)] * state.rate);
+        PivotSample {
+            time: t,
+            beta: state.beta,
+            rate: state.rate,
+            omega: omega.to_vec(),
+            torque_y: coefficients.torque - external_torque + resistance_torque,
+            torque_approx_y: self.approximate_torque_y(&l.force),
+            force: l.force,
+            torque: l.torque,
+            damping: coefficients.damping,
+            tips: Vec::new(),
+        }
     }
 
     /// Period average of the driving torque and the damping for constant rates `omega`.

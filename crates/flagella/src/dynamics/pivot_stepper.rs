@@ -10,7 +10,7 @@
 //! an external torque about `y_B` acts at the new time level.
 
 use super::integrator::{Integrator, PitchCoefficients, PitchState};
-use super::loads::{DirectLoads, LoadProvider, PhaseResponse};
+use super::loads::{DirectLoads, LoadProvider};
 use super::pivot::{PivotModel, PivotSample};
 use crate::{FlagellaError, Result};
 
@@ -55,7 +55,7 @@ impl PivotStepper {
         let response = loads.response(&model.robot.phase_after(&turned))?;
         let coefficients = model.coefficients(&response, omega, 0.0);
         let state = model.initial_state(&coefficients);
-        let sample = record(&model, 0.0, &state, &response, omega, &coefficients, 0.0);
+        let sample = model.sample(0.0, &state, &response, omega, &coefficients, 0.0);
         Ok(PivotStepper {
             model,
             loads,
@@ -94,15 +94,9 @@ impl PivotStepper {
             dt,
             t,
         )?;
-        self.sample = record(
-            &self.model,
-            t,
-            &next,
-            &response,
-            omega,
-            &coefficients,
-            external_torque,
-        );
+        self.sample = self
+            .model
+            .sample(t, &next, &response, omega, &coefficients, external_torque);
         self.previous = Some(self.state);
         self.state = next;
         self.steps = n;
@@ -130,33 +124,6 @@ impl PivotStepper {
     /// Whether the scheme is the overdamped limit (no head inertia).
     pub fn is_overdamped(&self) -> bool {
         self.model.time.integrator == Integrator::Overdamped
-    }
-}
-
-/// The sample at one time level; `torque_y` is the flagella's torque (without the external
-/// one), with the coupled model's resistance to the pitch rate.
-fn record(
-    model: &PivotModel,
-    t: f64,
-    state: &PitchState,
-    response: &PhaseResponse,
-    omega: &[f64],
-    coefficients: &PitchCoefficients,
-    external_torque: f64,
-) -> PivotSample {
-    let l = response.loads(omega);
-    let resistance_torque = response.resistance.map_or(0.0, |k| -k[(4, 4)] * state.rate);
-    PivotSample {
-        time: t,
-        beta: state.beta,
-        rate: state.rate,
-        omega: omega.to_vec(),
-        torque_y: coefficients.torque - external_torque + resistance_torque,
-        torque_approx_y: model.approximate_torque_y(&l.force),
-        force: l.force,
-        torque: l.torque,
-        damping: coefficients.damping,
-        tips: Vec::new(),
     }
 }
 

@@ -95,17 +95,11 @@ impl ResourceEstimate {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::dynamics::integrator::Integrator;
 
     #[test]
     fn a_million_steps_with_frames_every_ten_are_refused_by_name() {
         let robot = Robot::paper();
-        let time = |duration: f64, output_every: usize| TimeStepping {
-            dt: 0.01,
-            duration,
-            integrator: Integrator::Bdf2,
-            output_every,
-        };
+        let time = |duration: f64, output_every: usize| TimeStepping::bdf2(0.01, duration, output_every);
         let default = ResourceEstimate::new(&robot, 5e-3, &time(15.0, 1), 10).unwrap();
         default.check().unwrap();
         assert_eq!(

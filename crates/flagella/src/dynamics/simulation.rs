@@ -8,7 +8,7 @@
 
 use super::clamped::{ClampedModel, ClampedRun};
 use super::free::{FreeModel, FreeRun, FreeSetup};
-use super::integrator::{Integrator, TimeStepping};
+use super::integrator::TimeStepping;
 use super::loads::{provider_for, DirectLoads, LoadProvider, LoadRequest};
 use super::modes::ModesReport;
 use super::pivot::{PivotModel, PivotRun, PivotSetup};
@@ -160,12 +160,7 @@ impl Simulation {
             coupling: Coupling::Paper,
             setup: Setup::Pivot(PivotSetup::default()),
             spin,
-            time: TimeStepping {
-                dt: 0.01,
-                duration: 15.0,
-                integrator: Integrator::Bdf2,
-                output_every: 1,
-            },
+            time: TimeStepping::bdf2(0.01, 15.0, 1),
             frame_every: 0,
             elastic: Vec::new(),
             wall: None,

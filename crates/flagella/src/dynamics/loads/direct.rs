@@ -1,7 +1,7 @@
 //! The direct load provider: discretise, assemble and factorise at the requested phases
 //! (and, with a wall, the robot's pose).
 
-use super::{phase_response_from, scene_response, LoadProvider, LoadRequest, PhaseResponse};
+use super::{phase_response_from, scene_response, LoadProvider, LoadRequest, LoadSolver, PhaseResponse};
 use crate::body::Robot;
 use crate::hydro::solver::HydroTiming;
 use crate::hydro::wall::Wall;
@@ -79,30 +79,20 @@ impl DirectLoads {
             check_condition: check,
             ..self.request
         };
+        let solver = LoadSolver {
+            model: self.model,
+            viscosity: self.viscosity,
+            segment_length: self.segment_length,
+        };
         if self.uses_scene() {
             let wall = match &self.wall {
                 Some(w) => Some(w.transformed(&self.pose.inverse())?),
                 None => None,
             };
-            return scene_response(
-                &self.robot,
-                &self.model,
-                self.viscosity,
-                self.segment_length,
-                phase,
-                &request,
-                wall,
-            );
+            return scene_response(&self.robot, &solver, phase, &request, wall);
         }
-        phase_response_from(
-            &self.robot,
-            &self.model,
-            self.viscosity,
-            self.segment_length,
-            phase,
-            &request,
-            self.last.as_ref().map(|(_, _, r)| r),
-        )
+        let initial = self.last.as_ref().map(|(_, _, r)| r);
+        phase_response_from(&self.robot, &solver, phase, &request, initial)
     }
 }
 

@@ -136,37 +136,44 @@ impl PhaseResponse {
     }
 }
 
-/// Computes the loads of `robot`'s flagella at `phase` with `model`.
+/// The fluid and the discretisation of a load solve.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LoadSolver {
+    /// Hydrodynamic model.
+    pub model: HydroModel,
+    /// Viscosity (Pa s).
+    pub viscosity: f64,
+    /// Segment length (m).
+    pub segment_length: f64,
+}
+
+/// Computes the loads of `robot`'s flagella at `phase` with `solver`.
 pub fn phase_response(
     robot: &Robot,
-    model: &HydroModel,
-    viscosity: f64,
-    segment_length: f64,
+    solver: &LoadSolver,
     phase: &[f64],
     request: &LoadRequest,
 ) -> Result<PhaseResponse> {
-    phase_response_from(robot, model, viscosity, segment_length, phase, request, None)
+    phase_response_from(robot, solver, phase, request, None)
 }
 
 /// [`phase_response`] with the iterative solvers started from `initial` (warm start).
 pub fn phase_response_from(
     robot: &Robot,
-    model: &HydroModel,
-    viscosity: f64,
-    segment_length: f64,
+    solver: &LoadSolver,
     phase: &[f64],
     request: &LoadRequest,
     initial: Option<&PhaseResponse>,
 ) -> Result<PhaseResponse> {
-    let filaments = robot.flagella_at(phase, segment_length)?;
-    let model = match *model {
+    let filaments = robot.flagella_at(phase, solver.segment_length)?;
+    let model = match solver.model {
         HydroModel::Rss(mut options) => {
             options.check_condition = request.check_condition;
             HydroModel::Rss(options)
         }
         other => other,
     };
-    let system = HydroSystem::new(&model, &filaments, viscosity, faer::Par::Seq)?;
+    let system = HydroSystem::new(&model, &filaments, solver.viscosity, faer::Par::Seq)?;
     response_from_system(robot, &system, request, initial)
 }
 
@@ -180,27 +187,7 @@ pub fn response_from_system(
 ) -> Result<PhaseResponse> {
     let filaments = system.filaments().to_vec();
     let n = filaments.len();
-    let spin_of = |i: usize, j: usize| {
-        if i == j {
-            robot.flagella[i].spin_axis()
-        } else {
-            Vec3::zeros()
-        }
-    };
-    // Unit spin of flagellum j, the others at rest.
-    let mut sets: Vec<Vec<Vec<Vec3>>> = (0..n)
-        .map(|j| {
-            filaments
-                .iter()
-                .enumerate()
-                .map(|(i, f)| {
-                    let spin = spin_of(i, j);
-                    let axis_point = robot.flagella[i].position;
-                    f.nodes.iter().map(|x| spin.cross(&(x - axis_point))).collect()
-                })
-                .collect()
-        })
-        .collect();
+    let mut sets = unit_spin_velocities(robot, &filaments);
     let motions: Vec<(Vec3, Vec3)> = if request.resistance {
         crate::hydro::resistance::unit_motions().to_vec()
     } else {
@@ -210,15 +197,9 @@ pub fn response_from_system(
         sets.push(system.rigid_velocities(u, w, &request.reference));
     }
     let mut densities = system.force_densities_from(&sets, initial.map(|r| r.density.as_slice()))?;
-    let mut force = vec![vec![Vec3::zeros(); n]; n];
-    let mut torque = vec![vec![Vec3::zeros(); n]; n];
-    for j in 0..n {
-        for i in 0..n {
-            let (f, t) = system.filament_totals(i, &densities[j][i], &request.reference, &spin_of(i, j));
-            force[i][j] = -f;
-            torque[i][j] = -t;
-        }
-    }
+    let (force, torque) = unit_rate_loads(robot, n, |i, j, spin| {
+        system.filament_totals(i, &densities[j][i], &request.reference, spin)
+    });
     let resistance = if request.resistance {
         let mut k = Mat6::zeros();
         for (col, (_, w)) in motions.iter().enumerate() {
@@ -258,4 +239,55 @@ pub trait LoadProvider {
     /// Sets the robot's pose (body to inertial frame) for the responses that follow: only
     /// a wall (fixed in the inertial frame) makes the body-frame loads depend on it.
     fn set_pose(&mut self, _pose: &nalgebra::Isometry3<f64>) {}
+}
+
+/// The spin axis of flagellum `i` in the unit-rate solve of flagellum `j`: its own axis
+/// when `i == j`, zero otherwise (the other flagella at rest).
+fn unit_spin(robot: &Robot, i: usize, j: usize) -> Vec3 {
+    if i == j {
+        robot.flagella[i].spin_axis()
+    } else {
+        Vec3::zeros()
+    }
+}
+
+/// `sets[j][i]`: the node velocities of flagellum `i` when flagellum `j` spins at unit rate
+/// and the others rest, `e_j x (x - a_j)` on the nodes of flagellum `j`.
+fn unit_spin_velocities(robot: &Robot, filaments: &[Filament]) -> Vec<Vec<Vec<Vec3>>> {
+    (0..filaments.len())
+        .map(|j| {
+            filaments
+                .iter()
+                .enumerate()
+                .map(|(i, f)| {
+                    let spin = unit_spin(robot, i, j);
+                    let axis_point = robot.flagella[i].position;
+                    f.nodes.iter().map(|x| spin.cross(&(x - axis_point))).collect()
+                })
+                .collect()
+        })
+        .collect()
+}
+
+/// `(force[i][j], torque[i][j])` of [`PhaseResponse`].
+type UnitRateLoads = (Vec<Vec<Vec3>>, Vec<Vec<Vec3>>);
+
+/// The loads on the body from flagellum `i` per unit rate of flagellum `j`: minus
+/// `totals(i, j, spin)`, the force and torque on the fluid of flagellum `i` in the unit-rate
+/// solve of `j` (`spin` its [`unit_spin`]).
+fn unit_rate_loads(
+    robot: &Robot,
+    n: usize,
+    totals: impl Fn(usize, usize, &Vec3) -> (Vec3, Vec3),
+) -> UnitRateLoads {
+    let mut force = vec![vec![Vec3::zeros(); n]; n];
+    let mut torque = vec![vec![Vec3::zeros(); n]; n];
+    for j in 0..n {
+        for i in 0..n {
+            let (f, t) = totals(i, j, &unit_spin(robot, i, j));
+            force[i][j] = -f;
+            torque[i][j] = -t;
+        }
+    }
+    (force, torque)
 }

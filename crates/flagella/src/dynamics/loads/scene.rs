@@ -16,7 +16,7 @@
 //! `C_t`, `C_r` of the drag model. The head also feels the flow the spinning flagella drive
 //! ([`HeadLoads::force`], [`HeadLoads::torque`]).
 
-use super::{LoadRequest, PhaseResponse};
+use super::{unit_rate_loads, unit_spin_velocities, LoadRequest, LoadSolver, PhaseResponse};
 use crate::body::Robot;
 use crate::error::ConfigError;
 use crate::hydro::scene::{Scene, SceneSystem, SceneVelocities};
@@ -76,40 +76,25 @@ pub(crate) fn run_config_field(e: FlagellaError) -> FlagellaError {
 /// (body frame) in the solve (see the module doc).
 pub fn scene_response(
     robot: &Robot,
-    model: &HydroModel,
-    viscosity: f64,
-    segment_length: f64,
+    solver: &LoadSolver,
     phase: &[f64],
     request: &LoadRequest,
     wall: Option<Wall>,
 ) -> Result<PhaseResponse> {
-    let mut options = scene_options(model)?;
+    let mut options = scene_options(&solver.model)?;
     options.check_condition = request.check_condition;
-    let filaments = robot.flagella_at(phase, segment_length)?;
+    let filaments = robot.flagella_at(phase, solver.segment_length)?;
     let surface = robot.head.is_surface();
     let bodies: Vec<_> = surface.then(|| robot.head.surface_body()).into_iter().collect();
     let scene = Scene::new(&filaments, &bodies, wall, &options).map_err(run_config_field)?;
-    let system = SceneSystem::new(scene, &options, viscosity, faer::Par::Seq).map_err(run_config_field)?;
+    let system =
+        SceneSystem::new(scene, &options, solver.viscosity, faer::Par::Seq).map_err(run_config_field)?;
     let n = filaments.len();
-    let spin_of = |i: usize, j: usize| {
-        if i == j {
-            robot.flagella[i].spin_axis()
-        } else {
-            Vec3::zeros()
-        }
-    };
     let at_rest = system.rigid_velocities(&Vec3::zeros(), &Vec3::zeros(), &Vec3::zeros());
-    let mut sets: Vec<SceneVelocities> = (0..n)
-        .map(|j| SceneVelocities {
-            filaments: filaments
-                .iter()
-                .enumerate()
-                .map(|(i, f)| {
-                    let spin = spin_of(i, j);
-                    let axis_point = robot.flagella[i].position;
-                    f.nodes.iter().map(|x| spin.cross(&(x - axis_point))).collect()
-                })
-                .collect(),
+    let mut sets: Vec<SceneVelocities> = unit_spin_velocities(robot, &filaments)
+        .into_iter()
+        .map(|spins| SceneVelocities {
+            filaments: spins,
             bodies: at_rest.bodies.clone(),
         })
         .collect();
@@ -123,15 +108,9 @@ pub fn scene_response(
     }
     let forces = system.solve(&sets)?;
     let c = request.reference;
-    let mut force = vec![vec![Vec3::zeros(); n]; n];
-    let mut torque = vec![vec![Vec3::zeros(); n]; n];
-    for j in 0..n {
-        for i in 0..n {
-            let (f, t) = system.filament_totals(i, &forces[j], &c, &spin_of(i, j));
-            force[i][j] = -f;
-            torque[i][j] = -t;
-        }
-    }
+    let (force, torque) = unit_rate_loads(robot, n, |i, j, spin| {
+        system.filament_totals(i, &forces[j], &c, spin)
+    });
     // Columns of the flagella's and the head's shares of the resistance.
     let mut flagella_k = Mat6::zeros();
     let mut head_k = Mat6::zeros();

@@ -56,7 +56,7 @@ fn inflated_box(s: &ContactSegment, margin: f64) -> Rectangle<[f64; 3]> {
 
 #[cfg(test)]
 mod tests {
-    use super::super::{distance::segment_distance, point, ContactSegment};
+    use super::super::{surface_gap, ContactSegment};
     use super::*;
     use crate::Vec3;
 
@@ -84,16 +84,7 @@ mod tests {
             .collect();
         let reach = 0.01;
         let got = candidate_pairs(&segments, reach);
-        let near = |a: &ContactSegment, b: &ContactSegment| {
-            let d = segment_distance(
-                &point(&a.start),
-                &point(&a.end),
-                &point(&b.start),
-                &point(&b.end),
-                0.0,
-            );
-            d <= a.radius + b.radius + reach
-        };
+        let near = |a: &ContactSegment, b: &ContactSegment| surface_gap(a, b) <= reach;
         // Every pair within reach is a candidate (the boxes may add a few more).
         for i in 0..segments.len() {
             for j in i + 1..segments.len() {

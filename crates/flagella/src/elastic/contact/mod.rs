@@ -154,20 +154,26 @@ impl ContactModel {
     }
 }
 
+/// The surface gap (m) between edges `a` and `b`: the distance of their centre lines minus
+/// both radii (negative: overlap).
+pub fn surface_gap(a: &ContactSegment, b: &ContactSegment) -> f64 {
+    let d = segment_distance(
+        &point(&a.start),
+        &point(&a.end),
+        &point(&b.start),
+        &point(&b.end),
+        0.0,
+    );
+    d - a.radius - b.radius
+}
+
 /// The smallest surface gap (m) between edges of different rods (negative: overlap), by
 /// checking every pair (an output, not the solver's broad phase); `None` for a single rod.
 pub fn min_gap_between_rods(segments: &[ContactSegment]) -> Option<f64> {
     let mut smallest: Option<f64> = None;
     for (i, a) in segments.iter().enumerate() {
         for b in segments[i + 1..].iter().filter(|b| b.rod != a.rod) {
-            let d = segment_distance(
-                &point(&a.start),
-                &point(&a.end),
-                &point(&b.start),
-                &point(&b.end),
-                0.0,
-            );
-            let gap = d - a.radius - b.radius;
+            let gap = surface_gap(a, b);
             smallest = Some(smallest.map_or(gap, |g| g.min(gap)));
         }
     }

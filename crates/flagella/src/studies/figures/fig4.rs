@@ -14,9 +14,7 @@
 
 use super::FigureContext;
 use crate::body::{Robot, SpinSchedule};
-use crate::dynamics::free::{FreeModel, FreeSetup};
-use crate::dynamics::integrator::{Integrator, TimeStepping};
-use crate::dynamics::loads::{DirectLoads, LoadProvider};
+use crate::dynamics::loads::LoadProvider;
 use crate::dynamics::modes::{four_modes, ModeResult, Motion};
 use crate::io::table::{serialize_cell, serialize_count_cell};
 use crate::{Result, Vec3};
@@ -53,26 +51,8 @@ pub struct Fig4Modes {
 
 /// Fig. 4 for `robot` at `|omega|`.
 pub fn fig4_modes(ctx: &FigureContext, robot: &Robot, omega: f64) -> Result<Fig4Modes> {
-    let model = FreeModel {
-        robot: robot.clone(),
-        coupling: ctx.coupling,
-        viscosity: ctx.viscosity,
-        setup: FreeSetup::default(),
-        spin: SpinSchedule::constant(&[omega, -omega]),
-        time: TimeStepping {
-            dt: 0.01,
-            duration: 1.0,
-            integrator: Integrator::Bdf2,
-            output_every: 1,
-        },
-    };
-    let mut loads = DirectLoads::new(
-        robot.clone(),
-        ctx.model,
-        ctx.viscosity,
-        ctx.segment_length,
-        model.load_request(),
-    );
+    let model = ctx.free_model(robot, SpinSchedule::constant(&[omega, -omega]));
+    let mut loads = ctx.direct_loads(robot, model.load_request());
     let modes = four_modes(&model, &mut loads, omega, ctx.phase_samples)?;
     let response = loads.response(&robot.initial_phases())?;
     let mut out = Fig4Modes {

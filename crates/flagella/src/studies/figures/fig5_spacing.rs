@@ -91,14 +91,7 @@ pub fn pair_average_of(
         // One period of the relative motion at unit rates: t in [0, 2 pi).
         let t = 2.0 * PI * m as f64 / n as f64;
         let phase = robot.phase_after(&[signs[0] * t, signs[1] * t]);
-        let r = phase_response(
-            robot,
-            &ctx.model,
-            ctx.viscosity,
-            ctx.segment_length,
-            &phase,
-            &request,
-        )?;
+        let r = phase_response(robot, &ctx.load_solver(), &phase, &request)?;
         let l = r.loads(&signs);
         force[0] += l.force[0];
         force[1] += l.force[1];

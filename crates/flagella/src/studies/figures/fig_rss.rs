@@ -74,14 +74,7 @@ pub fn fig_rss_forces(
         .map(|k| {
             let t = times[k];
             let phase = robot.phase_after(&[omega[0] * t, omega[1] * t]);
-            let r = phase_response(
-                &robot,
-                &ctx.model,
-                ctx.viscosity,
-                ctx.segment_length,
-                &phase,
-                &request,
-            )?;
+            let r = phase_response(&robot, &ctx.load_solver(), &phase, &request)?;
             Ok(r.loads(&omega).force)
         })
         .collect();

@@ -107,16 +107,7 @@ impl Grid {
             let result = plan
                 .config_at(point)
                 .and_then(|c| evaluate(&c, plan.config.phase_samples));
-            let (outputs, error) = match result {
-                Ok(o) => (o, None),
-                Err(e) => (Vec::new(), Some(e.to_string())),
-            };
-            PointResult {
-                index: point.index,
-                coordinates: point.coordinates.clone(),
-                outputs,
-                error,
-            }
+            PointResult::of(point, result)
         };
         let (results, dir) = match runner.root {
             Some(root) => {

@@ -70,8 +70,11 @@ pub use pivot::PitchRun;
 pub use reachable::{reachable_directions, ReachableDirections};
 pub use set::{produce, GroupData, Selection};
 
-use crate::body::{FlagellumDesign, Head, Motor, Robot};
+use crate::body::{FlagellumDesign, Head, Motor, Robot, SpinSchedule};
 use crate::config::{FlagellaConfig, ModelName, RunConfig};
+use crate::dynamics::free::{FreeModel, FreeSetup};
+use crate::dynamics::integrator::TimeStepping;
+use crate::dynamics::loads::{DirectLoads, LoadRequest, LoadSolver};
 use crate::dynamics::Coupling;
 use crate::geometry::Handedness;
 use crate::hydro::{HydroModel, Regularization, RftCoefficients, RssOptions};
@@ -108,6 +111,39 @@ impl Default for FigureContext {
 }
 
 impl FigureContext {
+    /// The direct load provider of `robot` in this context's fluid, for `request`.
+    pub fn direct_loads(&self, robot: &Robot, request: LoadRequest) -> DirectLoads {
+        DirectLoads::new(
+            robot.clone(),
+            self.model,
+            self.viscosity,
+            self.segment_length,
+            request,
+        )
+    }
+
+    /// The free swimmer `robot` at the origin in this context's fluid, motors at `spin`, for
+    /// one second of BDF2 steps of 10 ms (the figures that tabulate it do not step it).
+    pub fn free_model(&self, robot: &Robot, spin: SpinSchedule) -> FreeModel {
+        FreeModel {
+            robot: robot.clone(),
+            coupling: self.coupling,
+            viscosity: self.viscosity,
+            setup: FreeSetup::default(),
+            spin,
+            time: TimeStepping::bdf2(0.01, 1.0, 1),
+        }
+    }
+
+    /// The load solve of this context (model, viscosity, segment length).
+    pub fn load_solver(&self) -> LoadSolver {
+        LoadSolver {
+            model: self.model,
+            viscosity: self.viscosity,
+            segment_length: self.segment_length,
+        }
+    }
+
     /// The run configuration of the paper's robot with this context's hydrodynamic settings
     /// (model, regularization, rotlet correction, viscosity, segment length, coupling): the
     /// base of every figure grid, so that a grid's hash changes with the context.

@@ -37,16 +37,11 @@ pub fn pivot_model(ctx: &FigureContext, robot: &Robot, omega: f64, duration: f64
 
 /// The direct loads of `model` (no condition estimate).
 pub fn direct(ctx: &FigureContext, model: &PivotModel) -> DirectLoads {
-    DirectLoads::new(
-        model.robot.clone(),
-        ctx.model,
-        ctx.viscosity,
-        ctx.segment_length,
-        LoadRequest {
-            check_condition: false,
-            ..model.load_request()
-        },
-    )
+    let request = LoadRequest {
+        check_condition: false,
+        ..model.load_request()
+    };
+    ctx.direct_loads(&model.robot, request)
 }
 
 /// The pivot grids' evaluator: the robot of the point's configuration counter-rotating at its

@@ -20,9 +20,7 @@ use crate::body::{Robot, SpinSchedule};
 use crate::control::optimal::reachability::{largest_hold_tilt, time_to_reach, HoldBalance};
 use crate::control::optimal::{OptimalOptions, PlanSettings, PlanningModel};
 use crate::control::{Actuation, MotorLimits};
-use crate::dynamics::free::{FreeModel, FreeSetup};
-use crate::dynamics::integrator::{Integrator, TimeStepping};
-use crate::dynamics::loads::{DirectLoads, LoadRequest};
+use crate::dynamics::loads::LoadRequest;
 use crate::io::table::serialize_cell;
 use crate::{Result, Vec3};
 use rayon::prelude::*;
@@ -94,29 +92,12 @@ pub fn reachable_directions(
 ) -> Result<ReachableDirections> {
     let robot = Robot::paper();
     let com_offset = robot.head.com_offset;
-    let model = FreeModel {
-        robot: robot.clone(),
-        coupling: ctx.coupling,
-        viscosity: ctx.viscosity,
-        setup: FreeSetup::default(),
-        spin: SpinSchedule::constant(&[0.0; 2]),
-        time: TimeStepping {
-            dt: 0.01,
-            duration: 1.0,
-            integrator: Integrator::Bdf2,
-            output_every: 1,
-        },
+    let model = ctx.free_model(&robot, SpinSchedule::constant(&[0.0; 2]));
+    let request = LoadRequest {
+        check_condition: false,
+        ..model.load_request()
     };
-    let mut loads = DirectLoads::new(
-        robot,
-        ctx.model,
-        ctx.viscosity,
-        ctx.segment_length,
-        LoadRequest {
-            check_condition: false,
-            ..model.load_request()
-        },
-    );
+    let mut loads = ctx.direct_loads(&robot, request);
     let planning = PlanningModel::tabulate(&model, &mut loads, 8)?;
     let limits = MotorLimits {
         max_spin_rate: super::fig7::PLATFORM_MAX_OMEGA,

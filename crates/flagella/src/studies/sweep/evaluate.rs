@@ -22,6 +22,20 @@ pub struct PointResult {
 }
 
 impl PointResult {
+    /// The result at `point` of an evaluation: its outputs, or none and the error's message.
+    pub fn of(point: &Point, result: Result<Vec<(String, f64)>>) -> Self {
+        let (outputs, error) = match result {
+            Ok(o) => (o, None),
+            Err(e) => (Vec::new(), Some(e.to_string())),
+        };
+        PointResult {
+            index: point.index,
+            coordinates: point.coordinates.clone(),
+            outputs,
+            error,
+        }
+    }
+
     /// The value of output `name`.
     pub fn output(&self, name: &str) -> Option<f64> {
         self.outputs.iter().find(|(n, _)| n == name).map(|(_, v)| *v)
@@ -177,16 +191,7 @@ pub fn evaluate_point(plan: &SweepPlan, point: &Point) -> PointResult {
     let result = plan
         .config_at(point)
         .and_then(|c| evaluate_config(&c, plan.config.quantity, plan.config.phase_samples));
-    let (outputs, error) = match result {
-        Ok(o) => (o, None),
-        Err(e) => (Vec::new(), Some(e.to_string())),
-    };
-    PointResult {
-        index: point.index,
-        coordinates: point.coordinates.clone(),
-        outputs,
-        error,
-    }
+    PointResult::of(point, result)
 }
 
 #[cfg(test)]
