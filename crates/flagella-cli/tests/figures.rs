@@ -33,7 +33,6 @@ use common::outputs_doc::{check, csv_names, json_file_names};
 use flagella::body::{FlagellumDesign, Robot};
 use flagella::hydro::pair::PairSolver;
 use flagella::hydro::totals::{total_force, total_torque};
-use flagella::hydro::Regularization;
 use flagella::studies::figures::Selection;
 use flagella::Vec3;
 use std::collections::HashMap;
@@ -56,15 +55,7 @@ fn pair_solver_loads() -> ([f64; 2], f64) {
     let robot = Robot::paper();
     let design = FlagellumDesign::paper();
     let spacing = robot.pair_spacing().unwrap();
-    let solver = PairSolver::new(
-        &design.helix(Vec3::zeros(), 0.0),
-        spacing,
-        Regularization::paper(),
-        1.0,
-        5e-3,
-        -Vec3::z(),
-    )
-    .unwrap();
+    let solver = PairSolver::in_glycerin(&design.helix(Vec3::zeros(), 0.0), spacing).unwrap();
     // The pair solver's frame has its origin at the attachment midpoint on the head face;
     // the head centre (the pivot) lies half the head's height behind it. Taking the torque
     // about that point is the shift of reference `T_c = T_face + h e_z x F` by the pair's

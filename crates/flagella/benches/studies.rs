@@ -13,7 +13,7 @@ use criterion::{criterion_group, criterion_main, Criterion};
 use faer::Par;
 use flagella::body::{FlagellumDesign, Robot, SpinSchedule};
 use flagella::dynamics::integrator::TimeStepping;
-use flagella::dynamics::loads::{DirectLoads, LoadProvider};
+use flagella::dynamics::loads::{LoadProvider, LoadSolver};
 use flagella::dynamics::loads::{PhaseLine, TabulatedLoads};
 use flagella::dynamics::pivot::{PivotModel, PivotSetup};
 use flagella::dynamics::Coupling;
@@ -39,15 +39,7 @@ fn pivot_run(c: &mut Criterion) {
     let mut group = c.benchmark_group("pivot_run");
     group.sample_size(10).measurement_time(Duration::from_secs(5));
     let model = pivot_model();
-    let direct = || {
-        DirectLoads::new(
-            model.robot.clone(),
-            HydroModel::Rss(RssOptions::default()),
-            1.0,
-            0.005,
-            model.load_request(),
-        )
-    };
+    let direct = || LoadSolver::paper().direct_loads(model.robot.clone(), model.load_request());
     let samples =
         |loads: &mut dyn LoadProvider| model.simulate(loads, 0, &mut |_, _| {}).unwrap().samples.len();
     group.bench_function("direct_per_step", |b| {

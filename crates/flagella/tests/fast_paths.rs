@@ -7,7 +7,7 @@
 use flagella::body::FlagellumDesign;
 use flagella::geometry::Shape;
 use flagella::hydro::pair::PairSolver;
-use flagella::hydro::{totals, HydroModel, HydroSystem, Regularization, RssOptions};
+use flagella::hydro::{totals, HydroModel, HydroSystem, RssOptions};
 use flagella::Vec3;
 
 const TOL: f64 = 1e-12;
@@ -21,15 +21,7 @@ fn max_relative(a: &[Vec3], b: &[Vec3]) -> f64 {
 fn pair_solver_equals_the_direct_solve() {
     let design = FlagellumDesign::paper();
     let spacing = 0.022;
-    let solver = PairSolver::new(
-        &design.helix(Vec3::zeros(), 0.0),
-        spacing,
-        Regularization::paper(),
-        1.0,
-        0.005,
-        -Vec3::z(),
-    )
-    .unwrap();
+    let solver = PairSolver::in_glycerin(&design.helix(Vec3::zeros(), 0.0), spacing).unwrap();
     for (phase, omega) in [
         ([0.3, -1.1], [1.0, -1.0]),
         ([2.0, 2.5], [1.0, 1.0]),
@@ -145,15 +137,7 @@ fn counter_rotating_pair_symmetry_halves_the_phase_solves() {
     // with both spins reversed): the averaged loads with the symmetry equal those solved at
     // every sample.
     let design = FlagellumDesign::paper();
-    let solver = PairSolver::new(
-        &design.helix(Vec3::zeros(), 0.0),
-        0.022,
-        Regularization::paper(),
-        1.0,
-        0.005,
-        -Vec3::z(),
-    )
-    .unwrap();
+    let solver = PairSolver::in_glycerin(&design.helix(Vec3::zeros(), 0.0), 0.022).unwrap();
     let s: f64 = 0.7;
     let torque_at = |s: f64| {
         let phase = [-s, s];

@@ -33,19 +33,12 @@ fn pivot(omega: f64, coupling: Coupling, integrator: Integrator, dt: f64, durati
 fn solver(model: HydroModel) -> LoadSolver {
     LoadSolver {
         model,
-        viscosity: 1.0,
-        segment_length: 0.005,
+        ..LoadSolver::paper()
     }
 }
 
 fn loads(model: &PivotModel) -> DirectLoads {
-    DirectLoads::new(
-        model.robot.clone(),
-        HydroModel::Rss(RssOptions::default()),
-        1.0,
-        0.005,
-        model.load_request(),
-    )
+    LoadSolver::paper().direct_loads(model.robot.clone(), model.load_request())
 }
 
 #[test]

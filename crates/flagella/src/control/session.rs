@@ -135,14 +135,23 @@ fn rows(m: &nalgebra::Matrix2<f64>) -> [[f64; 2]; 2] {
     [[m[(0, 0)], m[(0, 1)]], [m[(1, 0)], m[(1, 1)]]]
 }
 
+/// The options of the `setup` controller, which the configuration must have given.
+fn controller_options<'a, T>(options: &'a Option<T>, setup: &str) -> Result<&'a T> {
+    options.as_ref().ok_or_else(|| {
+        FlagellaError::invalid(
+            "control",
+            setup,
+            format!("the {setup} controller's options are missing"),
+        )
+    })
+}
+
 fn run_pivot(
     problem: &ControlProblem,
     model: &PivotModel,
     progress: &mut dyn FnMut(usize, usize),
 ) -> Result<ControlOutcome> {
-    let options = problem.pivot.as_ref().ok_or_else(|| {
-        FlagellaError::invalid("control", "pivot", "the pivot controller's options are missing")
-    })?;
+    let options = controller_options(&problem.pivot, "pivot")?;
     let mut loads = problem.run.simulation().direct_loads(model.load_request());
     let id = Identification::identify(
         model,
@@ -213,13 +222,7 @@ fn run_free(
     model: &FreeModel,
     progress: &mut dyn FnMut(usize, usize),
 ) -> Result<ControlOutcome> {
-    let options = problem.free.as_ref().ok_or_else(|| {
-        FlagellaError::invalid(
-            "control",
-            "free",
-            "the free-swimming controller's options are missing",
-        )
-    })?;
+    let options = controller_options(&problem.free, "free")?;
     if let Some(optimal) = &problem.optimal {
         return run_optimal(problem, model, optimal, progress);
     }

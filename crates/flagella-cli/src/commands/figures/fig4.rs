@@ -39,25 +39,13 @@ pub fn write(f: &Fig4Modes, out: &Path) -> Result<()> {
         for k in (0..f.node_mode.len()).filter(|&k| f.node_mode[k] == m.mode) {
             let p = f.node_position[k];
             let d = f.node_density[k];
-            arrows.push(Arrow {
-                x: p[0] * 1e3,
-                y: p[2] * 1e3,
-                dx: 10.0 * d[0] / max_density,
-                dy: 10.0 * d[2] / max_density,
-                emphasis: false,
-            });
+            arrows.push(xz_arrow(p, d, 10.0 / max_density, false));
         }
         for (fl, tip) in f.tip.iter().enumerate().take(2) {
             let Some(r) = f.resultant.get(mi).and_then(|r| r.get(fl)) else {
                 continue;
             };
-            arrows.push(Arrow {
-                x: tip[0] * 1e3,
-                y: tip[2] * 1e3,
-                dx: 35.0 * r[0] / max_resultant,
-                dy: 35.0 * r[2] / max_resultant,
-                emphasis: true,
-            });
+            arrows.push(xz_arrow(*tip, *r, 35.0 / max_resultant, true));
         }
         let w = |j: usize| m.omega.get(j).copied().unwrap_or(f64::NAN);
         panels.push(QuiverPanel {
@@ -76,4 +64,16 @@ pub fn write(f: &Fig4Modes, out: &Path) -> Result<()> {
     }
     quiver_panels(&panels, 4, &out.join("fig4_modes"), (2400, 1100))?;
     Ok(())
+}
+
+/// The arrow of vector `v` (scaled by `scale`, mm per unit) at `at` (m) in the `x`-`z` plane
+/// of the panel (mm).
+fn xz_arrow(at: [f64; 3], v: [f64; 3], scale: f64, emphasis: bool) -> Arrow {
+    Arrow {
+        x: at[0] * 1e3,
+        y: at[2] * 1e3,
+        dx: scale * v[0],
+        dy: scale * v[2],
+        emphasis,
+    }
 }

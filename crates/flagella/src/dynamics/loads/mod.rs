@@ -147,6 +147,23 @@ pub struct LoadSolver {
     pub segment_length: f64,
 }
 
+impl LoadSolver {
+    /// The paper's experiment: RSS with its default options in glycerin (1 Pa s) at 5 mm
+    /// segments.
+    pub fn paper() -> Self {
+        LoadSolver {
+            model: HydroModel::Rss(crate::hydro::RssOptions::default()),
+            viscosity: 1.0,
+            segment_length: 0.005,
+        }
+    }
+
+    /// The direct load provider of `robot` with this solve, for `request`.
+    pub fn direct_loads(&self, robot: Robot, request: LoadRequest) -> DirectLoads {
+        DirectLoads::new(robot, self.model, self.viscosity, self.segment_length, request)
+    }
+}
+
 /// Computes the loads of `robot`'s flagella at `phase` with `solver`.
 pub fn phase_response(
     robot: &Robot,

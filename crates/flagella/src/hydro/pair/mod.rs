@@ -104,31 +104,25 @@ fn rotate_nodes(mut m: MatMut<'_, f64>, r: &Mat3) {
 }
 
 impl PairSolver {
-    /// Discretises `helix` (its origin and axis are replaced by the origin and `e_z`, its
-    /// phase by 0), assembles and factorises its self block. `spacing` is the distance
-    /// between the two axes; `spin_axis` the angular velocity of a flagellum per unit spin
-    /// rate (the robot's convention, `-e_z`). The solver is chosen as `solver = "auto"`
-    /// chooses it ([`with_solver`](Self::with_solver)).
-    pub fn new(
-        helix: &Helix,
-        spacing: f64,
-        regularization: Regularization,
-        viscosity: f64,
-        segment_length: f64,
-        spin_axis: Vec3,
-    ) -> Result<Self> {
+    /// The pair of `helix` with axes `spacing` apart as in the paper's experiment: the
+    /// paper's regularization, glycerin (1 Pa s), 5 mm segments, spin axis `-e_z`, the
+    /// solver chosen automatically ([`with_solver`](Self::with_solver)).
+    pub fn in_glycerin(helix: &Helix, spacing: f64) -> Result<Self> {
         Self::with_solver(
             helix,
             spacing,
-            regularization,
-            viscosity,
-            segment_length,
-            spin_axis,
+            Regularization::paper(),
+            1.0,
+            0.005,
+            -Vec3::z(),
             SolverChoice::Auto,
         )
     }
 
-    /// [`new`](Self::new) with the solver chosen by `solver`: `fast` solves hierarchically,
+    /// Discretises `helix` (its origin and axis are replaced by the origin and `e_z`, its
+    /// phase by 0), assembles and factorises its self block. `spacing` is the distance
+    /// between the two axes; `spin_axis` the angular velocity of a flagellum per unit spin
+    /// rate (the robot's convention, `-e_z`). `solver`: `fast` solves hierarchically,
     /// `dense` and `iterative` through the factorised self block, `auto` hierarchically from
     /// [`PAIR_HIERARCHICAL_MIN_NODES`] nodes per flagellum on.
     pub fn with_solver(
@@ -427,15 +421,7 @@ mod tests {
 
     #[test]
     fn counter_rotation_solves_five_of_eight_phases() {
-        let solver = PairSolver::new(
-            &Helix::paper_table1(),
-            0.022,
-            Regularization::paper(),
-            1.0,
-            0.005,
-            -Vec3::z(),
-        )
-        .unwrap();
+        let solver = PairSolver::in_glycerin(&Helix::paper_table1(), 0.022).unwrap();
         let counter = solver.pair_loads([1.0, -1.0], 8, 1e-10).unwrap();
         let co = solver.pair_loads([1.0, 1.0], 8, 1e-10).unwrap();
         assert_eq!((counter.solves, co.solves), (5, 8));
@@ -448,7 +434,7 @@ mod tests {
             shaft_length: 5e-3,
             ..Helix::paper_table1()
         };
-        let solver = PairSolver::new(&helix, 0.022, Regularization::paper(), 1.0, 0.005, -Vec3::z()).unwrap();
+        let solver = PairSolver::in_glycerin(&helix, 0.022).unwrap();
         let phase = [0.4, -0.9];
         let (f0, _) = solver.flagellum(0, phase[0]);
         let (f1, _) = solver.flagellum(1, phase[1]);

@@ -113,13 +113,7 @@ impl Default for FigureContext {
 impl FigureContext {
     /// The direct load provider of `robot` in this context's fluid, for `request`.
     pub fn direct_loads(&self, robot: &Robot, request: LoadRequest) -> DirectLoads {
-        DirectLoads::new(
-            robot.clone(),
-            self.model,
-            self.viscosity,
-            self.segment_length,
-            request,
-        )
+        self.load_solver().direct_loads(robot.clone(), request)
     }
 
     /// The free swimmer `robot` at the origin in this context's fluid, motors at `spin`, for
