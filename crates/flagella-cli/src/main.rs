@@ -4,6 +4,7 @@
 mod commands;
 mod diagnostics;
 mod output;
+mod plots;
 mod progress;
 mod stdout;
 

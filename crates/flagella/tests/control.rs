@@ -394,6 +394,7 @@ fn free_swimmer_turns_to_the_target_and_swims_along_it() {
         swim_rate: 20.0,
         align_tolerance: 2.0 * DEG,
         sample_period: 0.01,
+        frame_every: 0,
     };
     let run = simulate_free(&model, &mut l, &map, &options, &mut |_, _| {}).unwrap();
     for s in run.samples.iter().step_by(10) {

@@ -76,6 +76,7 @@ fn options(objective: Objective, mpc: bool) -> OptimalOptions {
         noise_seed: 1,
         plan: PlanSettings::default(),
         seed_gains: [1.0, 1.0],
+        frame_every: 0,
     }
 }
 
@@ -221,6 +222,7 @@ fn optimal_plans_beat_the_feedback_law_on_the_example() {
         swim_rate: 20.0,
         align_tolerance: 2.0 * DEG,
         sample_period: 0.01,
+        frame_every: 0,
     };
     let fb = simulate_free(&model, &mut l, &map, &feedback, &mut |_, _| {}).unwrap();
     let pm = PlanningModel::tabulate(&model, &mut l, 8).unwrap();

@@ -5,6 +5,7 @@
 //! (PNG + SVG) and, on the pivot, a ParaView series.
 
 use crate::diagnostics::load_config;
+use crate::plots::{averaged, column_series as series, period_title, raw_key, spin_period};
 use crate::progress::bar;
 use flagella::config::{ControlConfig, ControlProblem};
 use flagella::control::session::{self, ControlOutcome};
@@ -52,39 +53,21 @@ fn write_outcome(problem: &ControlProblem, out: &Path) -> anyhow::Result<()> {
     }
 }
 
-/// Column `y` against `time_s`, times `scale`.
-fn series(table: &Table, label: &str, y: &str, scale: f64, style: Style) -> Series {
-    let t = table.column("time_s").unwrap_or_default();
-    let v = table.column(y).unwrap_or_default();
-    Series::new(
-        label,
-        t.iter().zip(&v).map(|(t, v)| (*t, scale * v)).collect(),
-        style,
-    )
-}
-
 const DEG: f64 = 180.0 / std::f64::consts::PI;
 
-/// Commanded and applied rates of every motor.
-fn rate_series(table: &Table, n: usize, commands: bool) -> Vec<Series> {
+/// Commanded (dashed, when the table has it) and applied rates of every motor, each motor in
+/// its own colour.
+fn rate_series(table: &Table, n: usize) -> Vec<Series> {
     let mut out = Vec::new();
     for i in 1..=n {
-        if commands {
-            out.push(series(
-                table,
-                &format!("omega{i} command"),
-                &format!("omega{i}_cmd_rad_s"),
-                1.0,
-                Style::Dashed,
-            ));
+        let command = format!("omega{i}_cmd_rad_s");
+        if table.column(&command).is_some() {
+            out.push(
+                series(table, &format!("omega{i} command"), &command, 1.0, Style::Dashed).with_color(i - 1),
+            );
         }
-        out.push(series(
-            table,
-            &format!("omega{i} applied"),
-            &format!("omega{i}_rad_s"),
-            1.0,
-            Style::Line,
-        ));
+        let applied = format!("omega{i}_rad_s");
+        out.push(series(table, &format!("omega{i} applied"), &applied, 1.0, Style::Line).with_color(i - 1));
     }
     out
 }
@@ -108,27 +91,32 @@ fn pivot_plots(out: &Path, table: &Table, controller: &str, n: usize) -> anyhow:
             title: "Spin rates: command (saturated) and applied (rate-limited)".into(),
             x_label: "time t (s)".into(),
             y_label: "omega (rad/s)".into(),
-            series: rate_series(table, n, true),
+            series: rate_series(table, n),
             ..LinePlot::default()
         },
         &out.join("commands"),
     )?;
+    let period = spin_period(table, n);
+    let mut torques = averaged(
+        "flagella, exact",
+        series(table, "", "torque_y_N_m", 1.0, Style::Line),
+        period,
+        0,
+    );
+    torques.extend(averaged(
+        "paper: point forces at the axes",
+        series(table, "", "torque_approx_y_N_m", 1.0, Style::Dashed),
+        period,
+        1,
+    ));
+    torques.push(series(table, "disturbance", "disturbance_N_m", 1.0, Style::Line).with_color(2));
+    torques.extend(raw_key(&torques, period));
     line_plot(
         &LinePlot {
-            title: "Torque about the pivot (y_B)".into(),
+            title: period_title("Torque about the pivot (y_B)", period),
             x_label: "time t (s)".into(),
             y_label: "torque (N m)".into(),
-            series: vec![
-                series(table, "flagella, exact", "torque_y_N_m", 1.0, Style::Line),
-                series(
-                    table,
-                    "paper: point forces at the axes",
-                    "torque_approx_y_N_m",
-                    1.0,
-                    Style::Dashed,
-                ),
-                series(table, "disturbance", "disturbance_N_m", 1.0, Style::Line),
-            ],
+            series: torques,
             ..LinePlot::default()
         },
         &out.join("torque"),
@@ -155,7 +143,7 @@ fn free_plots(out: &Path, table: &Table, n: usize) -> anyhow::Result<()> {
             title: "Free swimmer: spin rates".into(),
             x_label: "time t (s)".into(),
             y_label: "omega (rad/s)".into(),
-            series: rate_series(table, n, false),
+            series: rate_series(table, n),
             ..LinePlot::default()
         },
         &out.join("commands"),

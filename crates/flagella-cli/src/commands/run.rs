@@ -3,6 +3,7 @@
 //! and a ParaView time series.
 
 use crate::diagnostics::load_config;
+use crate::plots::{averaged, column_series, period_title, raw_key, spin_period};
 use crate::progress::bar;
 use flagella::config::{RunConfig, RunProblem};
 use flagella::dynamics::simulation::{Simulation, SimulationRun};
@@ -55,36 +56,27 @@ pub fn simulate_and_write(simulation: &Simulation, out: &Path) -> anyhow::Result
     Ok(result)
 }
 
-/// A series of column `y` against `time_s`, scaled by `scale`.
-fn column_series(table: &Table, label: &str, y: &str, scale: f64, style: Style) -> Series {
-    let t = table.column("time_s").unwrap_or_default();
-    let v = table.column(y).unwrap_or_default();
-    Series::new(
-        label,
-        t.iter().zip(&v).map(|(t, v)| (*t, scale * v)).collect(),
-        style,
-    )
-}
-
-/// Thrust (`z` force) of every flagellum, plus the lateral force of flagellum 1.
+/// Thrust (`z` force) of every flagellum, plus the lateral force of flagellum 1: each the
+/// mean over one spin period over its pale raw trace.
 fn force_plot(out: &Path, simulation: &Simulation, table: &Table) -> anyhow::Result<()> {
     let n = simulation.robot.count();
-    let mut series: Vec<Series> = (1..=n)
-        .map(|i| {
-            column_series(
-                table,
-                &format!("f{i} z (thrust {i})"),
-                &format!("f{i}z_N"),
-                1.0,
-                Style::Line,
-            )
+    let period = spin_period(table, n);
+    let mut columns: Vec<(String, String, Style)> = (1..=n)
+        .map(|i| (format!("f{i} z (thrust {i})"), format!("f{i}z_N"), Style::Line))
+        .collect();
+    columns.push(("f1 x".into(), "f1x_N".into(), Style::Dashed));
+    columns.push(("f1 y".into(), "f1y_N".into(), Style::Dashed));
+    let mut series: Vec<Series> = columns
+        .iter()
+        .enumerate()
+        .flat_map(|(k, (label, column, style))| {
+            averaged(label, column_series(table, "", column, 1.0, *style), period, k)
         })
         .collect();
-    series.push(column_series(table, "f1 x", "f1x_N", 1.0, Style::Dashed));
-    series.push(column_series(table, "f1 y", "f1y_N", 1.0, Style::Dashed));
+    series.extend(raw_key(&series, period));
     line_plot(
         &LinePlot {
-            title: "Flagellar forces on the body (body frame)".into(),
+            title: period_title("Forces on the body (body frame)", period),
             x_label: "time t (s)".into(),
             y_label: "force (N)".into(),
             series,
@@ -131,6 +123,7 @@ fn pivot_plots(
     )?;
     force_plot(out, simulation, table)?;
     let n = simulation.robot.count();
+    let period = spin_period(table, n);
     let exact: Vec<String> = (1..=n).map(|i| format!("t{i}y_N_m")).collect();
     let columns: Vec<Vec<f64>> = exact
         .iter()
@@ -141,21 +134,25 @@ fn pivot_plots(
         .enumerate()
         .map(|(k, t)| (*t, columns.iter().map(|c| c[k]).sum()))
         .collect();
+    let mut series = averaged(
+        "exact, distributed forces",
+        Series::new("", total, Style::Line),
+        period,
+        0,
+    );
+    series.extend(averaged(
+        "paper: point forces at the axes",
+        column_series(table, "", "torque_approx_y_N_m", 1.0, Style::Dashed),
+        period,
+        1,
+    ));
+    series.extend(raw_key(&series, period));
     line_plot(
         &LinePlot {
-            title: "Torque about the pivot (y_B)".into(),
+            title: period_title("Torque about the pivot (y_B)", period),
             x_label: "time t (s)".into(),
             y_label: "torque (N m)".into(),
-            series: vec![
-                Series::new("exact, distributed forces", total, Style::Line),
-                column_series(
-                    table,
-                    "paper: point forces at the axes",
-                    "torque_approx_y_N_m",
-                    1.0,
-                    Style::Dashed,
-                ),
-            ],
+            series,
             ..LinePlot::default()
         },
         &out.join("torque"),

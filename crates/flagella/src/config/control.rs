@@ -547,6 +547,7 @@ impl ControlConfig {
                             ..Default::default()
                         },
                         seed_gains: [c.turn_gain, c.roll_gain],
+                        frame_every: self.run.time.vtk_every,
                     })
                 } else {
                     None
@@ -562,6 +563,7 @@ impl ControlConfig {
                         swim_rate: c.swim_rate,
                         align_tolerance: c.align_tolerance,
                         sample_period,
+                        frame_every: self.run.time.vtk_every,
                     }),
                     optimal,
                 )

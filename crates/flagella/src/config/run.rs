@@ -50,7 +50,10 @@ pub struct TimeConfig {
     pub integrator: Integrator,
     /// Record every n-th step. Default 1.
     pub output_every: usize,
-    /// Write a ParaView frame every n-th step (0: none). Default 10.
+    /// Write a ParaView frame every n-th step (0: none). Default 2: with the default
+    /// `dt = 0.01 s` and the paper's 20.94 rad/s (a 0.30 s spin period) 15 frames per
+    /// period, so the animation turns the helices smoothly instead of strobing (aim for
+    /// `vtk_every <= 2 pi / (12 |omega| dt)`, at least 12 frames per period).
     pub vtk_every: usize,
 }
 
@@ -61,7 +64,7 @@ impl Default for TimeConfig {
             duration: 15.0,
             integrator: Integrator::Bdf2,
             output_every: 1,
-            vtk_every: 10,
+            vtk_every: 2,
         }
     }
 }

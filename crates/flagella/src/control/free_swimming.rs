@@ -30,8 +30,9 @@
 use super::inverse::MotorLimits;
 use super::optimal::motor_power;
 use super::Actuation;
+use crate::dynamics::frame::Frame;
 use crate::dynamics::free::{FreeModel, FreeState};
-use crate::dynamics::loads::LoadProvider;
+use crate::dynamics::loads::{LoadProvider, PhaseResponse};
 use crate::{FlagellaError, Result, Vec3};
 use nalgebra::UnitQuaternion;
 
@@ -116,6 +117,9 @@ pub struct FreeControlOptions {
     pub align_tolerance: f64,
     /// Controller sample period (s).
     pub sample_period: f64,
+    /// Record a ParaView [`Frame`] every this many steps (0: none), and at the last step.
+    #[serde(skip)]
+    pub frame_every: usize,
 }
 
 /// One recorded level.
@@ -162,6 +166,43 @@ pub struct FreeControlRun {
     pub energy: f64,
     /// Motor energy until `aligned_at` (J).
     pub energy_to_align: Option<f64>,
+    /// Snapshots for visualisation (every `frame_every` steps of the options).
+    pub frames: Vec<Frame>,
+}
+
+/// Records a [`Frame`] of a free run at step 0, every `every` steps and at the last step
+/// (`every = 0`: never).
+#[derive(Debug, Clone)]
+pub(crate) struct FrameRecorder {
+    every: usize,
+    steps: usize,
+    pub(crate) frames: Vec<Frame>,
+}
+
+impl FrameRecorder {
+    /// A recorder for a run of `steps` steps.
+    pub(crate) fn new(every: usize, steps: usize) -> Self {
+        Self {
+            every,
+            steps,
+            frames: Vec::new(),
+        }
+    }
+
+    /// The frame after step `step` (0: the start), if it is one to record.
+    pub(crate) fn record(
+        &mut self,
+        model: &FreeModel,
+        step: usize,
+        t: f64,
+        state: &FreeState,
+        response: &PhaseResponse,
+        omega: &[f64],
+    ) {
+        if self.every > 0 && (step % self.every == 0 || step == self.steps) {
+            self.frames.push(model.frame(t, state, response, omega));
+        }
+    }
 }
 
 /// The feedback law of the module doc, at one sample.
@@ -304,6 +345,8 @@ pub fn simulate_free(
     let mut turned = vec![0.0; n_motors];
     let mut omega = vec![0.0; n_motors];
     let response = loads.response(&model.robot.phase_after(&turned))?;
+    let mut recorder = FrameRecorder::new(options.frame_every, steps);
+    recorder.record(model, 0, 0.0, &state, &response, &omega);
     let mut power = motor_power(model, &response, &omega);
     let mut energy = 0.0;
     let mut energy_to_align = None;
@@ -359,6 +402,7 @@ pub fn simulate_free(
         omega = new_omega;
         let response = loads.response(&model.robot.phase_after(&turned))?;
         state = model.advance(&state, &response, &omega, h, t)?;
+        recorder.record(model, step_index, t, &state, &response, &omega);
         let new_power = motor_power(model, &response, &omega);
         energy += 0.5 * (power + new_power) * h;
         power = new_power;
@@ -404,5 +448,6 @@ pub fn simulate_free(
         peak_spin_acceleration: peak_acc,
         energy,
         energy_to_align,
+        frames: recorder.frames,
     })
 }

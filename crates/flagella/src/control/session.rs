@@ -64,7 +64,7 @@ impl ControlOutcome {
     pub fn frames(&self) -> &[crate::dynamics::frame::Frame] {
         match self {
             ControlOutcome::Pivot { run, .. } => &run.frames,
-            ControlOutcome::Free { .. } => &[],
+            ControlOutcome::Free { run, .. } => &run.frames,
         }
     }
 }

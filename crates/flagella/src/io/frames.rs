@@ -1,94 +1,171 @@
-//! ParaView time series of a run: one `.vtp` per frame (every flagellum as a polyline with
-//! its nodal force densities on the body, the head as an outline of its shape) and a `.pvd`
-//! collection.
+//! ParaView time series of a run: one `.vtp` per frame and a `.pvd` collection (docs/paraview.md
+//! says how to view it). Each frame holds
+//!
+//! * every flagellum as its centre-line polyline, with the point arrays
+//!   `force_density_N_per_m` (the force per length the fluid exerts on it, inertial frame),
+//!   `flagellum` (its number `1..N`) and `radius_m` (the filament radius at the node), which
+//!   ParaView's Tube filter turns into the filament's surface (`Vary Radius: By Absolute
+//!   Scalar`);
+//! * the head as a closed surface (polygons): the cylinder with its two caps, or the sphere
+//!   or spheroid, with `flagellum = 0` and `radius_m = 0`.
+//!
+//! Points are inertial: `x_I = rotation x_B + translation` of the frame's pose.
 
-use super::vtk::{cylinder_surface, write_vtp, PolyLineSet, PvdCollection};
+use super::vtk::{cylinder_surface, spheroid_surface, write_vtp, PolyLineSet, PvdCollection};
 use crate::body::{HeadShape, Robot};
 use crate::dynamics::frame::Frame;
 use crate::Vec3;
 use std::path::Path;
+
+/// Points per circle of the head's surface.
+const HEAD_SEGMENTS: usize = 32;
+/// Parallels of a round head's surface.
+const HEAD_RINGS: usize = 15;
 
 /// Writes `dir/<stem>_NNNNN.vtp` for every frame and `dir/<stem>.pvd` collecting them.
 pub fn write_frames(dir: &Path, stem: &str, robot: &Robot, frames: &[Frame]) -> std::io::Result<()> {
     std::fs::create_dir_all(dir)?;
     let mut collection = PvdCollection::new();
     for (index, frame) in frames.iter().enumerate() {
-        let to_inertial = |x: &crate::Vec3| {
-            let p = frame.rotation * x + frame.translation;
-            [p.x, p.y, p.z]
-        };
-        let mut pieces = Vec::new();
-        for (j, (filament, density)) in frame.filaments.iter().zip(&frame.densities).enumerate() {
-            let points: Vec<[f64; 3]> = filament.nodes.iter().map(to_inertial).collect();
-            let mut set = PolyLineSet::polyline(format!("flagellum {}", j + 1), points);
-            // Force density exerted by the fluid on the flagellum (N/m), inertial frame.
-            let on_body: Vec<[f64; 3]> = density
-                .iter()
-                .map(|f| {
-                    let v = frame.rotation * (-f);
-                    [v.x, v.y, v.z]
-                })
-                .collect();
-            set.point_vectors.push(("force_density_N_per_m".into(), on_body));
-            set.point_scalars
-                .push(("flagellum".into(), vec![(j + 1) as f64; filament.nodes.len()]));
-            pieces.push(set);
-        }
-        let centre = frame.translation;
-        let axis = frame.rotation * crate::Vec3::z();
-        let mut head = match robot.head.shape {
-            HeadShape::Cylinder { radius, height } => cylinder_surface(
-                [centre.x, centre.y, centre.z],
-                [axis.x, axis.y, axis.z],
-                radius,
-                height,
-                24,
-            ),
-            HeadShape::Sphere { radius } => round_outline(radius, radius, &to_inertial),
-            HeadShape::Spheroid {
-                semi_major,
-                semi_minor,
-            } => round_outline(semi_major, semi_minor, &to_inertial),
-        };
-        head.point_scalars
-            .push(("flagellum".into(), vec![0.0; head.points.len()]));
-        pieces.push(head);
         let name = format!("{stem}_{index:05}.vtp");
-        write_vtp(&dir.join(&name), &pieces)?;
+        write_vtp(&dir.join(&name), &frame_pieces(robot, frame))?;
         collection.push(frame.time, name);
     }
     collection.write(&dir.join(format!("{stem}.pvd")))
 }
 
-/// A spheroid's outline (semi-axis `axial` along `z_B`, `lateral` across it) as 12 meridians
-/// and 5 parallels, named `"head"`, mapped by `to_inertial`.
-fn round_outline(axial: f64, lateral: f64, to_inertial: &dyn Fn(&Vec3) -> [f64; 3]) -> PolyLineSet {
-    let (meridians, per_line) = (12, 24);
-    let mut points = Vec::new();
-    let mut lines = Vec::new();
-    let point = |polar: f64, azimuth: f64| {
-        Vec3::new(
-            lateral * polar.sin() * azimuth.cos(),
-            lateral * polar.sin() * azimuth.sin(),
-            axial * polar.cos(),
-        )
+/// The pieces of one frame: the flagella, then the head.
+pub fn frame_pieces(robot: &Robot, frame: &Frame) -> Vec<PolyLineSet> {
+    let mut pieces: Vec<PolyLineSet> = frame
+        .filaments
+        .iter()
+        .zip(&frame.densities)
+        .enumerate()
+        .map(|(j, (filament, density))| flagellum_piece(frame, j, filament, density))
+        .collect();
+    pieces.push(head_piece(robot, frame));
+    pieces
+}
+
+fn to_inertial(frame: &Frame, x: &Vec3) -> [f64; 3] {
+    let p = frame.rotation * x + frame.translation;
+    [p.x, p.y, p.z]
+}
+
+/// Flagellum `j` (0-based) as its centre-line with its point arrays.
+fn flagellum_piece(
+    frame: &Frame,
+    j: usize,
+    filament: &crate::geometry::Filament,
+    density: &[Vec3],
+) -> PolyLineSet {
+    let points: Vec<[f64; 3]> = filament.nodes.iter().map(|x| to_inertial(frame, x)).collect();
+    let n = points.len();
+    let mut set = PolyLineSet::polyline(format!("flagellum {}", j + 1), points);
+    // Force density exerted by the fluid on the flagellum (N/m), inertial frame.
+    let on_body: Vec<[f64; 3]> = density
+        .iter()
+        .map(|f| {
+            let v = frame.rotation * (-f);
+            [v.x, v.y, v.z]
+        })
+        .collect();
+    set.point_vectors.push(("force_density_N_per_m".into(), on_body));
+    set.point_scalars
+        .push(("flagellum".into(), vec![(j + 1) as f64; n]));
+    let mut radius = filament.node_radius.clone();
+    radius.resize(n, filament.node_radius.last().copied().unwrap_or(0.0));
+    set.point_scalars.push(("radius_m".into(), radius));
+    set
+}
+
+/// The head's closed surface at the frame's pose.
+fn head_piece(robot: &Robot, frame: &Frame) -> PolyLineSet {
+    let c = frame.translation;
+    let a = frame.rotation * Vec3::z();
+    let (centre, axis) = ([c.x, c.y, c.z], [a.x, a.y, a.z]);
+    let mut head = match robot.head.shape {
+        HeadShape::Cylinder { radius, height } => {
+            cylinder_surface(centre, axis, radius, height, HEAD_SEGMENTS)
+        }
+        HeadShape::Sphere { radius } => {
+            spheroid_surface(centre, axis, radius, radius, HEAD_RINGS, HEAD_SEGMENTS)
+        }
+        HeadShape::Spheroid {
+            semi_major,
+            semi_minor,
+        } => spheroid_surface(centre, axis, semi_major, semi_minor, HEAD_RINGS, HEAD_SEGMENTS),
     };
-    let pi = std::f64::consts::PI;
-    for m in 0..meridians {
-        let azimuth = 2.0 * pi * m as f64 / meridians as f64;
-        let start = points.len();
-        for k in 0..=per_line {
-            points.push(to_inertial(&point(pi * k as f64 / per_line as f64, azimuth)));
+    let n = head.points.len();
+    head.point_scalars.push(("flagellum".into(), vec![0.0; n]));
+    head.point_scalars.push(("radius_m".into(), vec![0.0; n]));
+    head
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use nalgebra::UnitQuaternion;
+
+    fn paper_frame(robot: &Robot) -> Frame {
+        let filaments = robot.flagella_at(&[0.3, -0.3], 5e-3).unwrap();
+        let densities = filaments
+            .iter()
+            .map(|f| vec![Vec3::new(1.0, 2.0, 3.0); f.nodes.len()])
+            .collect();
+        Frame {
+            time: 0.5,
+            rotation: UnitQuaternion::from_euler_angles(0.0, 0.4, 0.0),
+            translation: Vec3::new(0.0, 0.0, 0.1),
+            filaments,
+            densities,
         }
-        lines.push((start..points.len()).collect());
     }
-    for p in 1..=5 {
-        let polar = pi * p as f64 / 6.0;
-        let start = points.len();
-        for k in 0..per_line {
-            points.push(to_inertial(&point(polar, 2.0 * pi * k as f64 / per_line as f64)));
+
+    #[test]
+    fn flagella_carry_their_radius_and_the_head_is_a_closed_surface() {
+        let robot = Robot::paper();
+        let frame = paper_frame(&robot);
+        let pieces = frame_pieces(&robot, &frame);
+        assert_eq!(pieces.len(), 3);
+        for (j, p) in pieces[..2].iter().enumerate() {
+            assert_eq!(p.name, format!("flagellum {}", j + 1));
+            assert_eq!(p.lines.len(), 1);
+            let (_, radius) = p.point_scalars.iter().find(|(n, _)| n == "radius_m").unwrap();
+            assert_eq!(radius.len(), p.points.len());
+            let r0 = robot.flagella[j].design.filament_radius;
+            assert!(radius.iter().all(|r| (r - r0).abs() <= 1e-12 * r0), "{radius:?}");
+            // The force on the body is minus the force density on the fluid, rotated.
+            let (_, f) = &p.point_vectors[0];
+            let want = frame.rotation * Vec3::new(-1.0, -2.0, -3.0);
+            assert!((Vec3::from(f[0]) - want).norm() < 1e-12);
         }
-        lines.push((start..points.len()).chain(std::iter::once(start)).collect());
+        let head = &pieces[2];
+        assert_eq!(head.name, "head");
+        assert!(head.lines.is_empty());
+        let n = HEAD_SEGMENTS;
+        assert_eq!((head.points.len(), head.polys.len()), (2 * n, n + 2));
+        // The cylinder sits on the body axis at the pose, of the head's size.
+        let (radius, height) = match robot.head.shape {
+            HeadShape::Cylinder { radius, height } => (radius, height),
+            _ => unreachable!("the paper robot's head is a cylinder"),
+        };
+        let axis = frame.rotation * Vec3::z();
+        for (i, p) in head.points.iter().enumerate() {
+            let d = Vec3::from(*p) - frame.translation;
+            let along = d.dot(&axis);
+            assert!((along.abs() - height / 2.0).abs() < 1e-12, "point {i}");
+            assert!(((d - along * axis).norm() - radius).abs() < 1e-12, "point {i}");
+        }
     }
-    PolyLineSet::new("head", points, lines)
+
+    #[test]
+    fn the_default_run_writes_at_least_twelve_frames_per_spin_period() {
+        let sim = crate::config::RunConfig::default().build().unwrap().simulation();
+        let fastest = sim.spin.omega(0.0).iter().fold(0.0f64, |m, w| m.max(w.abs()));
+        let period = 2.0 * std::f64::consts::PI / fastest;
+        assert!(sim.frame_every > 0);
+        let per_period = period / (sim.time.dt * sim.frame_every as f64);
+        assert!(per_period >= 12.0, "{per_period} frames per spin period");
+    }
 }

@@ -76,11 +76,24 @@ fn plot_map(m: &Fig5Maps, kind: MapKind, out: &Path) -> Result<()> {
             log_y: true,
             log_color: true,
             markers,
+            key: map_key(),
             ..HeatMap::default()
         },
         &out.join(kind.name()),
     )?;
     Ok(())
+}
+
+/// The maps' marker key: the numbered bacteria of Table II, the robot, the grid's corners.
+fn map_key() -> Vec<(MarkerShape, String)> {
+    let mut key: Vec<(MarkerShape, String)> = table2_markers()
+        .into_iter()
+        .filter(|(label, _, _)| *label != "robot")
+        .map(|(label, _, _)| (MarkerShape::Triangle, label.to_string()))
+        .collect();
+    key.push((MarkerShape::Circle, "the robot (Table I)".into()));
+    key.push((MarkerShape::Star, "extreme grid corners".into()));
+    key
 }
 
 /// Writes the selected spacing figures.

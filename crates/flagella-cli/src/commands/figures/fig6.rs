@@ -19,24 +19,28 @@ pub fn write(f: &Fig6Pitch, figures: &[&str], out: &Path) -> Result<()> {
             &f.pitch_columns(),
             &f.pitch_rows(),
         )?;
-        let mut series: Vec<Series> = f
+        // Each run and its analytic steady state (dashed) in one colour.
+        let series: Vec<Series> = f
             .runs
             .iter()
-            .map(|r| {
-                Series::new(
-                    format!("omega = {:.2} rad/s", r.omega),
-                    r.time.iter().zip(&r.pitch).map(|(t, b)| (*t, deg(*b))).collect(),
-                    Style::Line,
-                )
+            .enumerate()
+            .flat_map(|(k, r)| {
+                [
+                    Series::new(
+                        format!("omega = {:.2} rad/s", r.omega),
+                        r.time.iter().zip(&r.pitch).map(|(t, b)| (*t, deg(*b))).collect(),
+                        Style::Line,
+                    )
+                    .with_color(k),
+                    Series::new(
+                        "",
+                        vec![(0.0, deg(r.steady)), (f.request.duration, deg(r.steady))],
+                        Style::Dashed,
+                    )
+                    .with_color(k),
+                ]
             })
             .collect();
-        for r in &f.runs {
-            series.push(Series::new(
-                "",
-                vec![(0.0, deg(r.steady)), (f.request.duration, deg(r.steady))],
-                Style::Dashed,
-            ));
-        }
         line_plot(
             &LinePlot {
                 title: "(a) pitch on the pivot, counter-rotation (dashed: analytic steady state)".into(),

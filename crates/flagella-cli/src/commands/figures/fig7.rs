@@ -26,22 +26,26 @@ pub fn write(f: &Fig7Control, figures: &[&str], out: &Path) -> Result<()> {
                         "flagellum 1 (omega_1 > 0)",
                         f.omegas.iter().zip(&f.thrust[0]).map(|(w, t)| (*w, *t)).collect(),
                         Style::Points,
-                    ),
+                    )
+                    .with_color(0),
                     Series::new(
                         "flagellum 2 (omega_2 < 0)",
                         f.omegas.iter().zip(&f.thrust[1]).map(|(w, t)| (-w, *t)).collect(),
                         Style::Points,
-                    ),
+                    )
+                    .with_color(1),
                     Series::new(
                         "fit K1 omega",
                         vec![(0.0, 0.0), (wmax, f.thrust_slope[0] * wmax)],
                         Style::Dashed,
-                    ),
+                    )
+                    .with_color(0),
                     Series::new(
                         "fit K2 omega",
                         vec![(0.0, 0.0), (-wmax, -f.thrust_slope[1] * wmax)],
                         Style::Dashed,
-                    ),
+                    )
+                    .with_color(1),
                 ],
                 ..LinePlot::default()
             },
@@ -62,7 +66,7 @@ pub fn write(f: &Fig7Control, figures: &[&str], out: &Path) -> Result<()> {
                 y_label: "pitch beta (deg)".into(),
                 series: vec![
                     Series::new(
-                        format!("omega = +-{:.1} rad/s ({rpm:.0} rpm, ours)", f.omega_ref.abs()),
+                        format!("omega = ±{:.1} rad/s ({rpm:.0} rpm, ours)", f.omega_ref.abs()),
                         f.time.iter().zip(&f.pitch).map(|(t, b)| (*t, deg(*b))).collect(),
                         Style::Line,
                     ),

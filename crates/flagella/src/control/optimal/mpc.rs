@@ -13,7 +13,9 @@
 
 use super::planning_model::{motor_power, PlanningModel};
 use super::trajectory::{self, Objective, Plan, PlanRequest, PlanSettings};
-use crate::control::free_swimming::{FreeControlOptions, FreeControlRun, FreeControlSample, SteeringLaw};
+use crate::control::free_swimming::{
+    FrameRecorder, FreeControlOptions, FreeControlRun, FreeControlSample, SteeringLaw,
+};
 use crate::control::inverse::MotorLimits;
 use crate::control::{Actuation, Noise};
 use crate::dynamics::free::{FreeModel, FreeState};
@@ -56,6 +58,9 @@ pub struct OptimalOptions {
     pub plan: PlanSettings,
     /// Gains of the feedback law that seeds the first plan (1/s).
     pub seed_gains: [f64; 2],
+    /// Record a ParaView frame every this many steps (0: none), and at the last step.
+    #[serde(skip)]
+    pub frame_every: usize,
 }
 
 /// Output of an optimal control run.
@@ -86,6 +91,7 @@ fn seed(request: &PlanRequest, options: &OptimalOptions, tolerance: f64) -> Resu
         swim_rate: 0.0,
         align_tolerance: tolerance,
         sample_period: options.sample_period,
+        frame_every: 0,
     };
     let common = options.actuation.common().pattern;
     let law = SteeringLaw::new(
@@ -208,6 +214,8 @@ pub fn simulate_optimal(
     let mut turned = vec![0.0; n_motors];
     let mut omega = vec![0.0; n_motors];
     let response = loads.response(&model.robot.phase_after(&turned))?;
+    let mut recorder = FrameRecorder::new(options.frame_every, steps);
+    recorder.record(model, 0, 0.0, &state, &response, &omega);
     let mut power = motor_power(model, &response, &omega);
     let angle = |s: &FreeState| (s.orientation * z).dot(&target).clamp(-1.0, 1.0).acos();
     let l = response.loads(&omega);
@@ -284,6 +292,7 @@ pub fn simulate_optimal(
         omega = new_omega;
         let response = loads.response(&model.robot.phase_after(&turned))?;
         state = model.advance(&state, &response, &omega, h, t)?;
+        recorder.record(model, step_index, t, &state, &response, &omega);
         let new_power = motor_power(model, &response, &omega);
         energy += 0.5 * (power + new_power) * h;
         power = new_power;
@@ -317,6 +326,7 @@ pub fn simulate_optimal(
             peak_spin_acceleration: peak_acc,
             energy,
             energy_to_align,
+            frames: recorder.frames,
         },
         plan,
         time_optimal_duration: t_min,

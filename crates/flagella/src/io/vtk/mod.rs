@@ -1,4 +1,5 @@
-//! VTK XML writers for ParaView: polyline data sets (`.vtp`) and time collections (`.pvd`).
+//! VTK XML writers for ParaView: polyline and polygon data sets (`.vtp`), closed surfaces
+//! of the head (`surfaces.rs`) and time collections (`.pvd`).
 //!
 //! # Format
 //!
@@ -10,6 +11,7 @@
 //! * `<Lines>`: the `Int64` arrays `connectivity` (the point indices of all polylines, one
 //!   after the other) and `offsets` (the *end* position of each polyline in
 //!   `connectivity`, as VTK's XML format defines it);
+//! * `<Polys>`: the same two arrays for the polygons (surfaces, drawn filled);
 //! * `<PointData>`: the point vectors (`NumberOfComponents="3"`) and point scalars, the
 //!   first of each being flagged as the active `Vectors` / `Scalars`.
 //!
@@ -37,8 +39,8 @@ use std::fmt::Write as _;
 use std::io;
 use std::path::Path;
 
-/// A set of polylines sharing one point list, with optional per-point data; written as one
-/// `<Piece>` of a `.vtp` file by [`write_vtp`].
+/// A set of polylines and polygons sharing one point list, with optional per-point data;
+/// written as one `<Piece>` of a `.vtp` file by [`write_vtp`].
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct PolyLineSet {
     /// Name of the set (e.g. `"head"`, `"flagellum 2"`), written as a comment.
@@ -47,6 +49,9 @@ pub struct PolyLineSet {
     pub points: Vec<[f64; 3]>,
     /// Polylines, each a list of indices into `points` (empty lists are left out).
     pub lines: Vec<Vec<usize>>,
+    /// Polygons, each a list of indices into `points` (counter-clockwise seen from the side
+    /// their normal points to; lists of fewer than 3 points are left out).
+    pub polys: Vec<Vec<usize>>,
     /// Named per-point vectors, each with one entry per point (e.g. velocity, force density).
     pub point_vectors: Vec<(String, Vec<[f64; 3]>)>,
     /// Named per-point scalars, each with one entry per point (e.g. arc length).
@@ -60,6 +65,7 @@ impl PolyLineSet {
             name: name.into(),
             points,
             lines,
+            polys: Vec::new(),
             point_vectors: Vec::new(),
             point_scalars: Vec::new(),
         }
@@ -74,12 +80,14 @@ impl PolyLineSet {
     /// Checks indices and point-data lengths.
     fn validate(&self) -> io::Result<()> {
         let n = self.points.len();
-        for (l, line) in self.lines.iter().enumerate() {
-            if let Some(&bad) = line.iter().find(|&&i| i >= n) {
-                return Err(invalid(format!(
-                    "piece {:?}: line {l} refers to point {bad} but there are {n} points",
-                    self.name
-                )));
+        for (kind, cells) in [("line", &self.lines), ("polygon", &self.polys)] {
+            for (l, cell) in cells.iter().enumerate() {
+                if let Some(&bad) = cell.iter().find(|&&i| i >= n) {
+                    return Err(invalid(format!(
+                        "piece {:?}: {kind} {l} refers to point {bad} but there are {n} points",
+                        self.name
+                    )));
+                }
             }
         }
         for (name, v) in &self.point_vectors {
@@ -109,7 +117,7 @@ impl PolyLineSet {
 ///
 /// # Errors
 ///
-/// `InvalidInput` if a line refers to a missing point, if a point-data array does not have
+/// `InvalidInput` if a line or polygon refers to a missing point, if a point-data array does not have
 /// one entry per point, or if a name is used twice within a piece's vectors or scalars;
 /// otherwise any I/O error of writing or renaming the file.
 pub fn write_vtp(path: &Path, pieces: &[PolyLineSet]) -> io::Result<()> {
@@ -161,13 +169,15 @@ pub fn write_vtp(path: &Path, pieces: &[PolyLineSet]) -> io::Result<()> {
 
 fn write_piece(xml: &mut String, p: &PolyLineSet, vector_names: &[&str], scalar_names: &[&str]) {
     let lines: Vec<&Vec<usize>> = p.lines.iter().filter(|l| !l.is_empty()).collect();
+    let polys: Vec<&Vec<usize>> = p.polys.iter().filter(|l| l.len() >= 3).collect();
     let n = p.points.len();
     let _ = writeln!(xml, "    <!-- {} -->", comment_text(&p.name));
     let _ = writeln!(
         xml,
         "    <Piece NumberOfPoints=\"{n}\" NumberOfVerts=\"0\" NumberOfLines=\"{}\" \
-         NumberOfStrips=\"0\" NumberOfPolys=\"0\">",
-        lines.len()
+         NumberOfStrips=\"0\" NumberOfPolys=\"{}\">",
+        lines.len(),
+        polys.len()
     );
 
     // Point data.
@@ -206,12 +216,19 @@ fn write_piece(xml: &mut String, p: &PolyLineSet, vector_names: &[&str], scalar_
     close_array(xml);
     xml.push_str("      </Points>\n");
 
-    // Lines: one polyline per text line in `connectivity`.
-    xml.push_str("      <Lines>\n");
+    // Lines, then polygons: one cell per text line in `connectivity`.
+    write_cells(xml, "Lines", &lines);
+    write_cells(xml, "Polys", &polys);
+    xml.push_str("    </Piece>\n");
+}
+
+/// A `<Lines>` or `<Polys>` section: the cells' point indices and their end offsets.
+fn write_cells(xml: &mut String, tag: &str, cells: &[&Vec<usize>]) {
+    let _ = writeln!(xml, "      <{tag}>");
     open_array(xml, "Int64", Some("connectivity"), 1);
-    for line in &lines {
+    for cell in cells {
         xml.push_str("          ");
-        for (k, i) in line.iter().enumerate() {
+        for (k, i) in cell.iter().enumerate() {
             if k > 0 {
                 xml.push(' ');
             }
@@ -222,13 +239,12 @@ fn write_piece(xml: &mut String, p: &PolyLineSet, vector_names: &[&str], scalar_
     close_array(xml);
     open_array(xml, "Int64", Some("offsets"), 1);
     let mut end = 0usize;
-    for line in &lines {
-        end += line.len();
+    for cell in cells {
+        end += cell.len();
         let _ = writeln!(xml, "          {end}");
     }
     close_array(xml);
-    xml.push_str("      </Lines>\n");
-    xml.push_str("    </Piece>\n");
+    let _ = writeln!(xml, "      </{tag}>");
 }
 
 fn open_array(xml: &mut String, ty: &str, name: Option<&str>, components: usize) {
@@ -356,69 +372,8 @@ impl PvdCollection {
     }
 }
 
-/// The lateral surface of a cylinder (the robot head) as polylines, named `"head"`: the two
-/// end circles (closed polylines) and `segments` straight generators joining them.
-///
-/// `center` is the middle of the cylinder, `axis` its direction (normalised here; a zero or
-/// non-finite axis is replaced by `z`), `height` its length along the axis. `segments` is
-/// also the number of points per circle; it is raised to at least 3. Points `0..segments`
-/// are the circle at `center - height/2 * axis`, points `segments..2 * segments` the other.
-pub fn cylinder_surface(
-    center: [f64; 3],
-    axis: [f64; 3],
-    radius: f64,
-    height: f64,
-    segments: usize,
-) -> PolyLineSet {
-    let n = segments.max(3);
-    let norm = (axis[0] * axis[0] + axis[1] * axis[1] + axis[2] * axis[2]).sqrt();
-    let a = if norm.is_finite() && norm > 0.0 {
-        [axis[0] / norm, axis[1] / norm, axis[2] / norm]
-    } else {
-        [0.0, 0.0, 1.0]
-    };
-    // A unit vector u perpendicular to a (from the coordinate axis least aligned with a),
-    // and v = a x u.
-    let e = if a[0].abs() <= a[1].abs() && a[0].abs() <= a[2].abs() {
-        [1.0, 0.0, 0.0]
-    } else if a[1].abs() <= a[2].abs() {
-        [0.0, 1.0, 0.0]
-    } else {
-        [0.0, 0.0, 1.0]
-    };
-    let d = e[0] * a[0] + e[1] * a[1] + e[2] * a[2];
-    let u = [e[0] - d * a[0], e[1] - d * a[1], e[2] - d * a[2]];
-    let un = (u[0] * u[0] + u[1] * u[1] + u[2] * u[2]).sqrt();
-    let u = [u[0] / un, u[1] / un, u[2] / un];
-    let v = [
-        a[1] * u[2] - a[2] * u[1],
-        a[2] * u[0] - a[0] * u[2],
-        a[0] * u[1] - a[1] * u[0],
-    ];
-
-    let mut points = Vec::with_capacity(2 * n);
-    for side in [-0.5, 0.5] {
-        let c = [
-            center[0] + side * height * a[0],
-            center[1] + side * height * a[1],
-            center[2] + side * height * a[2],
-        ];
-        for k in 0..n {
-            let phi = 2.0 * std::f64::consts::PI * k as f64 / n as f64;
-            let (s, co) = phi.sin_cos();
-            points.push([
-                c[0] + radius * (co * u[0] + s * v[0]),
-                c[1] + radius * (co * u[1] + s * v[1]),
-                c[2] + radius * (co * u[2] + s * v[2]),
-            ]);
-        }
-    }
-    let mut lines = Vec::with_capacity(n + 2);
-    lines.push((0..n).chain(std::iter::once(0)).collect());
-    lines.push((n..2 * n).chain(std::iter::once(n)).collect());
-    lines.extend((0..n).map(|k| vec![k, n + k]));
-    PolyLineSet::new("head", points, lines)
-}
+mod surfaces;
+pub use surfaces::{cylinder_surface, spheroid_surface};
 
 #[cfg(test)]
 mod tests;

@@ -48,6 +48,18 @@ fn array_after<'a>(xml: &'a str, from: usize, name: &str) -> &'a str {
     &xml[open_end..close]
 }
 
+/// The `connectivity` and `offsets` of the `<tag>` section (`Lines`, `Polys`) after `from`.
+fn cells_after(xml: &str, from: usize, tag: &str) -> (Vec<usize>, Vec<usize>) {
+    let start = from + xml[from..].find(&format!("<{tag}>")).expect("section present");
+    let parse = |name| -> Vec<usize> {
+        array_after(xml, start, name)
+            .split_whitespace()
+            .map(|t| t.parse().unwrap())
+            .collect()
+    };
+    (parse("connectivity"), parse("offsets"))
+}
+
 fn attr(tag: &str, name: &str) -> String {
     let key = format!("{name}=\"");
     let s = tag.find(&key).expect("attribute present") + key.len();
@@ -96,22 +108,27 @@ fn two_piece_file_is_well_formed() {
         let tag = &xml[*start..*start + xml[*start..].find('>').unwrap()];
         assert_eq!(attr(tag, "NumberOfPoints"), set.points.len().to_string());
         assert_eq!(attr(tag, "NumberOfLines"), set.lines.len().to_string());
+        assert_eq!(attr(tag, "NumberOfPolys"), set.polys.len().to_string());
         // Every piece carries every array (zeros where a piece has none).
         for name in ["velocity", "arclength", "Points", "connectivity", "offsets"] {
             let _ = array_after(&xml, *start, name);
         }
-        let conn = array_after(&xml, *start, "connectivity");
-        let n_conn: usize = set.lines.iter().map(Vec::len).sum();
-        assert_eq!(conn.split_whitespace().count(), n_conn);
-        assert!(conn
-            .split_whitespace()
-            .all(|t| t.parse::<usize>().unwrap() < set.points.len()));
-        let offsets: Vec<usize> = array_after(&xml, *start, "offsets")
-            .split_whitespace()
-            .map(|t| t.parse().unwrap())
-            .collect();
-        assert_eq!(offsets.len(), set.lines.len());
-        assert_eq!(*offsets.last().unwrap(), n_conn);
+        for (section, cells) in [("Lines", &set.lines), ("Polys", &set.polys)] {
+            let (conn, offsets) = cells_after(&xml, *start, section);
+            let n_conn: usize = cells.iter().map(Vec::len).sum();
+            assert_eq!(conn.len(), n_conn, "{section}");
+            assert!(conn.iter().all(|&i| i < set.points.len()));
+            assert_eq!(offsets.len(), cells.len());
+            assert_eq!(offsets.last().copied().unwrap_or(0), n_conn);
+            let ends: Vec<usize> = cells
+                .iter()
+                .scan(0, |end, c| {
+                    *end += c.len();
+                    Some(*end)
+                })
+                .collect();
+            assert_eq!(offsets, ends);
+        }
         let pts = array_after(&xml, *start, "Points");
         assert_eq!(pts.split_whitespace().count(), 3 * set.points.len());
         let vel = array_after(&xml, *start, "velocity");
@@ -159,6 +176,10 @@ fn invalid_inputs_are_rejected() {
     let bad_index = PolyLineSet::new("x", vec![[0.0; 3]], vec![vec![0, 1]]);
     let e = write_vtp(&path, &[bad_index]).unwrap_err();
     assert_eq!(e.kind(), io::ErrorKind::InvalidInput);
+    let mut bad_polygon = PolyLineSet::new("p", vec![[0.0; 3]; 3], vec![]);
+    bad_polygon.polys.push(vec![0, 1, 3]);
+    let e = write_vtp(&path, &[bad_polygon]).unwrap_err();
+    assert!(e.to_string().contains("polygon 0 refers to point 3"), "{e}");
     let mut bad_len = PolyLineSet::polyline("y", vec![[0.0; 3], [1.0; 3]]);
     bad_len.point_scalars.push(("s".into(), vec![1.0]));
     assert_eq!(
@@ -235,37 +256,4 @@ fn pvd_collection_lists_frames() {
             .count(),
         5
     );
-}
-
-#[test]
-fn cylinder_geometry() {
-    let (c, r, h, n) = ([1.0, -2.0, 0.5], 0.3, 2.0, 12);
-    let axis = [1.0, 1.0, 0.0];
-    let cyl = cylinder_surface(c, axis, r, h, n);
-    assert_eq!(cyl.name, "head");
-    assert_eq!(cyl.points.len(), 2 * n);
-    assert_eq!(cyl.lines.len(), n + 2);
-    assert_eq!(cyl.lines[0].len(), n + 1);
-    assert_eq!(cyl.lines[0].first(), cyl.lines[0].last());
-    assert!(cyl.lines[2..].iter().all(|l| l.len() == 2));
-    let a = [
-        std::f64::consts::FRAC_1_SQRT_2,
-        std::f64::consts::FRAC_1_SQRT_2,
-        0.0,
-    ];
-    for (i, p) in cyl.points.iter().enumerate() {
-        let d = [p[0] - c[0], p[1] - c[1], p[2] - c[2]];
-        let along = d[0] * a[0] + d[1] * a[1] + d[2] * a[2];
-        let expected = if i < n { -h / 2.0 } else { h / 2.0 };
-        assert!((along - expected).abs() < 1e-12);
-        let perp = [d[0] - along * a[0], d[1] - along * a[1], d[2] - along * a[2]];
-        let dist = (perp[0] * perp[0] + perp[1] * perp[1] + perp[2] * perp[2]).sqrt();
-        assert!((dist - r).abs() < 1e-12);
-    }
-    // Degenerate inputs still give a valid set.
-    let d = cylinder_surface([0.0; 3], [0.0; 3], 1.0, 1.0, 0);
-    assert_eq!(d.points.len(), 6);
-    assert!(d.validate().is_ok());
-    let dir = TempDir::new("cyl");
-    write_vtp(&dir.0.join("head.vtp"), &[cyl]).unwrap();
 }

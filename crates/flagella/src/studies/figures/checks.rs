@@ -34,7 +34,7 @@ mod pitch;
 pub use loads::{
     approximate_torque_check, fig4_checks, infinite_distance_check, inset_check, map_checks,
     map_maximum_check, map_trend_check, modes_check, nonlinearity_check, opposite_thrust_check,
-    resultants_check, rss_checks, spacing_checks, spacing_increase_check, wave_check,
+    resultants_check, rss_checks, spacing_checks, spacing_increase_check, torque_flat_check, wave_check,
 };
 pub use pitch::{
     fig6_checks, fig7_checks, length_trend_check, linear_torque_check, motor_range_check, plateau_check,
@@ -119,6 +119,32 @@ pub struct Check {
     pub verdict: Verdict,
     /// Why (the threshold and what the numbers mean).
     pub why: String,
+    /// The quantity compared, in a few words (the summary table of the report).
+    pub quantity: String,
+    /// Our value of it, short.
+    pub ours_value: String,
+    /// The paper's value of it, short (a number, or its words when it gives none).
+    pub paper_value: String,
+    /// `|ours / paper - 1|`, when both are numbers.
+    pub difference: Option<f64>,
+}
+
+impl Check {
+    /// The same check with its summary-table entry: the `quantity`, our value, the paper's
+    /// and their relative difference.
+    pub(crate) fn compare(
+        mut self,
+        quantity: impl Into<String>,
+        ours: impl Into<String>,
+        paper: impl Into<String>,
+        difference: Option<f64>,
+    ) -> Self {
+        self.quantity = quantity.into();
+        self.ours_value = ours.into();
+        self.paper_value = paper.into();
+        self.difference = difference;
+        self
+    }
 }
 
 /// The paper's words in quotation marks (a claim that is not a quotation is given in words of
@@ -134,6 +160,10 @@ pub(crate) fn check(figure: &str, claim: String, ours: String, verdict: Verdict,
         ours,
         verdict,
         why,
+        quantity: String::new(),
+        ours_value: String::new(),
+        paper_value: String::new(),
+        difference: None,
     }
 }
 
@@ -258,6 +288,10 @@ mod tests {
             Verdict::Disagrees
         );
         assert_eq!(approximate_torque_check("f", 0.96, None).verdict, Verdict::Agrees);
+        assert_eq!(
+            [(0.1, 0.3), (0.3, 0.1), (0.3, 0.3)].map(|(e, a)| torque_flat_check(2.25, e, a).verdict),
+            [Verdict::Agrees, Verdict::Partly, Verdict::Disagrees]
+        );
     }
 
     #[test]

@@ -492,4 +492,15 @@ impl Fig5Spacing {
                 && ro.iter().all(|v| *v < 1.0),
         }
     }
+
+    /// The relative change of `|T_bar|` from the smallest `d/R` to `d_over_r` (linear
+    /// interpolation between the grid points): `(exact, the paper's (f1 - f2) x d/2)`; NaN
+    /// outside the grid.
+    pub fn torque_change_to(&self, d_over_r: f64) -> (f64, f64) {
+        let change = |v: &[f64]| {
+            let abs: Vec<f64> = v.iter().map(|t| t.abs()).collect();
+            super::interpolate(&self.d_over_r, &abs, d_over_r) / at(&abs, 0) - 1.0
+        };
+        (change(&self.torque_bar), change(&self.torque_approx_bar))
+    }
 }

@@ -216,10 +216,28 @@ impl FigRssForces {
             .collect()
     }
 
-    /// Means and amplitudes of the normalised components.
+    /// Samples in the whole periods of the series: the tiled series ends on the first
+    /// sample of the next period, which a mean must leave out (it would count that phase
+    /// twice and give the flagella different means from the same loads).
+    pub fn whole_period_samples(&self) -> usize {
+        let spp = self.samples_per_period.max(1);
+        let whole = self.time.len().saturating_sub(1) / spp * spp;
+        if whole == 0 {
+            self.time.len()
+        } else {
+            whole
+        }
+    }
+
+    /// Means (over whole periods) and amplitudes of the normalised components.
     pub fn summary(&self) -> RssSummary {
-        let stats: [[(f64, f64); 3]; 2] =
-            std::array::from_fn(|i| std::array::from_fn(|c| mean_and_amplitude(&self.force_bar[i][c])));
+        let m = self.whole_period_samples();
+        let stats: [[(f64, f64); 3]; 2] = std::array::from_fn(|i| {
+            std::array::from_fn(|c| {
+                let v = &self.force_bar[i][c];
+                mean_and_amplitude(&v[..m.min(v.len())])
+            })
+        });
         RssSummary {
             f1_bar_x_mean: stats[0][0].0,
             f1_bar_x_amplitude: stats[0][0].1,
@@ -233,5 +251,41 @@ impl FigRssForces {
             period_s: self.period,
             stats,
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A tiled series of `periods` periods of `one`, ending on the next period's first sample.
+    fn tiled(one: &[f64], periods: usize) -> Vec<f64> {
+        (0..=periods * one.len()).map(|k| one[k % one.len()]).collect()
+    }
+
+    #[test]
+    fn means_are_over_whole_periods() {
+        let one = [1.0, 0.0, 0.0, 0.0];
+        let series = tiled(&one, 3);
+        let f = FigRssForces {
+            omega: [1.0, -1.0],
+            period: 1.0,
+            samples_per_period: 4,
+            time: (0..series.len()).map(|k| k as f64 / 4.0).collect(),
+            force_bar: std::array::from_fn(|_| std::array::from_fn(|_| series.clone())),
+            force: Default::default(),
+            isolated_lateral_bar: 0.0,
+        };
+        assert_eq!(f.whole_period_samples(), 12);
+        let s = f.summary();
+        // The mean of one period (0.25), not 4/13 with the closing sample counted.
+        assert!((s.f1_bar_x_mean - 0.25).abs() < 1e-15, "{}", s.f1_bar_x_mean);
+        assert!((s.f1_bar_x_amplitude - 0.5).abs() < 1e-15);
+        // A shifted copy (another phase of the same loads) has the same mean.
+        let shifted = FigRssForces {
+            force_bar: std::array::from_fn(|_| std::array::from_fn(|_| tiled(&[0.0, 1.0, 0.0, 0.0], 3))),
+            ..f.clone()
+        };
+        assert_eq!(shifted.summary().f1_bar_x_mean, s.f1_bar_x_mean);
     }
 }

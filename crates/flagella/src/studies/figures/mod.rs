@@ -306,6 +306,22 @@ pub fn decreasing(v: &[f64]) -> bool {
     v.windows(2).all(|p| p[1] < p[0])
 }
 
+/// `y` at `x` by linear interpolation between the points `(xs[i], ys[i])` (`xs` ascending);
+/// NaN outside `xs`.
+pub fn interpolate(xs: &[f64], ys: &[f64], x: f64) -> f64 {
+    let n = xs.len().min(ys.len());
+    (1..n)
+        .find(|&i| x >= xs[i - 1] && x <= xs[i])
+        .map_or(f64::NAN, |i| {
+            let t = if xs[i] > xs[i - 1] {
+                (x - xs[i - 1]) / (xs[i] - xs[i - 1])
+            } else {
+                0.0
+            };
+            ys[i - 1] + t * (ys[i] - ys[i - 1])
+        })
+}
+
 /// `v[i]`, NaN when out of range (the producers never return empty series; a check on bad
 /// data reads NaN instead of panicking).
 pub fn at(v: &[f64], i: usize) -> f64 {
@@ -320,6 +336,16 @@ pub fn last(v: &[f64]) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn interpolation_is_linear_inside_and_nan_outside() {
+        let (x, y) = ([1.0, 2.0, 4.0], [10.0, 20.0, 0.0]);
+        assert_eq!(interpolate(&x, &y, 1.5), 15.0);
+        assert_eq!(interpolate(&x, &y, 3.0), 10.0);
+        assert_eq!(interpolate(&x, &y, 4.0), 0.0);
+        assert!(interpolate(&x, &y, 0.5).is_nan() && interpolate(&x, &y, 5.0).is_nan());
+        assert!(interpolate(&[], &[], 1.0).is_nan());
+    }
 
     #[test]
     fn origin_fit_is_exact_on_a_line() {

@@ -75,31 +75,45 @@ pub fn render(ctx: &FigureContext, meta: &ReportMeta, checks: &[Check], sections
         ctx.coupling.name(),
         meta.json_name
     );
+    out.push_str(&summary_table(checks));
+    for s in sections {
+        out.push_str(s);
+    }
+    out
+}
+
+/// The summary at the top: the counts per verdict, then one row per check (figure, quantity,
+/// ours, the paper's, their relative difference when both are numbers, the verdict).
+pub fn summary_table(checks: &[Check]) -> String {
     let count = |v: Verdict| checks.iter().filter(|c| c.verdict == v).count();
-    let _ = writeln!(
-        out,
-        "## Summary of the checks\n\n{} checks: {} agree, {} partly, {} disagree. Each verdict is computed from \
-         our numbers with the thresholds stated in `flagella::studies::figures::checks`; the sections below \
-         give the numbers and the reasons.\n\n| figure | the paper | ours | verdict |\n|---|---|---|---|",
+    let mut out = format!(
+        "## Summary: agreements and disagreements with the paper\n\n{} checks: {} {}, {} {}, {} {}. Each \
+         verdict is computed from our numbers with the thresholds stated in `flagella::studies::figures::checks` \
+         and uses one of these three labels; the sections below quote the paper and give the numbers and the \
+         reasons.\n\n| figure | quantity | ours | paper | relative difference | verdict |\n|---|---|---|---|---|---|\n",
         checks.len(),
         count(Verdict::Agrees),
+        Verdict::Agrees.label(),
         count(Verdict::Partly),
-        count(Verdict::Disagrees)
+        Verdict::Partly.label(),
+        count(Verdict::Disagrees),
+        Verdict::Disagrees.label(),
     );
     for c in checks {
+        let or = |short: &str, long: &str| cell(if short.is_empty() { long } else { short });
         let _ = writeln!(
             out,
-            "| `{}` | {} | {} | **{}** |",
+            "| `{}` | {} | {} | {} | {} | **{}** |",
             c.figure,
-            cell(&c.claim),
-            cell(&c.ours),
+            or(&c.quantity, &c.claim),
+            or(&c.ours_value, &c.ours),
+            or(&c.paper_value, "-"),
+            c.difference
+                .map_or("-".to_string(), |d| format!("{:.1} %", 100.0 * d)),
             c.verdict.label()
         );
     }
     out.push('\n');
-    for s in sections {
-        out.push_str(s);
-    }
     out
 }
 
@@ -136,12 +150,59 @@ pub fn section(data: &GroupData, figures: &[&str], ctx: &FigureContext, checks: 
             .filter(|k| figures.contains(&k.name()))
             .map(|k| {
                 let mine: Vec<Check> = checks.iter().filter(|c| c.figure == k.name()).cloned().collect();
-                loads::map(m, k, &mine)
+                // The torque map beside the thrust map is described by how it differs.
+                let beside_thrust = k == MapKind::Torque && figures.contains(&MapKind::Thrust.name());
+                loads::map(m, k, &mine, beside_thrust)
             })
             .collect(),
         GroupData::Fig5Spacing(f) => loads::spacing(f, checks),
         GroupData::Fig6(f) => pitch::fig6(f, ctx, checks),
         GroupData::Rss(f) => loads::rss(f, checks),
         GroupData::Fig7(f) => pitch::fig7(f, checks),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::studies::figures::checks::{rpm_check, slope_check, torque_flat_check};
+
+    #[test]
+    fn the_summary_table_has_a_row_per_check_with_the_paper_and_the_difference() {
+        let checks = [
+            slope_check(-5.8e-4, -5.8e-4),
+            rpm_check(1088.0, 6.0, 866.0),
+            torque_flat_check(2.25, 0.4, 0.02),
+        ];
+        let table = summary_table(&checks);
+        assert!(table.starts_with("## Summary: agreements and disagreements with the paper"));
+        assert!(
+            table.contains("3 checks: 1 agrees, 1 partly, 1 disagrees."),
+            "{table}"
+        );
+        assert!(table.contains("| figure | quantity | ours | paper | relative difference | verdict |"));
+        let rows: Vec<&str> = table.lines().filter(|l| l.starts_with("| `")).collect();
+        assert_eq!(rows.len(), checks.len());
+        // Numbers with the paper's and their difference; a qualitative claim gets "-".
+        assert!(
+            rows[0].contains("| 5.800e-4 N s/rad | 6e-4 N s/rad | 3.3 % | **agrees** |"),
+            "{}",
+            rows[0]
+        );
+        assert!(
+            rows[1].contains("| 1088.0 rpm | 201.6 rpm | 439.7 % | **disagrees** |"),
+            "{}",
+            rows[1]
+        );
+        assert!(
+            rows[2].contains("| almost the same | - | **partly** |"),
+            "{}",
+            rows[2]
+        );
+        // Every verdict is one of the three labels.
+        let labels = ["agrees", "partly", "disagrees"];
+        assert!(rows
+            .iter()
+            .all(|r| labels.iter().any(|l| r.ends_with(&format!("**{l}** |")))));
     }
 }

@@ -3,6 +3,7 @@
 
 use super::{
     check, quote, relative, Check, Verdict, CANCEL, CLOSE, NONLINEAR_FACTOR, NONLINEAR_MIN, OBLIQUE_DEG,
+    ROUGH,
 };
 use super::{OSCILLATION, OWN_SHARE, TREND_AGREES, TREND_DISAGREES};
 use crate::studies::figures::fig4::{Fig4Modes, PAPER_MOTIONS};
@@ -33,6 +34,12 @@ pub fn modes_check(motions: &[String], paper: &[String]) -> Check {
             paper.len()
         ),
     )
+    .compare(
+        "motion of the four spin-sign modes",
+        format!("{matching} of {} as the paper's", paper.len()),
+        "left turn, right turn, up, down",
+        None,
+    )
 }
 
 /// The resultants at the initial phases: `senses` says whether each flagellum's resultant
@@ -59,6 +66,16 @@ pub fn resultants_check(senses: &[bool], oblique_deg: f64, apart_deg: f64, plana
              is along y_B, out of the panels' x_B z_B plane, where the resultants stay within {planar_deg:.1} \
              deg of z_B"
         ),
+    )
+    .compare(
+        "resultant of each flagellum",
+        format!(
+            "{} of {} down for omega > 0, up for omega < 0; >= {oblique_deg:.0} deg oblique",
+            senses.iter().filter(|s| **s).count(),
+            senses.len()
+        ),
+        "down for omega > 0, up for omega < 0, oblique",
+        None,
     )
 }
 
@@ -127,6 +144,17 @@ pub fn map_maximum_check(kind: MapKind, s: &MapSummary) -> Check {
             Verdict::Disagrees => "not on the left edge of the map".to_string(),
         },
     )
+    .compare(
+        format!("where |{}| is largest", kind.symbol()),
+        format!(
+            "lambda/l = {:.3}, R/lambda = {:.3} (l = {:.0} R)",
+            s.max_at_lambda_over_l,
+            s.max_at_r_over_lambda,
+            1.0 / (s.max_at_lambda_over_l * s.max_at_r_over_lambda)
+        ),
+        "left-bottom corner (l = 1600 R)",
+        None,
+    )
 }
 
 /// A map's trend along one axis: `fraction` of adjacent pairs where `|value|` increases.
@@ -159,6 +187,12 @@ pub fn map_trend_check(kind: MapKind, axis: &str, fraction: f64) -> Check {
                 ""
             }
         ),
+    )
+    .compare(
+        format!("|{}| increasing with {axis}", kind.symbol()),
+        format!("in {:.0} % of adjacent pairs", 100.0 * fraction),
+        "increases",
+        None,
     )
 }
 
@@ -206,6 +240,23 @@ pub fn spacing_increase_check(figure: &str, what: &str, values: &[f64], increasi
             "not strictly increasing".to_string()
         },
     )
+    .compare(
+        format!("{what} against d/R"),
+        format!(
+            "{:.4} -> {:.4}, {}",
+            at(values, 0),
+            last(values),
+            if increasing {
+                "monotonic increase"
+            } else if decreasing {
+                "monotonic decrease"
+            } else {
+                "not monotonic"
+            }
+        ),
+        "monotonic increase",
+        None,
+    )
 }
 
 /// The non-linearity at small `d/R`: the far-field line's largest residual near and far.
@@ -228,6 +279,16 @@ pub fn nonlinearity_check(near: f64, far: f64) -> Check {
             "non-linear when the near residual exceeds {NONLINEAR_FACTOR} times the far one and {:.0} %",
             100.0 * NONLINEAR_MIN
         ),
+    )
+    .compare(
+        "non-linearity of |T_bar| for d/R < 5",
+        format!(
+            "line residual {:.1} % near, {:.1} % far",
+            100.0 * near,
+            100.0 * far
+        ),
+        "non-linear for d/R < 5",
+        None,
     )
 }
 
@@ -260,6 +321,12 @@ pub fn inset_check(on_their_sides: bool, fading: bool, counter_22: f64, co_22: f
             }
         ),
     )
+    .compare(
+        "thrust / isolated flagellum's at d = 22 mm",
+        format!("counter {counter_22:.3}, co {co_22:.3}"),
+        "counter > 1, co < 1",
+        None,
+    )
 }
 
 /// "The maximum ... at an infinite distance": whether the torque and the counter-rotating
@@ -290,6 +357,16 @@ pub fn infinite_distance_check(torque_peaks_far: bool, thrust_peaks_far: bool) -
          towards the isolated value as the interaction fades"
             .to_string(),
     )
+    .compare(
+        "d/R of the largest |T_bar| and |F_bar|",
+        format!(
+            "torque: {}; thrust: {}",
+            if torque_peaks_far { "the largest d" } else { "not the largest d" },
+            if thrust_peaks_far { "the largest d" } else { "contact" }
+        ),
+        "infinite distance",
+        None,
+    )
 }
 
 /// The paper's torque `((f1 - f2) x d/2)_y` against the exact one (`ratio` approximate over
@@ -311,6 +388,52 @@ pub fn approximate_torque_check(figure: &str, ratio: f64, ratio_far: Option<f64>
              the helices, not at the attachment points, and the lateral forces contribute",
             100.0 * CLOSE
         ),
+    )
+    .compare(
+        "(f1 - f2) x d/2 over the exact torque at d = 22 mm",
+        format!("{ratio:.3}"),
+        "1 (the paper's torque)",
+        Some(relative(ratio, 1.0)),
+    )
+}
+
+/// "The magnitude almost remains the same when d/R increases from 2 to 3.5": the relative
+/// changes of the exact `|T_bar|` and of the paper's `(f1 - f2) x d/2` from the smallest
+/// `d/R` (`d0`, contact) to 3.5.
+pub fn torque_flat_check(d0: f64, exact: f64, approx: f64) -> Check {
+    let flat = |c: f64| c.abs() <= ROUGH;
+    check(
+        "fig5c_torque_vs_spacing",
+        quote(
+            "Given torque is a product of force and arm, the magnitude almost remains the same when the \
+         normalized spacing distance d/R increases from 2 to 3.5",
+        ),
+        format!(
+            "from d/R = {d0:.2} (contact) to 3.5 the exact |T_bar| changes by {:+.1} %, the paper's (f1 - f2) x \
+             d/2 by {:+.1} %",
+            100.0 * exact,
+            100.0 * approx
+        ),
+        Verdict::grade(flat(exact), flat(approx)),
+        format!(
+            "almost the same = within {:.0} %; {}",
+            100.0 * ROUGH,
+            match (flat(exact), flat(approx)) {
+                (true, _) => "the exact torque stays within it",
+                (false, true) => {
+                    "it holds for the paper's approximate formula, whose smaller force offsets the longer arm, \
+                     not for the exact torque, which the lateral forces and the forces' positions along the \
+                     helices raise with the spacing"
+                }
+                (false, false) => "neither the exact nor the approximate torque stays within it",
+            }
+        ),
+    )
+    .compare(
+        "change of |T_bar| from contact to d/R = 3.5",
+        format!("{:+.0} % exact, {:+.0} % (f1 - f2) x d/2", 100.0 * exact, 100.0 * approx),
+        "almost the same",
+        None,
     )
 }
 
@@ -347,6 +470,10 @@ pub fn spacing_checks(f: &Fig5Spacing) -> Vec<Check> {
             ratio(s.robot_index),
             Some(ratio(f.d_over_r.len().saturating_sub(1))),
         ),
+        {
+            let (exact, approx) = f.torque_change_to(3.5);
+            torque_flat_check(at(&f.d_over_r, 0), exact, approx)
+        },
     ]
 }
 
@@ -368,6 +495,12 @@ pub fn opposite_thrust_check(f1z: f64, f2z: f64) -> Check {
              turnover torque",
             cancel
         ),
+    )
+    .compare(
+        "mean F_bar_z of flagella 1, 2",
+        format!("{f1z:.4}, {f2z:.4}"),
+        "opposite, cancelling",
+        Some(cancel),
     )
 }
 
@@ -394,6 +527,16 @@ pub fn wave_check(amplitude_over_thrust: f64, own_share: f64) -> Check {
                 ", more than an isolated helix's rotating lateral force accounts for"
             }
         ),
+    )
+    .compare(
+        "lateral oscillation / mean thrust",
+        format!(
+            "{:.0} % ({:.0} % from the isolated helix)",
+            100.0 * amplitude_over_thrust,
+            100.0 * own_share
+        ),
+        "sinusoidal, from the interaction",
+        None,
     )
 }
 

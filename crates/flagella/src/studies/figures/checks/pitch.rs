@@ -33,6 +33,12 @@ pub fn plateau_check(gap: f64, overshoot: f64, oscillation_deg: f64) -> Check {
             100.0 * PLATEAU
         ),
     )
+    .compare(
+        "plateau over the analytic steady pitch",
+        format!("within {:.2} %", 100.0 * gap),
+        "rises to a maximum",
+        Some(gap),
+    )
 }
 
 /// `beta_ss` proportional to `omega`: the largest relative spread of `beta_ss / omega`.
@@ -48,6 +54,12 @@ pub fn proportional_check(spread: f64, sin_departure: f64) -> Check {
             100.0 * sin_departure,
             100.0 * PROPORTIONAL
         ),
+    )
+    .compare(
+        "spread of beta_ss / omega",
+        format!("{:.2} %", 100.0 * spread),
+        "proportional",
+        Some(spread),
     )
 }
 
@@ -65,6 +77,12 @@ pub fn linear_torque_check(spread: f64) -> Check {
             "Stokes flow: the loads are linear in omega, and the period average samples the same phases at \
              every omega, so this holds to rounding (agrees within {LINEAR:.0e})"
         ),
+    )
+    .compare(
+        "spread of <tau> / omega",
+        format!("{spread:.1e}"),
+        "linear",
+        Some(spread),
     )
 }
 
@@ -84,6 +102,12 @@ pub fn length_trend_check(slope_deg: f64, monotonic: bool, first_deg: f64, last_
          the Fig. 5 maps; a non-integer number of turns changes the end's orientation, so the fall need not \
          be monotonic"
             .to_string(),
+    )
+    .compare(
+        "beta_ss against lambda/l",
+        format!("{first_deg:.2} -> {last_deg:.2} deg"),
+        "the experiment's tendency",
+        None,
     )
 }
 
@@ -139,6 +163,12 @@ pub fn slope_check(k1: f64, k2: f64) -> Check {
             100.0 * CLOSE
         ),
     )
+    .compare(
+        "thrust slope |K_1|",
+        format!("{:.3e} N s/rad", k1.abs()),
+        format!("{PAPER_K:.0e} N s/rad"),
+        Some(gap),
+    )
 }
 
 /// The rates for `beta_ref`: ours (rpm) against the paper's 201.6 rpm, with the pitch the
@@ -160,6 +190,12 @@ pub fn rpm_check(rpm: f64, beta_at_paper_deg: f64, paper_formula_rpm: f64) -> Ch
              201.6 rpm does not follow from Table I (docs/model.md section 6)"
         ),
     )
+    .compare(
+        "rate for beta_ref = 35 deg",
+        format!("{rpm:.1} rpm"),
+        format!("{PAPER_CONTROL_RPM} rpm"),
+        Some(relative(rpm, PAPER_CONTROL_RPM)),
+    )
 }
 
 /// The controlled pitch against its reference (deg).
@@ -171,6 +207,12 @@ pub fn reference_check(final_deg: f64, reference_deg: f64, seconds: f64) -> Chec
         format!("the simulated pitch at our rates ends at {final_deg:.2} deg after {seconds} s"),
         Verdict::grade(gap <= REFERENCE_DEG, gap <= 5.0 * REFERENCE_DEG),
         format!("within {REFERENCE_DEG} deg of the reference (with our rates, not the paper's)"),
+    )
+    .compare(
+        "final pitch at our rates",
+        format!("{final_deg:.2} deg"),
+        format!("{reference_deg:.0} deg"),
+        Some(relative(final_deg, reference_deg)),
     )
 }
 
@@ -185,6 +227,12 @@ pub fn motor_range_check(omega_ref: f64, max_pitch_deg: f64) -> Check {
         ),
         Verdict::grade(omega_ref.abs() <= PLATFORM_MAX_OMEGA, false),
         "beta_ref = 35 deg is reachable on the platform only if its rates are within the range".to_string(),
+    )
+    .compare(
+        "rate needed for 35 deg",
+        format!("{:.1} rad/s", omega_ref.abs()),
+        format!("within 0-{PLATFORM_MAX_OMEGA:.0} rad/s"),
+        None,
     )
 }
 

@@ -4,7 +4,7 @@
 use super::verdicts;
 use crate::studies::figures::checks::Check;
 use crate::studies::figures::fig4::{Fig4Modes, PAPER_MOTIONS};
-use crate::studies::figures::fig5_maps::{Fig5Maps, MapKind, CONVERGENCE_MAX_L_OVER_R};
+use crate::studies::figures::fig5_maps::{Fig5Maps, MapKind, MapSummary, CONVERGENCE_MAX_L_OVER_R};
 use crate::studies::figures::fig5_spacing::{contact_d_over_r, Fig5Spacing};
 use crate::studies::figures::fig_rss::FigRssForces;
 use crate::studies::figures::{at, last};
@@ -54,7 +54,9 @@ fn two_decimals(v: f64) -> f64 {
     (100.0 * v).round() / 100.0
 }
 
-pub(super) fn map(m: &Fig5Maps, kind: MapKind, checks: &[Check]) -> String {
+/// The section of one map; `beside_thrust`: the torque map after the thrust map's section,
+/// described by what differs from it.
+pub(super) fn map(m: &Fig5Maps, kind: MapKind, checks: &[Check], beside_thrust: bool) -> String {
     let s = m.summary(kind);
     let symbol = kind.symbol();
     let n = m.grid.points;
@@ -64,11 +66,13 @@ pub(super) fn map(m: &Fig5Maps, kind: MapKind, checks: &[Check]) -> String {
         kind.panel(),
         kind.name()
     );
-    r.push_str(
+    r.push_str(if beside_thrust {
+        "Paper: the sentences quoted under Fig. 5a, about both maps.\n\n"
+    } else {
         "Paper: \"We find that the two quantities increases as the normalized pitch and radius increase. The \
          highest value locate at the left-bottom region, indicating the maximum torque and thrust. However, \
-         the region represents an elongated flagellum concerning the radius, i.e., L = 1600 R\".\n\n",
-    );
+         the region represents an elongated flagellum concerning the radius, i.e., L = 1600 R\".\n\n"
+    });
     let (x0, x1) = m.grid.lambda_over_l;
     let (y0, y1) = m.grid.r_over_lambda;
     let _ = writeln!(
@@ -133,6 +137,11 @@ pub(super) fn map(m: &Fig5Maps, kind: MapKind, checks: &[Check]) -> String {
         if interior { "not monotonic" } else { "monotonic" }
     );
     verdicts(&mut r, checks);
+    if beside_thrust {
+        let _ = writeln!(r, "{}\n", torque_against_thrust(m));
+        r.push_str(&torque_map_notes(m));
+        return r;
+    }
     let up_x = s.increasing_fraction_lambda_over_l;
     let mut why = Vec::new();
     if up_x <= 0.5 {
@@ -167,6 +176,49 @@ pub(super) fn map(m: &Fig5Maps, kind: MapKind, checks: &[Check]) -> String {
         r.push_str(&torque_map_notes(m));
     }
     r
+}
+
+/// How the torque map differs from the thrust map, from both summaries.
+fn torque_against_thrust(m: &Fig5Maps) -> String {
+    let (f, t) = (m.summary(MapKind::Thrust), m.summary(MapKind::Torque));
+    let pct = |v: f64| 100.0 * v;
+    let same_peak = f.max_at == t.max_at;
+    // The same trends: along each axis both mostly increase or both mostly decrease.
+    let alike = [
+        (
+            t.increasing_fraction_lambda_over_l,
+            f.increasing_fraction_lambda_over_l,
+        ),
+        (
+            t.increasing_fraction_r_over_lambda,
+            f.increasing_fraction_r_over_lambda,
+        ),
+    ]
+    .iter()
+    .all(|(a, b)| (a - 0.5) * (b - 0.5) > 0.0);
+    let share = |s: &MapSummary| pct(s.robot_value.abs() / s.max_abs);
+    format!(
+        "Against the thrust map (Fig. 5a): |T_bar| increases with lambda/l in {:.0} % of adjacent pairs (|F_bar|: \
+         {:.0} %) and with R/lambda in {:.0} % ({:.0} %); its largest value lies {} (lambda/l = {:.3}, R/lambda = \
+         {:.3}; thrust: {:.3}, {:.3}); on the left edge its optimum R/lambda is {:.3} (thrust: {:.3}); the robot \
+         reaches {:.0} % of the largest torque and {:.0} % of the largest thrust. The torque of the pair is \
+         roughly the thrust times the fixed lever arm d/2 = {}R/2 plus the lateral forces' share, {}.",
+        pct(t.increasing_fraction_lambda_over_l),
+        pct(f.increasing_fraction_lambda_over_l),
+        pct(t.increasing_fraction_r_over_lambda),
+        pct(f.increasing_fraction_r_over_lambda),
+        if same_peak { "in the same cell" } else { "in another cell" },
+        t.max_at_lambda_over_l,
+        t.max_at_r_over_lambda,
+        f.max_at_lambda_over_l,
+        f.max_at_r_over_lambda,
+        t.optimum_r_over_lambda_left_edge,
+        f.optimum_r_over_lambda_left_edge,
+        share(&t),
+        share(&f),
+        m.grid.spacing_over_radius,
+        if alike { "so it keeps the thrust's trends" } else { "yet its trends differ from the thrust's" }
+    )
 }
 
 /// The torque map's smallest-`R/lambda` row: alternation and phase convergence.
@@ -361,9 +413,13 @@ pub(super) fn rss(f: &FigRssForces, checks: &[Check]) -> String {
          sinusoidal wave pattern arises due to the long-ranged hydrodynamics interactions\"; \"The opposite \
          sign of forces along the z-axis can cancel the propulsive effect but instead generate a turn-over \
          torque\".\n\nOurs (paper robot, force on the body, period {:.4} s, {} samples per period; an isolated \
-         flagellum's rotating lateral force |F_perp| = {:.4} in the same units):\n\n| component | flagellum 1 \
-         mean | amplitude | flagellum 2 mean | amplitude |\n|---|---|---|---|---|",
-        f.period, f.samples_per_period, f.isolated_lateral_bar
+         flagellum's rotating lateral force |F_perp| = {:.4} in the same units; means over the {} samples of \
+         the whole periods, the series' closing sample left out):\n\n| component | flagellum 1 mean | \
+         amplitude | flagellum 2 mean | amplitude |\n|---|---|---|---|---|",
+        f.period,
+        f.samples_per_period,
+        f.isolated_lateral_bar,
+        f.whole_period_samples()
     );
     for (c, name) in ["x", "y", "z"].iter().enumerate() {
         let (a, b) = (s.stats[0][c], s.stats[1][c]);

@@ -123,7 +123,7 @@ pub(super) fn fig7(f: &Fig7Control, checks: &[Check]) -> String {
          {:.9}); |K| = {:.2e} vs the paper's 6e-4 ({:.0} % apart).\n\
          - torque gain G = {:.4e} N m s/rad (exact, distributed forces); the paper's (f1 - f2) d/2 gives {:.4e} \
          ({:+.0} %).\n\
-         - beta_ref = {:.0} deg: {} gives omega = +-{:.2} rad/s = {rpm:.1} rpm (cross-check with this figure's \
+         - beta_ref = {:.0} deg: {} gives omega = ±{:.2} rad/s = {rpm:.1} rpm (cross-check with this figure's \
          own G: {:.2} rad/s). The paper's 201.6 rpm gives {:.2} deg in our model. The paper's linear formula K \
          u d = m g r_m beta_ref gives {:.0} rpm with our K and {:.0} rpm with K = 6e-4 (m g r_m = {:.2e} N m).\n\
          - the simulated pitch at omega_ref ends at {:.2} deg after {} s (reference {:.0} deg).\n\
