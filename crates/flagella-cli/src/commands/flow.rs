@@ -2,9 +2,11 @@
 //! around the robot held at rest with its motors spinning, at time `T` (the flagella at the
 //! phase their motors have turned to), the head a regularized Stokeslet surface: `flow.vti`
 //! (ParaView: velocity and speed on a uniform grid), `flow_slice.{png,svg}` (the speed in
-//! the body-frame plane `y = 0` with arrows of the in-plane velocity) and `flow.json`.
+//! the body-frame plane `y = 0` with arrows of the in-plane velocity) and `flow.json`; a
+//! `[wall]` of the config is in the solve, placed at the set-up's initial pose.
 
 use crate::commands::run::load;
+use crate::output::Report;
 use flagella::hydro::HydroModel;
 use flagella::io::output::OutputDir;
 use flagella::studies::flow::{robot_flow, FlowField};
@@ -12,13 +14,20 @@ use flagella_plot::{heat_map, quiver_panels, Arrow, HeatMap, QuiverPanel};
 use std::path::Path;
 
 /// Runs the verb.
-pub fn run(path: Option<&Path>, out: &Path, time: f64, points: usize) -> miette::Result<()> {
+pub fn run(path: Option<&Path>, out: &Path, time: f64, points: usize) -> miette::Result<Report> {
     let (_, problem) = load(path)?;
     let HydroModel::Rss(options) = problem.model else {
         return Err(miette::miette!(
             "hydrodynamics.model: `flagella flow` needs \"rss\" (the flow field of the regularized Stokeslets)"
         ));
     };
+    // The wall in the body frame at the set-up's initial pose.
+    let pose = flagella::config::initial_pose(&problem.setup);
+    let wall = problem
+        .wall
+        .map(|w| w.transformed(&pose.inverse()))
+        .transpose()
+        .map_err(|e| miette::miette!("{e}"))?;
     let field = robot_flow(
         &problem.robot,
         &options,
@@ -26,6 +35,7 @@ pub fn run(path: Option<&Path>, out: &Path, time: f64, points: usize) -> miette:
         problem.segment_length,
         time,
         points,
+        wall,
     )
     .map_err(|e| miette::miette!("{e}"))?;
     let dir = OutputDir::create(out).map_err(|e| miette::miette!("{e}"))?;
@@ -45,8 +55,12 @@ pub fn run(path: Option<&Path>, out: &Path, time: f64, points: usize) -> miette:
     flagella::io::atomic::write_json(&dir.path().join("flow.json"), &summary)
         .map_err(|e| miette::miette!("{e}"))?;
     dir.commit().map_err(|e| miette::miette!("{e}"))?;
-    eprintln!("wrote {} (max speed {max_speed:.3e} m/s)", out.display());
-    Ok(())
+    eprintln!("wrote {}", out.display());
+    let text = format!(
+        "flow at t = {time} s: largest speed {max_speed:.4e} m/s on a {:?} grid",
+        field.grid.dims
+    );
+    Ok(Report::new(summary, text))
 }
 
 /// The plane `y = 0` (nearest grid row): speed as a heat map (`flow_slice_speed`) and the

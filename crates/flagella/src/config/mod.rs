@@ -8,13 +8,18 @@
 mod arrays;
 mod body;
 mod control;
+mod elastic;
+mod head;
 mod hydro;
 mod locate;
 mod robot;
 mod run;
+mod run_wall;
+pub use run_wall::{check_clearance, initial_pose};
 
 pub use body::{BodyConfig, BodyShapeName, WallConfig, DEFAULT_EPSILON_OVER_CELL, DEFAULT_RESOLUTION};
 pub use control::{ControlConfig, ControlProblem, ControlSection, ControllerName};
+pub use elastic::{elastic_flagella, ElasticConfig, FlagellumShapeName};
 pub use hydro::{
     DiscretizationConfig, FilamentConfig, FluidConfig, ModelName, ResistanceConfig, ResistanceProblem,
 };

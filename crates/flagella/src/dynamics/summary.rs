@@ -80,6 +80,10 @@ pub struct PivotSummary {
     /// Period-averaged thrust (`z_B` force on the body) of each flagellum (N).
     #[serde(rename = "mean_thrust_N")]
     pub mean_thrust: Vec<f64>,
+    /// Period-averaged `z_B` force on the head surface from the flow the flagella drive (N;
+    /// only with `[head] hydrodynamics = "surface"`).
+    #[serde(rename = "mean_head_force_z_N", skip_serializing_if = "Option::is_none")]
+    pub mean_head_force_z: Option<f64>,
     /// Period-averaged driving torque about the pivot, `y_B` (N m).
     #[serde(rename = "mean_torque_y_N_m")]
     pub mean_torque_y: f64,
@@ -119,6 +123,9 @@ pub struct PivotSummary {
     pub pivot_point_m: [f64; 3],
     /// Estimated 1-norm condition number of the RSS system at the initial phases.
     pub condition_estimate_1norm: Option<f64>,
+    /// Elastic flagella: the tip of each at the end of the run, lab frame (m).
+    #[serde(rename = "final_tip_position_m", skip_serializing_if = "Option::is_none")]
+    pub final_tip_position: Option<Vec<[f64; 3]>>,
 }
 
 /// The samples of the last `window` seconds.
@@ -161,6 +168,8 @@ pub fn pivot_summary(
     let last = last_window(samples, window);
     let mean = |f: &dyn Fn(&PivotSample) -> f64| last.iter().map(|s| f(s)).sum::<f64>() / last.len() as f64;
     let steady_simulated = mean(&|s| s.beta);
+    // With a wall, the period average at the final pitch.
+    super::loads::LoadProvider::set_pose(loads, &model.pose(samples.last().map_or(0.0, |s| s.beta)));
     let average = model.period_average(loads, &omega_end, 64)?;
     let steady = model.steady_state(&average);
     let (steady_analytic, time_constant, steady_error) = match &steady {
@@ -185,6 +194,7 @@ pub fn pivot_summary(
         steady_torque_balance:
             "m g r_m sin(beta_ss) = <tau / c> / <1 / c> (period averages over the spin phase)",
         mean_thrust: average.thrust.clone(),
+        mean_head_force_z: model.robot.head.is_surface().then_some(average.head_thrust),
         mean_torque_y: average.torque_y,
         torque_oscillation_amplitude: average.torque_amplitude,
         mean_torque_y_simulated_window: mean(&|s| s.torque.iter().fold(0.0, |a, t| a + t.y)),
@@ -203,7 +213,31 @@ pub fn pivot_summary(
         fluid_inertia: "neglected (Stokes flow); see reynolds",
         pivot_point_m: [model.setup.pivot.x, model.setup.pivot.y, model.setup.pivot.z],
         condition_estimate_1norm: condition,
+        final_tip_position: final_tips(samples.last().map(|s| s.tips.as_slice())),
     })
+}
+
+/// Elastic flagella on the pivot: the thrust, driving torque and damping averaged over the
+/// simulated last window (one spin period) instead of the rigid flagella's period averages;
+/// the analytic steady state stays that of rigid flagella of the same geometry (noted).
+pub fn elastic_pivot_averages(summary: &mut PivotSummary, model: &PivotModel, run: &PivotRun) {
+    let end = run.samples.last().map_or(0.0, |s| s.time);
+    let (_, window) = window(&model.spin.omega(model.time.duration), end);
+    let last = last_window(&run.samples, window);
+    let count = last.len() as f64;
+    let n = model.robot.count();
+    summary.mean_thrust = (0..n)
+        .map(|j| last.iter().map(|s| s.force[j].z).sum::<f64>() / count)
+        .collect();
+    summary.mean_torque_y = summary.mean_torque_y_simulated_window;
+    summary.torque_oscillation_amplitude = half_range(last.iter().map(|s| s.torque_y));
+    summary.mean_damping = last.iter().map(|s| s.damping).sum::<f64>() / count;
+    summary.steady_state_note = Some(
+        "elastic flagella: mean_thrust_N, mean_torque_y_N_m and mean_damping_N_m_s are simulated \
+         averages over the last window; steady_pitch_analytic_rad and time_constant_analytic_s are \
+         those of rigid flagella of the same geometry"
+            .into(),
+    );
 }
 
 /// Summary of a free-swimming run.
@@ -297,6 +331,12 @@ fn path_length(points: impl Iterator<Item = Vec3>) -> f64 {
     total
 }
 
+/// The tips of the last sample (elastic flagella), `None` for rigid flagella.
+fn final_tips(tips: Option<&[Vec3]>) -> Option<Vec<[f64; 3]>> {
+    tips.filter(|t| !t.is_empty())
+        .map(|t| t.iter().map(|x| (*x).into()).collect())
+}
+
 /// Summary of a clamped run.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct ClampedSummary {
@@ -319,6 +359,9 @@ pub struct ClampedSummary {
     pub reynolds: ReynoldsNumbers,
     /// A reminder that fluid inertia is neglected.
     pub fluid_inertia: &'static str,
+    /// Elastic flagella: the tip of each at the end of the run, lab frame (m).
+    #[serde(rename = "final_tip_position_m", skip_serializing_if = "Option::is_none")]
+    pub final_tip_position: Option<Vec<[f64; 3]>>,
 }
 
 /// Summarises a clamped run.
@@ -343,5 +386,6 @@ pub fn clamped_summary(info: RunInfo, run: &ClampedRun, reynolds: ReynoldsNumber
             .collect(),
         reynolds,
         fluid_inertia: "neglected (Stokes flow); see reynolds",
+        final_tip_position: final_tips(run.samples.last().map(|s| s.tips.as_slice())),
     }
 }

@@ -12,18 +12,26 @@
 //! * [`statics`]: equilibria under dead loads (Newton with an energy descent test).
 //! * [`dynamics`]: implicit (backward Euler + Newton) time steps in a viscous fluid (RFT or
 //!   RSS drag), with the motor's prescribed frame angle at the clamped first edge.
+//! * [`contact`]: rod-rod contact, a smooth penalty on the surface gap of edge pairs with
+//!   its exact gradient and Hessian, and an R*-tree broad phase.
 //! * [`hydro_coupling`]: the node resistance matrix of any hydrodynamic model and the
 //!   coupling choices (semi-implicit, lagged).
+//! * [`system`]: one implicit step of several rods together (all flagella of a robot).
+//! * [`flagellum`]: an elastic flagellum of the robot: material, load and rest shape.
 
 pub mod banded;
 pub mod bend;
+pub mod contact;
 pub mod dynamics;
+pub mod flagellum;
 pub mod frames;
 pub mod hydro_coupling;
 pub mod rod;
 pub mod statics;
 pub mod stretch;
+pub mod system;
 pub mod twist;
 
 pub use banded::BandedMatrix;
+pub use flagellum::{ElasticFlagellum, ElasticShape};
 pub use rod::{ElasticRod, ReferenceFrames, RodConfiguration, RodMaterial};

@@ -12,12 +12,9 @@ use nalgebra::Matrix3;
 
 /// Gradient and Hessian of the discrete twist `tau` over the stencil's 11 unknowns.
 pub fn twist_derivatives(s: &Stencil) -> (Grad11, Hess11) {
-    let (ne, nf) = (s.e.norm(), s.f.norm());
-    let te = s.e / ne;
-    let tf = s.f / nf;
-    let chi = 1.0 + te.dot(&tf);
-    let kb = 2.0 * te.cross(&tf) / chi;
-    let tt = (te + tf) / chi;
+    let g = s.tangent_geometry();
+    let (ne, nf, te, tf) = (g.ne, g.nf, g.te, g.tf);
+    let (chi, kb, tt) = (g.chi, g.kb, g.tt);
     let de = kb / (2.0 * ne);
     let df = kb / (2.0 * nf);
     let mut g = Grad11::zeros();

@@ -5,7 +5,7 @@
 //!   `force_density_N_per_m` (the force per length the fluid exerts on it, inertial frame),
 //!   `flagellum` (its number `1..N`) and `radius_m` (the filament radius at the node), which
 //!   ParaView's Tube filter turns into the filament's surface (`Vary Radius: By Absolute
-//!   Scalar`);
+//!   Scalar`); elastic flagella also carry `twist` (rad/m) and `curvature` (1/m);
 //! * the head as a closed surface (polygons): the cylinder with its two caps, or the sphere
 //!   or spheroid, with `flagellum = 0` and `radius_m = 0`.
 //!
@@ -76,6 +76,10 @@ fn flagellum_piece(
     let mut radius = filament.node_radius.clone();
     radius.resize(n, filament.node_radius.last().copied().unwrap_or(0.0));
     set.point_scalars.push(("radius_m".into(), radius));
+    // Elastic flagella: `twist` (rad/m) and `curvature` (1/m) at the nodes.
+    if let Some(scalars) = frame.point_scalars.get(j) {
+        set.point_scalars.extend(scalars.iter().cloned());
+    }
     set
 }
 
@@ -119,6 +123,7 @@ mod tests {
             translation: Vec3::new(0.0, 0.0, 0.1),
             filaments,
             densities,
+            point_scalars: Vec::new(),
         }
     }
 

@@ -317,11 +317,11 @@ mod tests {
 "#
         .replace("HASH", plan.hash());
         // The checksum is the SHA-256 of the same text without its line (computed
-        // independently: Python's hashlib gives 5bc38992... for the plan hash 01fcbfaa275fcd03).
+        // independently: Python's hashlib gives 92d31e7d... for the plan hash 462d914234486d50).
         let body = expected.replace(",\n  \"checksum\": \"CHECKSUM\"", "");
         let expected = expected.replace("CHECKSUM", &crate::io::output::sha256_hex(body.as_bytes()));
-        assert_eq!(plan.hash(), "01fcbfaa275fcd03");
-        assert!(expected.contains("5bc38992af20531c3205e824f302d37cceef2bb7879053529d3af05eeadc2348"));
+        assert_eq!(plan.hash(), "462d914234486d50");
+        assert!(expected.contains("92d31e7da450a250845404e82b5e7bc1bc82748ccd594496da3612ae48201482"));
         assert_eq!(text, expected);
         assert_eq!(names(&dir.join("points")), ["point_000001.json"]);
         assert_eq!(read_point(&dir, plan.hash(), 1), Some(result));
