@@ -85,6 +85,22 @@ pub fn averaged(label: &str, raw: Series, period: Option<f64>, color: usize) -> 
     ]
 }
 
+/// `series` with its line broken (a NaN point, which the plot skips) between neighbouring
+/// samples that differ by more than half of `range`: the jumps of an angle wrapped into an
+/// interval of width `range` (e.g. the roll error `psi` in `[-90, 90]` deg), which joined
+/// would draw as lines across the plot.
+pub fn break_wraps(mut series: Series, range: f64) -> Series {
+    let mut points = Vec::with_capacity(series.points.len());
+    for (k, p) in series.points.iter().enumerate() {
+        if k > 0 && (p.1 - series.points[k - 1].1).abs() > 0.5 * range {
+            points.push((f64::NAN, f64::NAN));
+        }
+        points.push(*p);
+    }
+    series.points = points;
+    series
+}
+
 /// `title`, saying that the lines are spin-period means when `period` is given.
 pub fn period_title(title: &str, period: Option<f64>) -> String {
     match period {
@@ -139,6 +155,24 @@ mod tests {
         // A window of exactly the run: one mean, at the middle sample.
         let pts = vec![(0.0, 0.0), (0.5, 1.0), (1.0, 0.0)];
         assert_eq!(period_mean(&pts, 1.0), vec![(0.5, 0.5)]);
+    }
+
+    #[test]
+    fn wrapped_angles_are_not_joined_across_the_jump() {
+        let raw = Series::new(
+            "psi",
+            vec![(0.0, 80.0), (1.0, 89.0), (2.0, -89.0), (3.0, -80.0), (4.0, 10.0)],
+            Style::Line,
+        );
+        let broken = break_wraps(raw, 180.0);
+        let nan: Vec<usize> = (0..broken.points.len())
+            .filter(|&k| broken.points[k].0.is_nan())
+            .collect();
+        // One break, between 89 and -89; the 90-degree step (not more than half the range)
+        // stays joined.
+        assert_eq!(nan, vec![2]);
+        assert_eq!(broken.points.len(), 6);
+        assert_eq!(broken.points[3], (2.0, -89.0));
     }
 
     #[test]

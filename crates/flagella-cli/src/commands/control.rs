@@ -6,7 +6,7 @@
 
 use crate::diagnostics::load_config;
 use crate::output::Report;
-use crate::plots::{averaged, column_series as series, period_title, raw_key, spin_period};
+use crate::plots::{averaged, break_wraps, column_series as series, period_title, raw_key, spin_period};
 use crate::progress::bar;
 use flagella::config::{ControlConfig, ControlProblem};
 use flagella::control::session::{self, ControlOutcome};
@@ -180,7 +180,17 @@ fn free_plots(out: &Path, table: &Table, n: usize) -> anyhow::Result<()> {
             y_label: "angle (deg)".into(),
             series: vec![
                 series(table, "angle to target", "angle_to_target_rad", DEG, Style::Line),
-                series(table, "roll error psi", "roll_error_rad", DEG, Style::Line),
+                // psi lies in [-90, 90] deg: its wraps are gaps, not lines across the plot.
+                break_wraps(
+                    series(
+                        table,
+                        "roll error psi (in [-90, 90] deg)",
+                        "roll_error_rad",
+                        DEG,
+                        Style::Line,
+                    ),
+                    180.0,
+                ),
             ],
             ..LinePlot::default()
         },
