@@ -1,8 +1,22 @@
 //! Ticks: where the ticks of a linear or logarithmic axis go, and how their values are
 //! written (`0.25`, `−2`, `3×10⁻⁷`, `10⁻⁶`: typographic minus, superscript exponents).
 
-/// "Nice" linear ticks (steps of 1, 2 or 5 times a power of ten) and minor ticks.
+/// "Nice" linear ticks (steps of 1, 2 or 5 times a power of ten) and minor ticks: about
+/// `target` of them, and never a lone tick (a narrow axis whose nice step barely fits the
+/// range, e.g. -48..48 with a step of 50, takes the next finer step until two ticks show).
 pub(crate) fn linear_ticks(lo: f64, hi: f64, target: usize) -> (Vec<f64>, Vec<f64>) {
+    let mut t = target.max(1);
+    loop {
+        let (bold, light) = nice_ticks(lo, hi, t);
+        if bold.len() >= 2 || bold.is_empty() || t >= 4 * target.max(1) + 8 {
+            return (bold, light);
+        }
+        t += 1;
+    }
+}
+
+/// The ticks of [`linear_ticks`] for one `target`.
+fn nice_ticks(lo: f64, hi: f64, target: usize) -> (Vec<f64>, Vec<f64>) {
     let raw = (hi - lo) / target.max(1) as f64;
     if !(raw.is_finite() && raw > 0.0) {
         return (vec![], vec![]);
@@ -265,6 +279,16 @@ mod tests {
         assert_eq!(bold, vec![0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7]);
         let (bold, _) = linear_ticks(-0.35, 0.35, 3);
         assert_eq!(bold, vec![-0.2, 0.0, 0.2]);
+    }
+
+    #[test]
+    fn a_narrow_axis_gets_more_than_a_lone_tick() {
+        // Three ticks asked for on -48..48: the step of 50 would leave only 0.
+        assert_eq!(nice_ticks(-48.0, 48.0, 3).0, vec![0.0]);
+        let (bold, _) = linear_ticks(-48.0, 48.0, 3);
+        assert_eq!(bold, vec![-40.0, -20.0, 0.0, 20.0, 40.0]);
+        // Ranges that already show two ticks keep their step.
+        assert_eq!(linear_ticks(0.0, 1.0, 5).0, nice_ticks(0.0, 1.0, 5).0);
     }
 
     #[test]
