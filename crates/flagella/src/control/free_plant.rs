@@ -5,9 +5,12 @@
 //! rates (trapezoidal, `turned_j = int omega_j dt`, [`crate::body::Robot::phase_after`]),
 //! the 6-DOF body advances with the loads at those phases ([`FreeModel::advance`]), and the
 //! motor energy `int sum_i tau_i omega_i dt` accumulates (trapezoidal, [`motor_power`]).
+//! It records a ParaView [`Frame`] at the start, every `frame_every` steps and at the last
+//! step of the model's time span (`frame_every = 0`: none).
 
 use super::free_swimming::FreeControlSample;
 use super::optimal::motor_power;
+use crate::dynamics::frame::Frame;
 use crate::dynamics::free::{FreeModel, FreeState};
 use crate::dynamics::loads::{LoadProvider, PhaseResponse};
 use crate::{Result, Vec3};
@@ -31,17 +34,27 @@ pub(crate) struct FreePlant<'a> {
     pub peak_rate: f64,
     /// Largest applied `|d omega_j/dt|` (rad/s^2).
     pub peak_acceleration: f64,
+    /// Snapshots for ParaView (see the module doc).
+    pub frames: Vec<Frame>,
+    frame_every: usize,
+    steps_taken: usize,
 }
 
 impl<'a> FreePlant<'a> {
-    /// At rest at the set-up's pose, motors stopped; `max_acceleration` (rad/s^2).
-    pub fn new(model: &'a FreeModel, loads: &mut dyn LoadProvider, max_acceleration: f64) -> Result<Self> {
+    /// At rest at the set-up's pose, motors stopped; `max_acceleration` (rad/s^2); a frame
+    /// every `frame_every` steps (0: none).
+    pub fn new(
+        model: &'a FreeModel,
+        loads: &mut dyn LoadProvider,
+        max_acceleration: f64,
+        frame_every: usize,
+    ) -> Result<Self> {
         let n = model.robot.count();
         let turned = vec![0.0; n];
         let omega = vec![0.0; n];
         let response = loads.response(&model.robot.phase_after(&turned))?;
         let power = motor_power(model, &response, &omega);
-        Ok(FreePlant {
+        let mut plant = FreePlant {
             model,
             max_acceleration,
             state: FreeState {
@@ -57,7 +70,22 @@ impl<'a> FreePlant<'a> {
             energy: 0.0,
             peak_rate: 0.0,
             peak_acceleration: 0.0,
-        })
+            frames: Vec::new(),
+            frame_every,
+            steps_taken: 0,
+        };
+        plant.record_frame(0.0);
+        Ok(plant)
+    }
+
+    /// The frame at time `t` after `steps_taken` steps, if it is one to record.
+    fn record_frame(&mut self, t: f64) {
+        let every = self.frame_every;
+        let last = self.steps_taken == self.model.time.steps();
+        if every > 0 && (self.steps_taken % every == 0 || last) {
+            let frame = self.model.frame(t, &self.state, &self.response, &self.omega);
+            self.frames.push(frame);
+        }
     }
 
     /// One step of length `h` ending at time `t` towards `command`.
@@ -79,6 +107,8 @@ impl<'a> FreePlant<'a> {
         let power = motor_power(self.model, &self.response, &self.omega);
         self.energy += 0.5 * (self.power + power) * h;
         self.power = power;
+        self.steps_taken += 1;
+        self.record_frame(t);
         Ok(())
     }
 

@@ -29,6 +29,7 @@
 
 use super::inverse::MotorLimits;
 use super::Actuation;
+use crate::dynamics::frame::Frame;
 use crate::dynamics::free::{FreeModel, FreeState};
 use crate::dynamics::loads::LoadProvider;
 use crate::{FlagellaError, Result, Vec3};
@@ -115,6 +116,9 @@ pub struct FreeControlOptions {
     pub align_tolerance: f64,
     /// Controller sample period (s).
     pub sample_period: f64,
+    /// Record a ParaView [`Frame`] every this many steps (0: none), and at the last step.
+    #[serde(skip)]
+    pub frame_every: usize,
 }
 
 /// One recorded level.
@@ -161,6 +165,8 @@ pub struct FreeControlRun {
     pub energy: f64,
     /// Motor energy until `aligned_at` (J).
     pub energy_to_align: Option<f64>,
+    /// Snapshots for visualisation (every `frame_every` steps of the options).
+    pub frames: Vec<Frame>,
 }
 
 /// The feedback law of the module doc, at one sample.
@@ -292,7 +298,12 @@ pub fn simulate_free(
     let z = Vec3::z();
     let dt = model.time.dt;
     let steps = model.time.steps();
-    let mut plant = super::free_plant::FreePlant::new(model, loads, options.limits.max_spin_acceleration)?;
+    let mut plant = super::free_plant::FreePlant::new(
+        model,
+        loads,
+        options.limits.max_spin_acceleration,
+        options.frame_every,
+    )?;
     let n_motors = model.robot.count();
     let mut energy_to_align = None;
     let mut swimming = false;
@@ -354,5 +365,6 @@ pub fn simulate_free(
         peak_spin_acceleration: plant.peak_acceleration,
         energy: plant.energy,
         energy_to_align,
+        frames: plant.frames,
     })
 }

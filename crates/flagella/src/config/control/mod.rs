@@ -344,7 +344,8 @@ impl ControlConfig {
                     std::f64::consts::PI,
                     "rad",
                 )?;
-                let optimal = optimal::options(c, &actuation, limits, sample_period)?;
+                let optimal =
+                    optimal::options(c, &actuation, limits, sample_period, self.run.time.vtk_every)?;
                 (
                     None,
                     Some(FreeControlOptions {
@@ -356,6 +357,7 @@ impl ControlConfig {
                         swim_rate: c.swim_rate,
                         align_tolerance: c.align_tolerance,
                         sample_period,
+                        frame_every: self.run.time.vtk_every,
                     }),
                     optimal,
                 )

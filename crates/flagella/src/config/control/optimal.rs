@@ -22,12 +22,14 @@ fn count_in(field: &str, count: usize, range: std::ops::RangeInclusive<usize>, w
     }
 }
 
-/// The optimal controller's options of `c` (`None` for another controller).
+/// The optimal controller's options of `c` (`None` for another controller); a ParaView
+/// frame every `frame_every` steps (`[time] vtk_every`, 0: none).
 pub(super) fn options(
     c: &ControlSection,
     actuation: &Actuation,
     limits: MotorLimits,
     sample_period: f64,
+    frame_every: usize,
 ) -> Result<Option<OptimalOptions>> {
     if c.controller != ControllerName::Optimal {
         return Ok(None);
@@ -86,5 +88,6 @@ pub(super) fn options(
             ..Default::default()
         },
         seed_gains: [c.turn_gain, c.roll_gain],
+        frame_every,
     }))
 }

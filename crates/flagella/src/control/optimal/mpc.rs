@@ -64,6 +64,9 @@ pub struct OptimalOptions {
     pub plan: PlanSettings,
     /// Gains of the feedback law that seeds the first plan (1/s).
     pub seed_gains: [f64; 2],
+    /// Record a ParaView frame every this many steps (0: none), and at the last step.
+    #[serde(skip)]
+    pub frame_every: usize,
 }
 
 /// Output of an optimal control run.
@@ -97,6 +100,7 @@ fn seed(request: &PlanRequest, options: &OptimalOptions, tolerance: f64) -> Resu
         swim_rate: 0.0,
         align_tolerance: tolerance,
         sample_period: options.sample_period,
+        frame_every: 0,
     };
     let common = options.actuation.common().pattern;
     let law = SteeringLaw::new(
@@ -188,7 +192,12 @@ pub fn simulate_optimal(
         ));
     }
     let n_motors = model.robot.count();
-    let mut plant = FreePlant::new(model, loads, options.limits.max_spin_acceleration)?;
+    let mut plant = FreePlant::new(
+        model,
+        loads,
+        options.limits.max_spin_acceleration,
+        options.frame_every,
+    )?;
     fn request(
         model: &PlanningModel,
         start: UnitQuaternion<f64>,
@@ -310,6 +319,7 @@ pub fn simulate_optimal(
             peak_spin_acceleration: plant.peak_acceleration,
             energy: plant.energy,
             energy_to_align,
+            frames: std::mem::take(&mut plant.frames),
         },
         plan,
         time_optimal_duration: t_min,

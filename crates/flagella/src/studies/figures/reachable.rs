@@ -79,6 +79,7 @@ fn plan_options(limits: MotorLimits) -> OptimalOptions {
         identification_window: 0.5,
         plan: PlanSettings::default(),
         seed_gains: [1.0, 1.0],
+        frame_every: 0,
     }
 }
 
