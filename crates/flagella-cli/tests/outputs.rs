@@ -223,6 +223,32 @@ fn header_of<T: serde::Serialize>(row: T) -> std::collections::BTreeSet<String> 
 }
 
 #[test]
+fn elastic_modulus_columns_are_documented() {
+    // The study takes half a minute at its default size (`tests/elastic_modulus.rs` runs a
+    // tiny grid): its columns from the rows the verb writes.
+    use flagella::studies::figures::elastic_modulus::ElasticModulusRow;
+    check(
+        "`figures`: `elastic_modulus.csv`",
+        &header_of(ElasticModulusRow {
+            model: "rss".into(),
+            omega_rad_s: 1.0,
+            youngs_modulus_pa: 1.0,
+            converged: 1,
+            thrust_1_n: 1.0,
+            thrust_2_n: 1.0,
+            rigid_thrust_1_n: 1.0,
+            thrust_ratio_1: 1.0,
+            torque_y_n_m: 1.0,
+            rigid_torque_y_n_m: 1.0,
+            steady_pitch_deg: 1.0,
+            rigid_steady_pitch_deg: 1.0,
+            tip_displacement_1_m: 1.0,
+            tip_displacement_2_m: 1.0,
+        }),
+    );
+}
+
+#[test]
 fn fig5_map_columns_are_documented() {
     // The maps take minutes at full size (`tests/figures.rs` covers the cheap figures through
     // the binary): their columns from the rows the verb writes.

@@ -6,12 +6,14 @@
 //!
 //! `--only` takes a comma-separated list of figure names
 //! ([`figure_names`](flagella::studies::figures::figure_names): the twelve figures,
-//! `fig5cd_inset_force_ratio` and `reachable_directions`); only those figures' files are written, and a partial run
+//! `fig5cd_inset_force_ratio`, `reachable_directions`, `elastic_modulus` and
+//! `elastic_modulus_deformation`); only those figures' files are written, and a partial run
 //! writes `report_<names>.md` and `figures_<names>.json`, the names in output order joined
 //! by `+`, beside (not over) the full set's. The parameter grids run on the sweep engine
 //! with their point files under `DIR/grids/<group>/<grid>/`, so an interrupted run resumes
 //! without recomputing the finished points (delete `DIR/grids` after changing the code).
 
+mod elastic;
 mod fig4;
 mod fig5;
 mod fig6;
@@ -138,6 +140,7 @@ fn write(data: &GroupData, figures: &[&str], out: &Path) -> Result<()> {
         GroupData::Rss(f) => fig_rss::write(f, out),
         GroupData::Fig7(f) => fig7::write(f, figures, out),
         GroupData::Reachable(f) => reachable::write(f, out),
+        GroupData::Elastic(f) => elastic::write(f, figures, out),
     }
 }
 

@@ -12,6 +12,7 @@
 //! | `rss` | [`fig_rss`] | the normalised force components of the counter-rotating pair against time (Fig. RSS a.2) |
 //! | `fig7` | [`fig7`] | thrust against `omega` with the fitted slopes; the controlled pitch |
 //! | `reachable` | [`reachable`] | the directions the free swimmer can turn to and hold, and the time to reach each (beyond the paper: its future work) |
+//! | `elastic` | [`elastic_modulus`](mod@elastic_modulus) | elastic flagella over Young's modulus and motor speed: thrust, steady pitch, deformation (beyond the paper: its future work) |
 //!
 //! [`checks`] turns the data into verdicts on the paper's claims, [`report`] renders
 //! `report.md` from the data and the checks; [`grid`] runs the parameter grids on the sweep
@@ -45,6 +46,7 @@
 //! the numbers do not depend on the thread count.
 
 pub mod checks;
+pub mod elastic_modulus;
 pub mod fig4;
 pub mod fig5_maps;
 pub mod fig5_spacing;
@@ -58,6 +60,7 @@ pub mod report;
 pub mod set;
 
 pub use checks::{Check, Verdict};
+pub use elastic_modulus::{elastic_modulus, ElasticModulus, ElasticModulusRequest};
 pub use fig4::{fig4_modes, Fig4Modes};
 pub use fig5_maps::{fig5_maps, Fig5Maps, MapGrid};
 pub use fig5_spacing::{fig5_spacing, Fig5Spacing};
@@ -150,7 +153,7 @@ pub struct Group {
 }
 
 /// Every figure group, in output order.
-pub const GROUPS: [Group; 7] = [
+pub const GROUPS: [Group; 8] = [
     Group {
         name: "fig4",
         figures: &["fig4_modes"],
@@ -188,6 +191,10 @@ pub const GROUPS: [Group; 7] = [
     Group {
         name: "reachable",
         figures: &[reachable::NAME],
+    },
+    Group {
+        name: "elastic",
+        figures: &[elastic_modulus::NAME, elastic_modulus::DEFORMATION],
     },
 ];
 

@@ -144,5 +144,6 @@ pub fn section(data: &GroupData, figures: &[&str], ctx: &FigureContext, checks: 
         GroupData::Rss(f) => loads::rss(f, checks),
         GroupData::Fig7(f) => pitch::fig7(f, checks),
         GroupData::Reachable(f) => f.section(checks),
+        GroupData::Elastic(f) => f.section(checks),
     }
 }

@@ -122,6 +122,8 @@ pub enum GroupData {
     Fig7(Fig7Control),
     /// `reachable`.
     Reachable(super::ReachableDirections),
+    /// `elastic`.
+    Elastic(super::ElasticModulus),
 }
 
 /// Computes the data of `group` for its selected `figures` with the requests of the paper's
@@ -164,6 +166,11 @@ pub fn produce(
             &super::reachable::polar_grid(),
             &super::reachable::azimuth_grid(),
         )?),
+        "elastic" => GroupData::Elastic(super::elastic_modulus(&super::ElasticModulusRequest {
+            viscosity: ctx.viscosity,
+            segment_length: ctx.segment_length,
+            ..super::ElasticModulusRequest::default()
+        })?),
         other => return Err(FlagellaError::invalid("group", other, "not a figure group")),
     })
 }
@@ -191,6 +198,7 @@ impl GroupData {
             GroupData::Rss(f) => json(serde_json::to_value(f.summary())),
             GroupData::Fig7(f) => json(serde_json::to_value(f.summary())),
             GroupData::Reachable(f) => json(serde_json::to_value(f.summary())),
+            GroupData::Elastic(f) => json(serde_json::to_value(f.summary())),
         }
     }
 
@@ -208,6 +216,7 @@ impl GroupData {
             GroupData::Rss(f) => checks::rss_checks(f),
             GroupData::Fig7(f) => checks::fig7_checks(f),
             GroupData::Reachable(f) => f.checks(),
+            GroupData::Elastic(f) => f.checks(),
         }
     }
 
@@ -224,7 +233,7 @@ mod tests {
     #[test]
     fn selections_parse_lists_and_refuse_unknown_names() {
         let all = Selection::all();
-        assert!(all.is_all() && all.names().len() == 14);
+        assert!(all.is_all() && all.names().len() == 16);
         let s = Selection::parse("fig6b_steady_vs_omega, fig4_modes,fig4_modes").unwrap();
         assert_eq!(s.names(), ["fig4_modes", "fig6b_steady_vs_omega"]);
         assert_eq!(s.label(), "fig4_modes+fig6b_steady_vs_omega");
@@ -233,7 +242,7 @@ mod tests {
         let long = Selection::parse(&figure_names()[1..].join(",")).unwrap();
         assert_eq!(
             long.label(),
-            "fig5ab+fig5cd+fig6+fig_rss_a2_forces+fig7+reachable_directions"
+            "fig5ab+fig5cd+fig6+fig_rss_a2_forces+fig7+reachable_directions+elastic"
         );
         let parts = "fig5a_thrust_map,fig5c_torque_vs_spacing,fig5d_thrust_vs_spacing,fig6a_pitch_vs_time,\
                      fig6b_steady_vs_omega,fig6c_steady_vs_radius,fig7a_thrust_vs_omega";
