@@ -1,6 +1,6 @@
-//! Plot helpers of the verbs: a time-series column as a [`Series`], and the mean over one
-//! spin period drawn over its pale raw trace (many periods of an oscillating load otherwise
-//! render as a solid band).
+//! Plot helpers of the verbs: a time-series column as a [`Series`], plots against time, and
+//! the mean over one spin period drawn over its pale raw trace (many periods of an oscillating
+//! load otherwise render as a solid band).
 //!
 //! The period mean at `t` is `(1/T) int_{t-T/2}^{t+T/2} y dt'`, the integral of the
 //! piecewise-linear samples taken exactly (trapezoids, the window's ends interpolated), for
@@ -8,7 +8,8 @@
 //! spinning at `|omega| = 2 pi / T`) it removes the oscillation and keeps the drift.
 
 use flagella::io::Table;
-use flagella_plot::{Series, Style};
+use flagella_plot::{line_plot, LinePlot, Series, Style};
+use std::path::Path;
 
 /// Column `y` of `table` against `time_s`, times `scale`.
 pub fn column_series(table: &Table, label: &str, y: &str, scale: f64, style: Style) -> Series {
@@ -115,6 +116,41 @@ pub fn raw_key(series: &[Series], period: Option<f64>) -> Option<Series> {
     period
         .filter(|_| pale)
         .map(|p| Series::new(format!("raw samples (period {p:.3} s)"), vec![], Style::Faint).with_color(7))
+}
+
+/// Writes `series` against time to `out/name.{png,svg}` under `title`, `y_label` on the
+/// vertical axis.
+pub fn time_plot(
+    out: &Path,
+    name: &str,
+    title: impl Into<String>,
+    y_label: &str,
+    series: Vec<Series>,
+) -> anyhow::Result<()> {
+    let plot = LinePlot {
+        title: title.into(),
+        x_label: "time t (s)".into(),
+        y_label: y_label.into(),
+        series,
+        ..LinePlot::default()
+    };
+    line_plot(&plot, &out.join(name))?;
+    Ok(())
+}
+
+/// The free swimmer's head position `position_{x,y,z}_m` against time (`position.{png,svg}`).
+pub fn position_plot(out: &Path, table: &Table) -> anyhow::Result<()> {
+    let series = ["x", "y", "z"]
+        .iter()
+        .map(|c| column_series(table, c, &format!("position_{c}_m"), 1.0, Style::Line))
+        .collect();
+    time_plot(
+        out,
+        "position",
+        "Free swimmer: position of the head",
+        "position (m)",
+        series,
+    )
 }
 
 #[cfg(test)]

@@ -127,32 +127,65 @@ fn bad_elastic_input_names_the_key_and_the_range() {
     assert!(e.to_string().contains("young"), "{e}");
 }
 
-/// Thrust and axial torque of a 2-turn helix at 20.94 rad/s, elastic (E = 1e12 Pa, dt 1 ms,
-/// 60 steps) against the rigid run of the same configuration (with the rotlet correction,
-/// the rods' edge-spin drag), both at t = 0.06 s: thrust and axial torque within 0.5 %, the
-/// whole vectors (phase-dependent lateral parts included) within 1 % of their magnitudes.
+/// Thrust and axial torque of a 2-turn helix at 20.94 rad/s, elastic (E = 1e12 Pa) against
+/// the rigid run of the same configuration (with the rotlet correction, the rods' edge-spin
+/// drag), both at t = 0.06 s, at dt = 1 ms (60 steps) and 0.5 ms (120 steps).
+///
+/// Backward Euler moves the rod by the chord of each step, so its node velocities point
+/// `omega dt / 2` behind the rigid helix's tangential ones: the loads' lateral parts, which
+/// turn with the helix, lag by that angle (0.0105 rad at 1 ms) while the axial thrust and
+/// torque do not. So the whole vectors converge at first order in dt (halving dt halves
+/// their difference), within 0.5 % at 0.5 ms, and thrust and axial torque agree within 0.5 %
+/// at both steps.
 #[test]
 fn a_very_stiff_elastic_helix_on_the_clamped_head_gives_the_rigid_rss_loads() {
     let table = "axial_length = 0.0636\nomega = 20.94";
     // The rods carry the drag of each edge's spin about its tangent, which the rigid RSS
     // model adds as its rotlet correction.
     let head = format!("{CLAMPED}\n[discretization]\nrotlet_correction = true");
-    let rigid = run(&config(&head, table, "")).unwrap();
-    let elastic = run(&config(&head, table, "youngs_modulus = 1e12")).unwrap();
     let last = |r: &SimulationRun| match r {
         SimulationRun::Clamped { run, .. } => run.samples.last().unwrap().clone(),
         _ => unreachable!(),
     };
-    let (r, e) = (last(&rigid), last(&elastic));
-    assert!((r.time - e.time).abs() < 1e-12, "{} vs {}", r.time, e.time);
-    println!("force: rigid {:?}, elastic {:?}", r.force[0], e.force[0]);
-    println!("torque: rigid {:?}, elastic {:?}", r.torque[0], e.torque[0]);
-    assert!(r.force[0].z.abs() > 1e-3, "the helix pushes");
-    assert!((e.force[0].z / r.force[0].z - 1.0).abs() < 5e-3);
-    assert!((e.torque[0].z / r.torque[0].z - 1.0).abs() < 5e-3);
-    // The phase-dependent lateral parts too (0.51 % and 0.36 % measured).
-    assert!((e.force[0] - r.force[0]).norm() < 1e-2 * r.force[0].norm());
-    assert!((e.torque[0] - r.torque[0]).norm() < 1e-2 * r.torque[0].norm());
+    let rigid = last(&run(&config(&head, table, "")).unwrap());
+    assert!(rigid.force[0].z.abs() > 1e-3, "the helix pushes");
+    // (relative whole-force, whole-torque differences) at `dt`.
+    let differences = |dt: f64| {
+        let head = head.replace("dt = 1e-3", &format!("dt = {dt:e}"));
+        let elastic = last(&run(&config(&head, table, "youngs_modulus = 1e12")).unwrap());
+        assert!(
+            (rigid.time - elastic.time).abs() < 1e-12,
+            "{} vs {}",
+            rigid.time,
+            elastic.time
+        );
+        println!(
+            "dt {dt:e}: force rigid {:?}, elastic {:?}",
+            rigid.force[0], elastic.force[0]
+        );
+        println!(
+            "dt {dt:e}: torque rigid {:?}, elastic {:?}",
+            rigid.torque[0], elastic.torque[0]
+        );
+        assert!((elastic.force[0].z / rigid.force[0].z - 1.0).abs() < 5e-3);
+        assert!((elastic.torque[0].z / rigid.torque[0].z - 1.0).abs() < 5e-3);
+        (
+            (elastic.force[0] - rigid.force[0]).norm() / rigid.force[0].norm(),
+            (elastic.torque[0] - rigid.torque[0]).norm() / rigid.torque[0].norm(),
+        )
+    };
+    let (force_1ms, torque_1ms) = differences(1e-3);
+    let (force_half, torque_half) = differences(5e-4);
+    println!("whole-vector differences: force {force_1ms:.3e} -> {force_half:.3e}, torque {torque_1ms:.3e} -> {torque_half:.3e}");
+    assert!(
+        force_half < 5e-3 && torque_half < 5e-3,
+        "{force_half:e} {torque_half:e}"
+    );
+    // First order: the ratio is 1/2 up to the dt-independent discretisation difference and
+    // the O(dt^2) terms.
+    for ratio in [force_half / force_1ms, torque_half / torque_1ms] {
+        assert!((0.4..0.65).contains(&ratio), "ratio {ratio}");
+    }
 }
 
 /// A straight cantilever (L = 0.1 m, r = 1 mm, E = 1 MPa, 5 mm segments) with a transverse

@@ -6,13 +6,16 @@
 
 use crate::diagnostics::load_config;
 use crate::output::Report;
-use crate::plots::{averaged, break_wraps, column_series as series, period_title, raw_key, spin_period};
+use crate::plots::{
+    averaged, break_wraps, column_series as series, period_title, position_plot, raw_key, spin_period,
+    time_plot,
+};
 use crate::progress::bar;
 use flagella::config::{ControlConfig, ControlProblem};
 use flagella::control::session::{self, ControlOutcome};
 use flagella::io::output::OutputDir;
 use flagella::io::{run_files, Table};
-use flagella_plot::{line_plot, LinePlot, Series, Style};
+use flagella_plot::{Series, Style};
 use std::path::Path;
 
 /// Loads a control configuration, or the defaults when `path` is `None`.
@@ -121,28 +124,22 @@ fn rate_series(table: &Table, n: usize) -> Vec<Series> {
 }
 
 fn pivot_plots(out: &Path, table: &Table, controller: &str, n: usize) -> anyhow::Result<()> {
-    line_plot(
-        &LinePlot {
-            title: format!("Pitch tracking ({controller})"),
-            x_label: "time t (s)".into(),
-            y_label: "pitch beta (deg)".into(),
-            series: vec![
-                series(table, "simulated pitch", "pitch_rad", DEG, Style::Line),
-                series(table, "reference", "reference_rad", DEG, Style::Dashed),
-            ],
-            ..LinePlot::default()
-        },
-        &out.join("pitch"),
+    time_plot(
+        out,
+        "pitch",
+        format!("Pitch tracking ({controller})"),
+        "pitch beta (deg)",
+        vec![
+            series(table, "simulated pitch", "pitch_rad", DEG, Style::Line),
+            series(table, "reference", "reference_rad", DEG, Style::Dashed),
+        ],
     )?;
-    line_plot(
-        &LinePlot {
-            title: "Spin rates: command (saturated) and applied (rate-limited)".into(),
-            x_label: "time t (s)".into(),
-            y_label: "omega (rad/s)".into(),
-            series: rate_series(table, n),
-            ..LinePlot::default()
-        },
-        &out.join("commands"),
+    time_plot(
+        out,
+        "commands",
+        "Spin rates: command (saturated) and applied (rate-limited)",
+        "omega (rad/s)",
+        rate_series(table, n),
     )?;
     let period = spin_period(table, n);
     let mut torques = averaged(
@@ -159,65 +156,44 @@ fn pivot_plots(out: &Path, table: &Table, controller: &str, n: usize) -> anyhow:
     ));
     torques.push(series(table, "disturbance", "disturbance_N_m", 1.0, Style::Line).with_color(2));
     torques.extend(raw_key(&torques, period));
-    line_plot(
-        &LinePlot {
-            title: period_title("Torque about the pivot (y_B)", period),
-            x_label: "time t (s)".into(),
-            y_label: "torque (N m)".into(),
-            series: torques,
-            ..LinePlot::default()
-        },
-        &out.join("torque"),
+    time_plot(
+        out,
+        "torque",
+        period_title("Torque about the pivot (y_B)", period),
+        "torque (N m)",
+        torques,
     )?;
     Ok(())
 }
 
 fn free_plots(out: &Path, table: &Table, n: usize) -> anyhow::Result<()> {
-    line_plot(
-        &LinePlot {
-            title: "Free swimmer: angle between the axis and the target".into(),
-            x_label: "time t (s)".into(),
-            y_label: "angle (deg)".into(),
-            series: vec![
-                series(table, "angle to target", "angle_to_target_rad", DEG, Style::Line),
-                // psi lies in [-90, 90] deg: its wraps are gaps, not lines across the plot.
-                break_wraps(
-                    series(
-                        table,
-                        "roll error psi (in [-90, 90] deg)",
-                        "roll_error_rad",
-                        DEG,
-                        Style::Line,
-                    ),
-                    180.0,
+    time_plot(
+        out,
+        "angle",
+        "Free swimmer: angle between the axis and the target",
+        "angle (deg)",
+        vec![
+            series(table, "angle to target", "angle_to_target_rad", DEG, Style::Line),
+            // psi lies in [-90, 90] deg: its wraps are gaps, not lines across the plot.
+            break_wraps(
+                series(
+                    table,
+                    "roll error psi (in [-90, 90] deg)",
+                    "roll_error_rad",
+                    DEG,
+                    Style::Line,
                 ),
-            ],
-            ..LinePlot::default()
-        },
-        &out.join("angle"),
+                180.0,
+            ),
+        ],
     )?;
-    line_plot(
-        &LinePlot {
-            title: "Free swimmer: spin rates".into(),
-            x_label: "time t (s)".into(),
-            y_label: "omega (rad/s)".into(),
-            series: rate_series(table, n),
-            ..LinePlot::default()
-        },
-        &out.join("commands"),
+    time_plot(
+        out,
+        "commands",
+        "Free swimmer: spin rates",
+        "omega (rad/s)",
+        rate_series(table, n),
     )?;
-    line_plot(
-        &LinePlot {
-            title: "Free swimmer: position of the head".into(),
-            x_label: "time t (s)".into(),
-            y_label: "position (m)".into(),
-            series: ["x", "y", "z"]
-                .iter()
-                .map(|c| series(table, c, &format!("position_{c}_m"), 1.0, Style::Line))
-                .collect(),
-            ..LinePlot::default()
-        },
-        &out.join("position"),
-    )?;
+    position_plot(out, table)?;
     crate::commands::run::path_plots(out, table)
 }

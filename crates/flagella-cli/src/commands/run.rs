@@ -4,7 +4,7 @@
 
 use crate::diagnostics::load_config;
 use crate::output::Report;
-use crate::plots::{averaged, column_series, period_title, raw_key, spin_period};
+use crate::plots::{averaged, column_series, period_title, position_plot, raw_key, spin_period, time_plot};
 use crate::progress::bar;
 use flagella::config::{RunConfig, RunProblem};
 use flagella::dynamics::simulation::{Simulation, SimulationRun};
@@ -156,15 +156,12 @@ fn pivot_plots(
             Style::Dashed,
         ));
     }
-    line_plot(
-        &LinePlot {
-            title: format!("Pitch ({} coupling)", simulation.coupling.name()),
-            x_label: "time t (s)".into(),
-            y_label: "pitch beta (deg)".into(),
-            series: pitch_series,
-            ..LinePlot::default()
-        },
-        &out.join("pitch"),
+    time_plot(
+        out,
+        "pitch",
+        format!("Pitch ({} coupling)", simulation.coupling.name()),
+        "pitch beta (deg)",
+        pitch_series,
     )?;
     force_plot(out, simulation, table)?;
     let n = simulation.robot.count();
@@ -206,35 +203,20 @@ fn pivot_plots(
 }
 
 fn free_plots(out: &Path, simulation: &Simulation, table: &Table) -> anyhow::Result<()> {
-    line_plot(
-        &LinePlot {
-            title: "Free swimmer: tilt of the axis from the vertical".into(),
-            x_label: "time t (s)".into(),
-            y_label: "tilt (deg)".into(),
-            series: vec![column_series(
-                table,
-                "tilt",
-                "tilt_rad",
-                180.0 / std::f64::consts::PI,
-                Style::Line,
-            )],
-            ..LinePlot::default()
-        },
-        &out.join("pitch"),
+    time_plot(
+        out,
+        "pitch",
+        "Free swimmer: tilt of the axis from the vertical",
+        "tilt (deg)",
+        vec![column_series(
+            table,
+            "tilt",
+            "tilt_rad",
+            180.0 / std::f64::consts::PI,
+            Style::Line,
+        )],
     )?;
-    line_plot(
-        &LinePlot {
-            title: "Free swimmer: position of the head".into(),
-            x_label: "time t (s)".into(),
-            y_label: "position (m)".into(),
-            series: ["x", "y", "z"]
-                .iter()
-                .map(|c| column_series(table, c, &format!("position_{c}_m"), 1.0, Style::Line))
-                .collect(),
-            ..LinePlot::default()
-        },
-        &out.join("position"),
-    )?;
+    position_plot(out, table)?;
     path_plots(out, table)?;
     force_plot(out, simulation, table)
 }
@@ -317,15 +299,12 @@ pub fn path_plots(out: &Path, table: &Table) -> anyhow::Result<()> {
             )
         })
         .collect();
-    line_plot(
-        &LinePlot {
-            title: "Free swimmer: speed of the head".into(),
-            x_label: "time t (s)".into(),
-            y_label: "speed (mm/s)".into(),
-            series: vec![Series::new("speed", speed, Style::Line)],
-            ..LinePlot::default()
-        },
-        &out.join("speed"),
+    time_plot(
+        out,
+        "speed",
+        "Free swimmer: speed of the head",
+        "speed (mm/s)",
+        vec![Series::new("speed", speed, Style::Line)],
     )?;
     Ok(())
 }
