@@ -27,7 +27,7 @@
 //! `crates/flagella/tests/figure_maps.rs` on a coarse grid and by the full run reported in
 //! the figure report.)
 
-mod common;
+use crate::common;
 
 use common::outputs_doc::{check, csv_names, json_file_names};
 use flagella::body::{FlagellumDesign, Robot};

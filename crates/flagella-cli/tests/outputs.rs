@@ -6,7 +6,7 @@
 //! too), `--threads N` is accepted everywhere, and `completions SHELL` prints a script.
 //! (The figures' files and columns are checked where they are generated, `tests/figures.rs`.)
 
-mod common;
+use crate::common;
 
 use common::cli::{flagella_command, fresh_dir};
 use common::outputs_doc::{check, csv_names, expand, file_names, json_file_names, json_names, matches};

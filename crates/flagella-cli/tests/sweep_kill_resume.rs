@@ -5,10 +5,7 @@
 //! merged with `flagella merge` equal the single run, and a different sweep file is refused
 //! in a directory holding another sweep.
 
-#[path = "common/cli.rs"]
-mod cli;
-
-use cli::{flagella_command as flagella, fresh_dir};
+use crate::common::cli::{flagella_command as flagella, fresh_dir};
 use std::path::{Path, PathBuf};
 use std::process::Stdio;
 use std::time::{Duration, Instant};

@@ -8,6 +8,7 @@ use plotters::coord::types::RangedCoordf64;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
+use crate::error::DrawError;
 use crate::style::{text_size, text_style, Scale};
 use crate::ticks::{linear_ticks, log_ticks, TickFormat};
 
@@ -214,6 +215,43 @@ pub(crate) fn valid_runs(points: &[(f64, f64)], log_x: bool, log_y: bool) -> Vec
         runs.push(cur);
     }
     runs
+}
+
+/// How [`draw_axes`] draws the grid: bold (major) and light (minor) line styles, or no grid.
+pub(crate) type Grid = Option<(ShapeStyle, ShapeStyle)>;
+
+/// The axes of `chart`: tick labels in `formats` (x, y), axis titles `labels` (x, y; empty for
+/// none), black axes of 2 px and ticks of `tick` px, and the `grid` lines.
+pub(crate) fn draw_axes<DB: DrawingBackend>(
+    chart: &mut ChartContext<'_, DB, Cartesian2d<Axis, Axis>>,
+    sc: &Scale,
+    formats: (TickFormat, TickFormat),
+    labels: (&str, &str),
+    grid: Grid,
+    tick: i32,
+) -> Result<(), DrawError> {
+    let (xf, yf) = formats;
+    let xfmt = move |v: &f64| xf.format(*v);
+    let yfmt = move |v: &f64| yf.format(*v);
+    let mut mesh = chart.configure_mesh();
+    match grid {
+        Some((bold, light)) => mesh.bold_line_style(bold).light_line_style(light),
+        None => mesh.disable_mesh(),
+    };
+    mesh.label_style(text_style(sc.tick))
+        .axis_desc_style(text_style(sc.label))
+        .x_label_formatter(&xfmt)
+        .y_label_formatter(&yfmt)
+        .axis_style(BLACK.stroke_width(sc.upx(2.0)))
+        .set_all_tick_mark_size(tick);
+    if !labels.0.is_empty() {
+        mesh.x_desc(labels.0);
+    }
+    if !labels.1.is_empty() {
+        mesh.y_desc(labels.1);
+    }
+    mesh.draw()?;
+    Ok(())
 }
 
 #[cfg(test)]

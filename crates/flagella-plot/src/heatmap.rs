@@ -7,7 +7,7 @@ use std::path::Path;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
-use crate::axis::{extent, label_areas, padded_range, tick_target, valid_coord, Axis};
+use crate::axis::{draw_axes, extent, label_areas, padded_range, tick_target, valid_coord, Axis};
 use crate::error::{DrawError, Result};
 use crate::grid::{cell_edges, check_grid, sorted_coords};
 use crate::marker::{draw_key, draw_marker, key_height, Marker, MarkerShape};
@@ -193,25 +193,14 @@ fn draw_heat_map<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, map: &HeatMa
     }
     chart.draw_series(cells)?;
 
-    let xfmt = move |v: &f64| xf.format(*v);
-    let yfmt = move |v: &f64| yf.format(*v);
-    {
-        let mut mesh = chart.configure_mesh();
-        mesh.disable_mesh()
-            .label_style(text_style(sc.tick))
-            .axis_desc_style(text_style(sc.label))
-            .x_label_formatter(&xfmt)
-            .y_label_formatter(&yfmt)
-            .axis_style(BLACK.stroke_width(sc.upx(2.0)))
-            .set_all_tick_mark_size(tick);
-        if !map.x_label.is_empty() {
-            mesh.x_desc(map.x_label.as_str());
-        }
-        if !map.y_label.is_empty() {
-            mesh.y_desc(map.y_label.as_str());
-        }
-        mesh.draw()?;
-    }
+    draw_axes(
+        &mut chart,
+        &sc,
+        (xf, yf),
+        (&map.x_label, &map.y_label),
+        None,
+        tick,
+    )?;
     let (px, py) = chart.plotting_area().get_pixel_range();
     root.draw(&Rectangle::new(
         [(px.start, py.start), (px.end - 1, py.end - 1)],

@@ -6,11 +6,11 @@ use std::path::Path;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
-use crate::axis::{extent, label_areas, padded_range, tick_target, valid_coord, valid_runs, Axis};
+use crate::axis::{draw_axes, extent, label_areas, padded_range, tick_target, valid_coord, valid_runs, Axis};
 use crate::error::{DrawError, Result};
 use crate::legend::{self, Corner, Entry, Footprint, Placement};
 use crate::render::{render, Figure};
-use crate::style::{text_style, with_title, Scale, Style, GRID_BOLD, GRID_LIGHT, PALETTE};
+use crate::style::{with_title, Scale, Style, GRID_BOLD, GRID_LIGHT, PALETTE};
 use crate::ticks::TickFormat;
 
 /// One data series of a [`LinePlot`].
@@ -236,26 +236,17 @@ fn draw_line_plot<DB: DrawingBackend>(
         _ => body.clone(),
     };
     let (mut chart, (xf, yf)) = build_chart(&chart_area, plot, &sc, ranges)?;
-    {
-        let xfmt = move |v: &f64| xf.format(*v);
-        let yfmt = move |v: &f64| yf.format(*v);
-        let mut mesh = chart.configure_mesh();
-        mesh.label_style(text_style(sc.tick))
-            .axis_desc_style(text_style(sc.label))
-            .x_label_formatter(&xfmt)
-            .y_label_formatter(&yfmt)
-            .bold_line_style(GRID_BOLD.stroke_width(sc.upx(1.0)))
-            .light_line_style(GRID_LIGHT.stroke_width(sc.upx(1.0)))
-            .axis_style(BLACK.stroke_width(sc.upx(2.0)))
-            .set_all_tick_mark_size(sc.px(8.0));
-        if !plot.x_label.is_empty() {
-            mesh.x_desc(plot.x_label.as_str());
-        }
-        if !plot.y_label.is_empty() {
-            mesh.y_desc(plot.y_label.as_str());
-        }
-        mesh.draw()?;
-    }
+    draw_axes(
+        &mut chart,
+        &sc,
+        (xf, yf),
+        (&plot.x_label, &plot.y_label),
+        Some((
+            GRID_BOLD.stroke_width(sc.upx(1.0)),
+            GRID_LIGHT.stroke_width(sc.upx(1.0)),
+        )),
+        sc.px(8.0),
+    )?;
 
     let radius = sc.px(6.0);
     let dash = sc.px(14.0);

@@ -8,10 +8,10 @@ use std::path::Path;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
-use crate::axis::{extent, label_areas, tick_target, valid_runs, Axis};
+use crate::axis::{draw_axes, extent, label_areas, tick_target, valid_runs, Axis};
 use crate::error::{DrawError, Result};
 use crate::render::{render, Figure};
-use crate::style::{text_style, with_title, Scale, GRID_LIGHT};
+use crate::style::{with_title, Scale, GRID_LIGHT};
 
 /// One arrow of a [`QuiverPanel`], from `(x, y)` to `(x + dx, y + dy)` in plot units.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -193,26 +193,14 @@ fn draw_quiver_panel<DB: DrawingBackend>(
     let (xf, yf) = (x_axis.fmt, y_axis.fmt);
     let mut chart = build(x_axis, y_axis)?;
 
-    let xfmt = move |v: &f64| xf.format(*v);
-    let yfmt = move |v: &f64| yf.format(*v);
-    {
-        let mut mesh = chart.configure_mesh();
-        mesh.label_style(text_style(sc.tick))
-            .axis_desc_style(text_style(sc.label))
-            .x_label_formatter(&xfmt)
-            .y_label_formatter(&yfmt)
-            .bold_line_style(GRID_LIGHT.stroke_width(sc.upx(1.0)))
-            .light_line_style(TRANSPARENT.stroke_width(0))
-            .axis_style(BLACK.stroke_width(sc.upx(2.0)))
-            .set_all_tick_mark_size(sc.px(8.0));
-        if !p.x_label.is_empty() {
-            mesh.x_desc(p.x_label.as_str());
-        }
-        if !p.y_label.is_empty() {
-            mesh.y_desc(p.y_label.as_str());
-        }
-        mesh.draw()?;
-    }
+    draw_axes(
+        &mut chart,
+        &sc,
+        (xf, yf),
+        (&p.x_label, &p.y_label),
+        Some((GRID_LIGHT.stroke_width(sc.upx(1.0)), TRANSPARENT.stroke_width(0))),
+        sc.px(8.0),
+    )?;
 
     let outline = RGBColor(70, 70, 70).stroke_width(sc.upx(2.5));
     for line in &p.polylines {

@@ -7,7 +7,7 @@
 //! `robot_step`: one step of the two-flagella robot with elastic flagella beside the rigid
 //! robot's step.
 //!
-//! Run: `cargo bench -p flagella --bench elastic`.
+//! Run: `cargo bench --workspace --bench elastic`.
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use flagella::config::RunConfig;

@@ -10,7 +10,7 @@
 //! * `gemm_ceiling`: a dense matrix product (`2 n^3` flop) in the same run: the practical
 //!   floating-point ceiling of the machine that the LU rate is compared with.
 //!
-//! Run: `cargo bench -p flagella --bench hydrodynamics` (the 4096-node LU takes minutes).
+//! Run: `cargo bench --workspace --bench hydrodynamics` (the 4096-node LU takes minutes).
 
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
 use faer::{Mat, Par};

@@ -7,7 +7,7 @@
 //!   538 nodes per flagellum): the pair solver (self block factorised once, block
 //!   Gauss-Seidel) vs a dense LU of the whole pair at every phase.
 //!
-//! Run: `cargo bench -p flagella --bench studies`.
+//! Run: `cargo bench --workspace --bench studies`.
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use faer::Par;

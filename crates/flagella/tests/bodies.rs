@@ -4,7 +4,7 @@
 //! line of centres against Stimson & Jeffery (1926), a filament beside a body (reciprocity,
 //! and the sum of the separate resistances when far apart), and the refusals of bad input.
 
-mod common;
+use crate::common;
 
 use flagella::config::ResistanceConfig;
 use flagella::geometry::{Body, BodyShape, Helix, Shape};

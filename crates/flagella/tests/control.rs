@@ -9,6 +9,8 @@
 //! never exceed the motor's rate and acceleration limits, and reject a torque pulse; the
 //! free swimmer (neutrally balanced) turns its axis to within 5 deg of a target and swims.
 
+use crate::common;
+use crate::common::control::limits;
 use flagella::body::{Robot, SpinSchedule};
 use flagella::control::lqr::{care, care_companion_closed_form, design, riccati_residual};
 use flagella::control::*;
@@ -53,14 +55,6 @@ fn loads(robot: &Robot, request: flagella::dynamics::loads::LoadRequest) -> Dire
 fn identify(model: &PivotModel) -> Identification {
     let mut l = loads(&model.robot, model.load_request());
     Identification::identify(model, &mut l, &Actuation::paper(), &[10.0, 20.94], 32).unwrap()
-}
-
-fn limits(max: f64) -> MotorLimits {
-    MotorLimits {
-        max_spin_rate: max,
-        max_spin_acceleration: 200.0,
-        f_max: None,
-    }
 }
 
 fn options(controller: ControllerKind, reference: Reference, max: f64) -> ClosedLoopOptions {
@@ -380,17 +374,7 @@ fn free_swimmer_turns_to_the_target_and_swims_along_it() {
     let mut l = loads(&robot, model.load_request());
     let map = FreeTurnMap::identify(&model, &mut l, &Actuation::paper(), 20.94, 32).unwrap();
     eprintln!("{map:?}");
-    let options = FreeControlOptions {
-        actuation: Actuation::paper(),
-        target: [1.0, 1.0, 1.0],
-        limits: limits(30.0),
-        turn_gain: 1.0,
-        roll_gain: 1.0,
-        swim_rate: 20.0,
-        align_tolerance: 2.0 * DEG,
-        sample_period: 0.01,
-        frame_every: 0,
-    };
+    let options = common::control::feedback_towards_example_target(limits(30.0));
     let run = simulate_free(&model, &mut l, &map, &options, &mut |_, _| {}).unwrap();
     for s in run.samples.iter().step_by(10) {
         eprintln!(

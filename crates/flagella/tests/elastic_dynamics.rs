@@ -49,6 +49,19 @@ pub fn relaxation_rate(segments: usize, density: f64, sigma_dt: f64, invert_sche
     relaxation_rate_with(RodDrag::Rft(drag()), segments, density, sigma_dt, invert_scheme)
 }
 
+/// The static shape of `rod` (from `rest`) under `force` at its free tip.
+fn bent_by_tip_force(
+    rod: &ElasticRod,
+    rest: &RodConfiguration,
+    constraints: &Constraints,
+    force: Vec3,
+) -> RodConfiguration {
+    let mut bent = rest.clone();
+    let load = tip_load(rod.dof(), &force);
+    solve_static(rod, &mut bent, constraints, &load, &StaticOptions::default()).unwrap();
+    bent
+}
+
 fn relaxation_rate_with(
     model: RodDrag,
     segments: usize,
@@ -60,16 +73,8 @@ fn relaxation_rate_with(
     let ei = rod.material.bending_stiffness();
     let sigma = ei * (1.8751 / LENGTH).powi(4) / zeta_perp();
     let constraints = Constraints::clamped_first_edge(rod.dof());
-    let mut c = rest.clone();
     let force = Vec3::new(0.0, -3.0 * ei * 1e-3 / LENGTH.powi(2), 0.0);
-    solve_static(
-        &rod,
-        &mut c,
-        &constraints,
-        &tip_load(rod.dof(), &force),
-        &StaticOptions::default(),
-    )
-    .unwrap();
+    let c = bent_by_tip_force(&rod, &rest, &constraints, force);
     let dt = sigma_dt / sigma;
     let stepper = RodStepper::new(&rod, constraints, vec![0.0; rod.dof()], model, dt).unwrap();
     let mut state = RodState {
@@ -219,16 +224,7 @@ fn the_semi_implicit_coupling_is_stable_at_a_millisecond_for_the_paper_helix() {
     let material = RodMaterial::new(3.0e6, 0.5, 0.0, 1.58e-3).unwrap();
     let rod = ElasticRod::new(material, &rest, 0.0).unwrap();
     let constraints = Constraints::clamped_first_edge(rod.dof());
-    let mut c = rest.clone();
-    let force = Vec3::new(1e-3, 0.0, 0.0);
-    solve_static(
-        &rod,
-        &mut c,
-        &constraints,
-        &tip_load(rod.dof(), &force),
-        &StaticOptions::default(),
-    )
-    .unwrap();
+    let c = bent_by_tip_force(&rod, &rest, &constraints, Vec3::new(1e-3, 0.0, 0.0));
     let local = RftDrag {
         coefficients: RftCoefficients::GrayHancock,
         viscosity: 1.0,

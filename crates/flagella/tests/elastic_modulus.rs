@@ -2,7 +2,7 @@
 //! `studies::figures::elastic_modulus`) on a tiny grid: the paper's robot with elastic
 //! flagella at E = 1e8, 1e9, 1e10 Pa, 200 rpm, one motor period of 60 steps (dt 5 ms), RSS and RFT.
 //!
-//! `cargo test --release --workspace --test elastic_modulus -- --nocapture` (seconds).
+//! `cargo test --release --workspace --test integration elastic_modulus:: -- --nocapture` (seconds).
 
 use flagella::studies::figures::{elastic_modulus, ElasticModulusRequest, Verdict};
 

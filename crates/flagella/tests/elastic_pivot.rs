@@ -6,7 +6,7 @@
 //! * a soft flagellum: deterministic, finite, bending away from the stiff one, with the tip
 //!   columns in the time series.
 //!
-//! `cargo test --release --workspace --test elastic_pivot -- --nocapture` (about 2 s).
+//! `cargo test --release --workspace --test integration elastic_pivot:: -- --nocapture` (about 2 s).
 
 use flagella::config::RunConfig;
 use flagella::dynamics::pivot::PivotSample;

@@ -89,27 +89,30 @@ fn bad_elastic_input_names_the_key_and_the_range() {
         "youngs_modulus = 3e6",
     );
     expect(&fast, "time.dt", "time.dt <= 2.3878e-2 s");
-    // Shapes.
-    expect(
-        &config(CLAMPED, "shape = \"rod\"", ""),
-        "flagellum[0].length",
-        "required",
-    );
-    expect(
-        &config(CLAMPED, "shape = \"rod\"\nlength = 0.1", ""),
-        "flagellum[0].shape",
-        "[flagellum.elastic]",
-    );
-    expect(
-        &config(CLAMPED, "length = 0.1", "youngs_modulus = 3e6"),
-        "flagellum[0].length",
-        "shape = \"rod\"",
-    );
-    expect(
-        &config(CLAMPED, "shaft_length = 0.0", "youngs_modulus = 3e6"),
-        "flagellum[0].shaft_length",
-        "> 0 m",
-    );
+    // Shapes: (flagellum keys, elastic keys, the key the error names, what it says).
+    for (flagellum, elastic, key, message) in [
+        ("shape = \"rod\"", "", "flagellum[0].length", "required"),
+        (
+            "shape = \"rod\"\nlength = 0.1",
+            "",
+            "flagellum[0].shape",
+            "[flagellum.elastic]",
+        ),
+        (
+            "length = 0.1",
+            "youngs_modulus = 3e6",
+            "flagellum[0].length",
+            "shape = \"rod\"",
+        ),
+        (
+            "shaft_length = 0.0",
+            "youngs_modulus = 3e6",
+            "flagellum[0].shaft_length",
+            "> 0 m",
+        ),
+    ] {
+        expect(&config(CLAMPED, flagellum, elastic), key, message);
+    }
     // Mixed rigid and elastic flagella; setups not available yet.
     let mixed = format!(
         "{}\n[[flagellum]]\nposition = [0.0, 0.0, -0.0215]\ndirection = [0.0, 0.0, -1.0]\n",

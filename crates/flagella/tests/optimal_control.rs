@@ -11,6 +11,7 @@
 //! energy, both ending within 1 deg; the largest tilt that can be held with the 2 mm offset
 //! follows from the torque balance, and a target beyond it is refused with that tilt.
 
+use crate::common;
 use flagella::body::{Robot, SpinSchedule};
 use flagella::control::optimal::*;
 use flagella::control::*;
@@ -47,11 +48,7 @@ fn rss() -> HydroModel {
 }
 
 fn limits() -> MotorLimits {
-    MotorLimits {
-        max_spin_rate: 30.0,
-        max_spin_acceleration: 200.0,
-        f_max: None,
-    }
+    common::control::limits(30.0)
 }
 
 fn options(objective: Objective, mpc: bool) -> OptimalOptions {
@@ -204,17 +201,7 @@ fn optimal_plans_beat_the_feedback_law_on_the_example() {
     let model = free_model(0.0, 20.0);
     let mut l = loads(&model, rss());
     let map = FreeTurnMap::identify(&model, &mut l, &Actuation::paper(), 20.94, 32).unwrap();
-    let feedback = FreeControlOptions {
-        actuation: Actuation::paper(),
-        target: [1.0, 1.0, 1.0],
-        limits: limits(),
-        turn_gain: 1.0,
-        roll_gain: 1.0,
-        swim_rate: 20.0,
-        align_tolerance: 2.0 * DEG,
-        sample_period: 0.01,
-        frame_every: 0,
-    };
+    let feedback = common::control::feedback_towards_example_target(limits());
     let fb = simulate_free(&model, &mut l, &map, &feedback, &mut |_, _| {}).unwrap();
     let pm = PlanningModel::tabulate(&model, &mut l, 8).unwrap();
     let time_optimal = options(Objective::Time, false);

@@ -3,7 +3,7 @@
 //! the regularized Stokeslet to 1e-10 relative, for targets far from the segment, near it, on
 //! it, and collinear with it beyond either end (where the naive `L R + x.v` cancels).
 
-mod common;
+use crate::common;
 
 use flagella::hydro::kernel::{
     regularized_stokeslet, segment_kernel, segment_kernel_analytic, segment_kernel_far,

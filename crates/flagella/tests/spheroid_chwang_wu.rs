@@ -6,7 +6,7 @@
 //! too (its slender-body error is `O((b/a)^2)`). Cosine node spacing resolves the tips; with
 //! uniform spacing the error decays only like `1/n` and is shown to fall under refinement.
 
-mod common;
+use crate::common;
 
 use flagella::geometry::{Shape, Spheroid, SpheroidSpacing};
 use flagella::hydro::{resistance_matrix, HydroModel, HydroSystem, Regularization, RssOptions};

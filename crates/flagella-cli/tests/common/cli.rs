@@ -1,4 +1,4 @@
-//! Running the CLI binary from the integration tests. Each test binary uses a subset.
+//! Running the CLI binary from the integration tests. (All tests are one binary, tests/main.rs.)
 #![allow(dead_code)]
 
 use std::path::{Path, PathBuf};

@@ -255,6 +255,24 @@ impl SteeringLaw {
     }
 }
 
+/// Checks the plant (`model`'s time stepping and robot) and the `actuation` for a free
+/// steering run, and returns the unit `target` direction (`control.target_direction`: finite
+/// and non-zero).
+pub(crate) fn checked_target(model: &FreeModel, actuation: &Actuation, target: [f64; 3]) -> Result<Vec3> {
+    model.time.validate()?;
+    model.robot.validate()?;
+    actuation.validate(model.robot.count())?;
+    let direction = Vec3::from(target);
+    if !direction.iter().all(|c| c.is_finite()) || direction.norm() == 0.0 {
+        return Err(FlagellaError::invalid(
+            "control.target_direction",
+            format!("{target:?}"),
+            "must be a finite, non-zero vector",
+        ));
+    }
+    Ok(direction.normalize())
+}
+
 /// Runs the controller on `model` (its `spin` schedule is ignored).
 pub fn simulate_free(
     model: &FreeModel,
@@ -263,18 +281,7 @@ pub fn simulate_free(
     options: &FreeControlOptions,
     progress: &mut dyn FnMut(usize, usize),
 ) -> Result<FreeControlRun> {
-    model.time.validate()?;
-    model.robot.validate()?;
-    options.actuation.validate(model.robot.count())?;
-    let target = Vec3::from(options.target);
-    if !target.iter().all(|c| c.is_finite()) || target.norm() == 0.0 {
-        return Err(FlagellaError::invalid(
-            "control.target_direction",
-            format!("{:?}", options.target),
-            "must be a finite, non-zero vector",
-        ));
-    }
-    let target = target.normalize();
+    let target = checked_target(model, &options.actuation, options.target)?;
     crate::error::require_positive("control.turn_gain", options.turn_gain)?;
     crate::error::require_positive("control.roll_gain", options.roll_gain)?;
     crate::error::require_non_negative("control.swim_rate", options.swim_rate)?;

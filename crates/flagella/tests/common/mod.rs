@@ -1,6 +1,8 @@
-//! Shared helpers of the integration tests: an independent adaptive quadrature and the
-//! exact resistance of a prolate spheroid.
+//! Shared helpers of the integration tests: an independent adaptive quadrature, the exact
+//! resistance of a prolate spheroid and (in [`control`]) the steering example's settings.
 #![allow(dead_code)]
+
+pub mod control;
 
 /// Gauss-Kronrod G7-K15 nodes (positive half) and weights on [-1, 1].
 const XGK: [f64; 8] = [

@@ -17,7 +17,7 @@
 use super::planning_model::PlanningModel;
 use super::trajectory::{self, Objective, Plan, PlanRequest, PlanSettings};
 use crate::control::free_plant::FreePlant;
-use crate::control::free_swimming::{FreeControlOptions, FreeControlRun, SteeringLaw};
+use crate::control::free_swimming::{checked_target, FreeControlOptions, FreeControlRun, SteeringLaw};
 use crate::control::inverse::MotorLimits;
 use crate::control::{Actuation, Noise};
 use crate::dynamics::free::{FreeModel, FreeState};
@@ -169,18 +169,7 @@ pub fn simulate_optimal(
     options: &OptimalOptions,
     progress: &mut dyn FnMut(usize, usize),
 ) -> Result<OptimalRun> {
-    model.time.validate()?;
-    model.robot.validate()?;
-    options.actuation.validate(model.robot.count())?;
-    let target = Vec3::from(options.target);
-    if !target.iter().all(|c| c.is_finite()) || target.norm() == 0.0 {
-        return Err(FlagellaError::invalid(
-            "control.target_direction",
-            format!("{:?}", options.target),
-            "must be a finite, non-zero vector",
-        ));
-    }
-    let target = target.normalize();
+    let target = checked_target(model, &options.actuation, options.target)?;
     let balance = super::reachability::largest_hold_tilt(planning, &options.limits)?;
     let tilt = super::reachability::tilt_of(&target);
     if tilt > balance.largest_tilt + 1e-9 {

@@ -9,44 +9,34 @@
 //! least aligned with `a`.
 
 use super::PolyLineSet;
+use crate::Vec3;
 
 /// `(a, u, v)`: the unit axis and two unit vectors across it, `v = a x u`.
-fn frame(axis: [f64; 3]) -> ([f64; 3], [f64; 3], [f64; 3]) {
-    let norm = (axis[0] * axis[0] + axis[1] * axis[1] + axis[2] * axis[2]).sqrt();
-    let a = if norm.is_finite() && norm > 0.0 {
-        [axis[0] / norm, axis[1] / norm, axis[2] / norm]
-    } else {
-        [0.0, 0.0, 1.0]
-    };
-    let e = if a[0].abs() <= a[1].abs() && a[0].abs() <= a[2].abs() {
-        [1.0, 0.0, 0.0]
-    } else if a[1].abs() <= a[2].abs() {
-        [0.0, 1.0, 0.0]
-    } else {
-        [0.0, 0.0, 1.0]
-    };
-    let d = e[0] * a[0] + e[1] * a[1] + e[2] * a[2];
-    let u = [e[0] - d * a[0], e[1] - d * a[1], e[2] - d * a[2]];
-    let un = (u[0] * u[0] + u[1] * u[1] + u[2] * u[2]).sqrt();
-    let u = [u[0] / un, u[1] / un, u[2] / un];
-    let v = [
-        a[1] * u[2] - a[2] * u[1],
-        a[2] * u[0] - a[0] * u[2],
-        a[0] * u[1] - a[1] * u[0],
-    ];
-    (a, u, v)
+fn frame(axis: [f64; 3]) -> (Vec3, Vec3, Vec3) {
+    let a = Vec3::from(axis)
+        .try_normalize(0.0)
+        .filter(|a| a.iter().all(|x| x.is_finite()))
+        .unwrap_or_else(Vec3::z);
+    // The coordinate axis least aligned with `a` (the first of equals).
+    let e = Vec3::ith(a.iamin(), 1.0);
+    let u = (e - e.dot(&a) * a).normalize();
+    (a, u, a.cross(&u))
 }
 
-/// The point at distance `across` from the axis in direction `phi` and `along` it.
-fn place(
+/// `n` points evenly spaced in `phi` (from 0) at distance `across` from the axis and `along`
+/// it.
+fn ring(
     center: [f64; 3],
-    (a, u, v): ([f64; 3], [f64; 3], [f64; 3]),
+    (a, u, v): (Vec3, Vec3, Vec3),
     across: f64,
-    phi: f64,
     along: f64,
-) -> [f64; 3] {
-    let (s, c) = phi.sin_cos();
-    std::array::from_fn(|i| center[i] + across * (c * u[i] + s * v[i]) + along * a[i])
+    n: usize,
+) -> impl Iterator<Item = [f64; 3]> {
+    let center = Vec3::from(center);
+    (0..n).map(move |k| {
+        let (s, c) = (2.0 * std::f64::consts::PI * k as f64 / n as f64).sin_cos();
+        (center + across * (c * u + s * v) + along * a).into()
+    })
 }
 
 /// A closed cylinder (the robot head): `segments` side quadrilaterals and the two end caps
@@ -66,10 +56,7 @@ pub fn cylinder_surface(
     let basis = frame(axis);
     let mut points = Vec::with_capacity(2 * n);
     for side in [-0.5, 0.5] {
-        for k in 0..n {
-            let phi = 2.0 * std::f64::consts::PI * k as f64 / n as f64;
-            points.push(place(center, basis, radius, phi, side * height));
-        }
+        points.extend(ring(center, basis, radius, side * height, n));
     }
     let mut polys: Vec<Vec<usize>> = (0..n)
         .map(|k| vec![k, (k + 1) % n, n + (k + 1) % n, n + k])
@@ -96,22 +83,13 @@ pub fn spheroid_surface(
     let (m, n) = (rings.max(2), segments.max(3));
     let basis = frame(axis);
     let pi = std::f64::consts::PI;
-    let mut points = vec![place(center, basis, 0.0, 0.0, axial)];
+    let mut points: Vec<[f64; 3]> = ring(center, basis, 0.0, axial, 1).collect();
     for i in 1..=m {
         let polar = pi * i as f64 / (m + 1) as f64;
-        for k in 0..n {
-            let phi = 2.0 * pi * k as f64 / n as f64;
-            points.push(place(
-                center,
-                basis,
-                lateral * polar.sin(),
-                phi,
-                axial * polar.cos(),
-            ));
-        }
+        points.extend(ring(center, basis, lateral * polar.sin(), axial * polar.cos(), n));
     }
     let bottom = points.len();
-    points.push(place(center, basis, 0.0, 0.0, -axial));
+    points.extend(ring(center, basis, 0.0, -axial, 1));
     // Point k of parallel i (1-based).
     let at = |i: usize, k: usize| 1 + (i - 1) * n + k % n;
     let mut polys = Vec::with_capacity((m + 1) * n);

@@ -1,0 +1,34 @@
+//! The library's integration tests, one test binary (compiling and linking each file as its
+//! own binary cost minutes of CI on two cores). Each module is one file of this directory and
+//! one subject; run one with `cargo test --release --workspace --test integration NAME::`.
+//! `every_test_file_is_a_module` in crates/flagella-cli/tests/main.rs keeps a new file from
+//! being silently left out (`autotests = false` in Cargo.toml).
+
+mod common;
+
+mod bodies;
+mod config_errors;
+mod config_fuzz;
+mod control;
+mod elastic_dynamics;
+mod elastic_energies;
+mod elastic_modulus;
+mod elastic_pivot;
+mod elastic_rigid_limit;
+mod elastic_simulation;
+mod elastic_statics;
+mod fast_paths;
+mod figure_maps;
+mod head_surface;
+mod optimal_control;
+mod resistance_invariants;
+mod rft_closed_form;
+mod robot_free;
+mod robot_layouts;
+mod robot_modes;
+mod robot_pivot;
+mod rss_kernel_quadrature;
+mod solvers;
+mod spheroid_chwang_wu;
+mod sweep;
+mod walls;
