@@ -2,6 +2,7 @@
 //! and Fig. RSS a.2 (force series).
 
 use super::verdicts;
+use crate::dynamics::modes::ModeResult;
 use crate::studies::figures::checks::Check;
 use crate::studies::figures::fig4::{Fig4Modes, PAPER_MOTIONS};
 use crate::studies::figures::fig5_maps::{Fig5Maps, MapKind, MapSummary, CONVERGENCE_MAX_L_OVER_R};
@@ -27,19 +28,30 @@ pub(super) fn fig4(f: &Fig4Modes, checks: &[Check]) -> String {
          |---|---|---|---|---|---|---|---|",
         f.omega
     );
+    // Columns of the table, and their largest magnitude over the modes (the scale below which
+    // a value is round-off of an exact zero by symmetry).
+    let columns: [fn(&ModeResult) -> f64; 4] = [
+        |m: &ModeResult| m.force[2],
+        |m: &ModeResult| m.torque[1],
+        |m: &ModeResult| m.velocity[2],
+        |m: &ModeResult| m.angular_velocity[1],
+    ];
+    let scales = columns.map(|c| f.modes.iter().fold(0.0f64, |s, m| s.max(c(m).abs())));
     for (i, m) in f.modes.iter().enumerate() {
         let w = |j: usize| at(&m.omega, j);
         let paper = PAPER_MOTIONS.get(i).map_or("-".to_string(), |p| format!("{p:?}"));
+        let cells: Vec<String> = columns
+            .iter()
+            .zip(scales)
+            .map(|(c, scale)| zero_below_round_off(c(m), scale))
+            .collect();
         let _ = writeln!(
             r,
-            "| {} | ({:+.2}, {:+.2}) | {:.3e} | {:.3e} | {:.3e} | {:.3e} | {:?} | {} |",
+            "| {} | ({:+.2}, {:+.2}) | {} | {:?} | {} |",
             m.mode,
             w(0),
             w(1),
-            m.force[2],
-            m.torque[1],
-            m.velocity[2],
-            m.angular_velocity[1],
+            cells.join(" | "),
             m.motion,
             paper
         );
@@ -438,4 +450,15 @@ pub(super) fn rss(f: &FigRssForces, checks: &[Check]) -> String {
         f.period
     );
     r
+}
+
+/// `value` in `{:.3e}`, or `0` when it is below `1e-9` of the column's largest magnitude
+/// `scale` (the round-off left of a load that vanishes by symmetry, e.g. the thrust of the
+/// turning modes).
+fn zero_below_round_off(value: f64, scale: f64) -> String {
+    if value.abs() <= 1e-9 * scale {
+        "0".to_string()
+    } else {
+        format!("{value:.3e}")
+    }
 }
