@@ -347,7 +347,12 @@ impl ElasticRods {
             .enumerate()
             .map(|(r, a)| self.clamp_targets(r, pose, *a))
             .collect();
-        RodSystem { steppers, rss }.step(&mut self.states, &prescribed)
+        RodSystem {
+            steppers,
+            rss,
+            contact: None,
+        }
+        .step(&mut self.states, &prescribed)
     }
 }
 

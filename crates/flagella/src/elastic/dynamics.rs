@@ -176,6 +176,12 @@ impl<'a> RodStepper<'a> {
         self.dt
     }
 
+    /// The lumped masses `M` (kg at node components, kg m^2 at edge angles): the kinetic
+    /// energy is `v . M v / 2`.
+    pub fn mass(&self) -> &[f64] {
+        &self.mass
+    }
+
     /// Advances `state` by one step; the constrained unknowns keep their values except those
     /// listed in `prescribed` as `(index, value at the end of the step)`.
     pub fn step(&self, state: &mut RodState, prescribed: &[(usize, f64)]) -> Result<StepReport> {
@@ -214,6 +220,7 @@ impl<'a> RodStepper<'a> {
             std::slice::from_mut(state),
             &[prescribed.to_vec()],
             rss.as_ref(),
+            None,
             &[lagged],
         )?;
         Ok(StepReport {

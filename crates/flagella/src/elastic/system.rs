@@ -16,12 +16,22 @@
 //!   between rods included) plus the rotlet drag of each edge's spin; one dense Newton system
 //!   over the unknowns of all rods (`sum_r (4 n_r + 3)`).
 //!
+//! * **Contact** (`contact = Some(model)`): the penalty energy `E_c` of every pair of edges
+//!   within reach ([`super::contact::assembly`]) joins `E = sum_r E_r + E_c`; its Hessian
+//!   couples the rods (and distant parts of one rod), so while any pair interacts the Newton
+//!   system is the dense one (with RFT the banded drag matrices placed in it), otherwise the
+//!   banded one as without contact. Each Newton update is scaled so that no node moves by
+//!   more than half the smallest rod radius ([`CONTACT_STEP_LIMIT`]): an iterate cannot jump
+//!   through another rod before the penalty, evaluated at every iterate, has seen it.
+//!
 //! The constrained unknowns (clamped first edges) take their prescribed values; the
 //! generalized force the constraints exert on each rod,
 //! `f_c = M a + R v + l + grad E - f` at the constrained rows, is returned with the drag of
 //! every node (the force on the fluid), so that the head feels `-f_c` (a force sensor at the
 //! clamp: thrust, and the motor's torque).
 
+use super::contact::assembly::{contact_terms, ContactTerms};
+use super::contact::ContactModel;
 use super::dynamics::RodStepper;
 use super::hydro_coupling::node_resistance;
 use super::rod::BANDWIDTH;
@@ -42,6 +52,8 @@ pub struct SystemReport {
     /// Generalized force of the constraints on each rod (zero at the free unknowns): N at
     /// node components, N m at edge angles.
     pub constraint_forces: Vec<Vec<f64>>,
+    /// Contact energy `E_c` at the end of the step (J; 0 without contact).
+    pub contact_energy: f64,
 }
 
 /// Several rods stepped together, each with its own [`RodStepper`] (rod, constraints,
@@ -52,7 +64,13 @@ pub struct RodSystem<'a> {
     pub steppers: Vec<RodStepper<'a>>,
     /// RSS options of the semi-implicit coupling; `None`: each rod's RFT drag.
     pub rss: Option<RssOptions>,
+    /// Rod-rod contact; `None`: the rods pass through each other.
+    pub contact: Option<ContactModel>,
 }
+
+/// With contact, the largest node displacement of one Newton update in units of the
+/// smallest rod radius.
+pub const CONTACT_STEP_LIMIT: f64 = 0.5;
 
 impl RodSystem<'_> {
     /// Advances every rod by one step; `prescribed[r]` lists `(unknown, value at the end of
@@ -60,7 +78,14 @@ impl RodSystem<'_> {
     pub fn step(&self, states: &mut [RodState], prescribed: &[Vec<(usize, f64)>]) -> Result<SystemReport> {
         let steppers: Vec<&RodStepper> = self.steppers.iter().collect();
         let lagged: Vec<Vec<f64>> = steppers.iter().map(|s| vec![0.0; s.rod.dof()]).collect();
-        newton_step(&steppers, states, prescribed, self.rss.as_ref(), &lagged)
+        newton_step(
+            &steppers,
+            states,
+            prescribed,
+            self.rss.as_ref(),
+            self.contact.as_ref(),
+            &lagged,
+        )
     }
 }
 
@@ -127,6 +152,7 @@ pub(super) fn newton_step(
     states: &mut [RodState],
     prescribed: &[Vec<(usize, f64)>],
     rss: Option<&RssOptions>,
+    contact: Option<&ContactModel>,
     lagged: &[Vec<f64>],
 ) -> Result<SystemReport> {
     let first = steppers[0];
@@ -176,12 +202,23 @@ pub(super) fn newton_step(
         let dq = qr[k] - q_n[r][k];
         s.mass[k] * (dq - dt * v_n[r][k]) / (dt * dt) + ddq[k] / dt + lagged[r][k] + g[k] - s.load[k]
     };
+    let rods: Vec<&super::ElasticRod> = steppers.iter().map(|s| s.rod).collect();
+    let contact_at = |q: &[Vec<f64>]| contact.map(|m| contact_terms(m, &rods, q, &off));
+    let limit = CONTACT_STEP_LIMIT
+        * steppers
+            .iter()
+            .map(|s| s.rod.material.radius)
+            .fold(f64::INFINITY, f64::min);
     for iteration in 1..=first.max_iterations {
+        let terms = contact_at(&q);
         let mut grads = Vec::with_capacity(steppers.len());
         let mut hessians = Vec::with_capacity(steppers.len());
         for (r, s) in steppers.iter().enumerate() {
             let c = states[r].config.moved_to(q[r].clone());
-            let (_, g, h) = s.rod.energy_gradient_hessian(&c);
+            let (_, mut g, h) = s.rod.energy_gradient_hessian(&c);
+            if let Some(t) = &terms {
+                g.iter_mut().zip(&t.gradient[r]).for_each(|(a, b)| *a += b);
+            }
             grads.push(g);
             hessians.push(h);
         }
@@ -209,32 +246,14 @@ pub(super) fn newton_step(
                 h.add(k, k, steppers[r].mass[k] / (dt * dt));
             }
         }
-        match &dense {
+        let coupled = terms.as_ref().filter(|t| !t.hessian.is_empty());
+        let local_dense = match (&dense, coupled) {
+            (None, Some(_)) => Some(banded_dense(&locals, &off, total)),
+            _ => None,
+        };
+        match dense.as_ref().or(local_dense.as_ref()) {
             Some(m) => {
-                let mut a = Mat::<f64>::zeros(total, total);
-                for i in 0..total {
-                    for j in 0..total {
-                        a[(i, j)] = m[(i, j)] / dt;
-                    }
-                }
-                for (r, h) in hessians.iter().enumerate() {
-                    let n = steppers[r].rod.dof();
-                    for i in 0..n {
-                        for j in i.saturating_sub(BANDWIDTH)..(i + BANDWIDTH + 1).min(n) {
-                            a[(off[r] + i, off[r] + j)] += h.get(i, j);
-                        }
-                    }
-                    for k in 0..n {
-                        if steppers[r].constraints.fixed[k] {
-                            let g = off[r] + k;
-                            for j in 0..total {
-                                a[(g, j)] = 0.0;
-                                a[(j, g)] = 0.0;
-                            }
-                            a[(g, g)] = 1.0;
-                        }
-                    }
-                }
+                let a = dense_jacobian(steppers, m, &hessians, coupled, &off, total, dt);
                 let lu = LuFactor::new(a, Par::Seq).map_err(|_| first.failure(time))?;
                 let flat: Vec<f64> = rhs.iter().flatten().cloned().collect();
                 let sol = lu.solve_vec(&flat);
@@ -262,6 +281,16 @@ pub(super) fn newton_step(
                 }
             }
         }
+        if contact.is_some() {
+            let largest = rhs
+                .iter()
+                .flat_map(|d| d.iter().enumerate().filter(|(k, _)| k % 4 != 3))
+                .fold(0.0f64, |m, (_, v)| m.max(v.abs()));
+            if largest > limit {
+                let scale = limit / largest;
+                rhs.iter_mut().flatten().for_each(|v| *v *= scale);
+            }
+        }
         let mut step_x = 0.0f64;
         let mut step_t = 0.0f64;
         for (qr, d) in q.iter_mut().zip(&rhs) {
@@ -278,12 +307,79 @@ pub(super) fn newton_step(
             return Err(first.failure(time));
         }
         if step_x < first.tolerance * edge && step_t < first.tolerance {
+            let terms = contact_at(&q);
             return Ok(finish(
-                steppers, states, q, &q_n, &drag_of, &residual, lagged, iteration, dt,
+                steppers,
+                states,
+                q,
+                &q_n,
+                Drag {
+                    of: &drag_of,
+                    residual: &residual,
+                    lagged,
+                },
+                terms.as_ref(),
+                iteration,
+                dt,
             ));
         }
     }
     Err(first.failure(time))
+}
+
+/// The local (banded) drag matrices of every rod placed in one dense stacked matrix.
+fn banded_dense(locals: &[super::BandedMatrix], off: &[usize], total: usize) -> Mat<f64> {
+    let mut m = Mat::<f64>::zeros(total, total);
+    for (l, &o) in locals.iter().zip(off) {
+        let n = l.dim();
+        for i in 0..n {
+            for j in i.saturating_sub(BANDWIDTH)..(i + BANDWIDTH + 1).min(n) {
+                m[(o + i, o + j)] = l.get(i, j);
+            }
+        }
+    }
+    m
+}
+
+/// The dense Newton matrix `M/dt^2 + R/dt + H + H_c` over the stacked unknowns (`hessians`
+/// already hold `M/dt^2`), with the constrained rows and columns replaced by the identity.
+fn dense_jacobian(
+    steppers: &[&RodStepper],
+    drag: &Mat<f64>,
+    hessians: &[super::BandedMatrix],
+    contact: Option<&ContactTerms>,
+    off: &[usize],
+    total: usize,
+    dt: f64,
+) -> Mat<f64> {
+    let mut a = Mat::<f64>::zeros(total, total);
+    for i in 0..total {
+        for j in 0..total {
+            a[(i, j)] = drag[(i, j)] / dt;
+        }
+    }
+    for (r, h) in hessians.iter().enumerate() {
+        let n = steppers[r].rod.dof();
+        for i in 0..n {
+            for j in i.saturating_sub(BANDWIDTH)..(i + BANDWIDTH + 1).min(n) {
+                a[(off[r] + i, off[r] + j)] += h.get(i, j);
+            }
+        }
+    }
+    for &(i, j, v) in contact.map_or(&[][..], |t| &t.hessian) {
+        a[(i, j)] += v;
+    }
+    for (r, s) in steppers.iter().enumerate() {
+        for k in (0..s.rod.dof()).filter(|&k| s.constraints.fixed[k]) {
+            let g = off[r] + k;
+            for j in 0..total {
+                a[(g, j)] = 0.0;
+                a[(j, g)] = 0.0;
+            }
+            a[(g, g)] = 1.0;
+        }
+    }
+    a
 }
 
 /// The drag of stacked increments, rod by rod.
@@ -291,20 +387,30 @@ type DragOf<'a> = &'a dyn Fn(&[Vec<f64>]) -> Vec<Vec<f64>>;
 /// The residual of rod `r` at unknowns, gradient, drag of the increment, row `k`.
 type Residual<'a> = &'a dyn Fn(usize, &[f64], &[f64], &[f64], usize) -> f64;
 
+/// The step's drag, residual and lagged forces, for [`finish`].
+struct Drag<'a> {
+    of: DragOf<'a>,
+    residual: Residual<'a>,
+    lagged: &'a [Vec<f64>],
+}
+
 /// Accepts the converged unknowns `q`: new states, the drag on the fluid and the constraint
 /// forces.
-#[allow(clippy::too_many_arguments)]
 fn finish(
     steppers: &[&RodStepper],
     states: &mut [RodState],
     q: Vec<Vec<f64>>,
     q_n: &[Vec<f64>],
-    drag_of: DragOf,
-    residual: Residual,
-    lagged: &[Vec<f64>],
+    drag: Drag,
+    contact: Option<&ContactTerms>,
     iterations: usize,
     dt: f64,
 ) -> SystemReport {
+    let Drag {
+        of: drag_of,
+        residual,
+        lagged,
+    } = drag;
     let dq: Vec<Vec<f64>> = q
         .iter()
         .zip(q_n)
@@ -315,7 +421,10 @@ fn finish(
     let mut constraint_forces = Vec::with_capacity(steppers.len());
     for (r, s) in steppers.iter().enumerate() {
         let config = states[r].config.moved_to(q[r].clone());
-        let (_, g, _) = s.rod.energy_gradient_hessian(&config);
+        let (_, mut g, _) = s.rod.energy_gradient_hessian(&config);
+        if let Some(t) = contact {
+            g.iter_mut().zip(&t.gradient[r]).for_each(|(a, b)| *a += b);
+        }
         constraint_forces.push(
             (0..s.rod.dof())
                 .map(|k| {
@@ -341,5 +450,6 @@ fn finish(
         iterations,
         fluid_forces,
         constraint_forces,
+        contact_energy: contact.map_or(0.0, |t| t.energy),
     }
 }

@@ -21,7 +21,9 @@
 //!
 //! * [`distance`]: segment-segment distance, generic over the number type.
 //! * [`broad_phase`]: candidate pairs from an R*-tree of inflated boxes.
+//! * [`assembly`]: the summed energy of several rods in the implicit step's unknowns.
 
+pub mod assembly;
 pub mod broad_phase;
 pub mod distance;
 
