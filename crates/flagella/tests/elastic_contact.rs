@@ -296,3 +296,100 @@ fn without_fluid_the_energy_never_increases_through_a_contact() {
     );
     assert!(last < initial, "{last}");
 }
+
+/// Two straight elastic rods (`shape = "rod"`, `E = 1 MPa`, `r = 1.58 mm`, 0.1 m) on the
+/// clamped head, 6 mm apart (`helix_radius` 2 mm: the bundling diameter 4 mm), bent towards each other by tip forces that would cross them
+/// (13.6 mm of free deflection each), RFT drag, 10 s; `contact` is the `[contact]` table.
+fn pushed_pair(contact: &str) -> String {
+    let rod = |x: f64, f: f64| {
+        format!(
+            "[[flagellum]]\nposition = [{x}, 0.0, 0.0215]\nomega = 0.0\nshape = \"rod\"\nlength = 0.1\nhelix_radius = 0.002\n\
+             [flagellum.elastic]\nyoungs_modulus = 1e6\ndensity = 1000.0\ntip_force = [{f}, 0.0, 0.0]\n"
+        )
+    };
+    format!(
+        "setup = \"clamped\"\nmodel = \"rft-gray-hancock\"\n[time]\ndt = 0.1\nduration = 10.0\nvtk_every = 0\n\
+         {contact}\n{}{}",
+        rod(0.003, -2e-4),
+        rod(-0.003, 2e-4)
+    )
+}
+
+fn run(source: &str) -> flagella::Result<flagella::dynamics::simulation::SimulationRun> {
+    let problem = flagella::config::RunConfig::from_toml(source)?.build()?;
+    problem.simulation().run(&mut |_, _| {})
+}
+
+#[test]
+fn a_run_with_contact_keeps_the_rods_apart_and_reports_gap_and_tips() {
+    let radius = 1.58e-3;
+    let with = run(&pushed_pair("[contact]\nenabled = true")).unwrap();
+    let table = with.timeseries();
+    let column = |name: &str| {
+        let k = table
+            .header
+            .iter()
+            .position(|h| h == name)
+            .unwrap_or_else(|| panic!("{name}"));
+        table.rows.iter().map(move |r| r[k])
+    };
+    let smallest = column("min_gap_m").fold(f64::INFINITY, f64::min);
+    let summary = with.summary_json();
+    println!(
+        "with contact: smallest gap {smallest:.4e} m, summary {}",
+        summary["min_gap_m"]
+    );
+    assert!(
+        smallest > -0.05 * radius && smallest < 0.05 * radius,
+        "{smallest}"
+    );
+    assert_eq!(summary["min_gap_m"].as_f64(), Some(smallest));
+    assert_eq!(summary["bundled"].as_bool(), Some(true));
+    // tip_separation_m is the distance of the tip columns.
+    let last = table.rows.last().unwrap();
+    let at = |name: &str| last[table.header.iter().position(|h| h == name).unwrap()];
+    let d = ((at("tip1_x_m") - at("tip2_x_m")).powi(2)
+        + (at("tip1_y_m") - at("tip2_y_m")).powi(2)
+        + (at("tip1_z_m") - at("tip2_z_m")).powi(2))
+    .sqrt();
+    assert!((at("tip_separation_m") - d).abs() <= 1e-15, "{d}");
+    assert!(d > 2.0 * radius * 0.95, "{d}");
+    // The same run without contact: the rods pass through each other.
+    let without = run(&pushed_pair("")).unwrap();
+    let gap = without.summary_json()["min_gap_m"].as_f64().unwrap();
+    println!("without contact: smallest gap {gap:.4e} m");
+    assert!(gap < -radius, "{gap}");
+}
+
+#[test]
+fn bad_contact_input_names_the_key_and_the_range() {
+    let expect = |contact: &str, field: &str, words: &str| {
+        let e = run(&pushed_pair(contact)).map(|_| ()).expect_err(contact);
+        assert_eq!(e.field(), Some(field), "{e}");
+        assert!(e.to_string().contains(words), "{e}");
+    };
+    expect(
+        "[contact]\nenabled = true\nstiffness = 0.0",
+        "contact.stiffness",
+        "> 0",
+    );
+    expect(
+        "[contact]\nenabled = true\nstiffness = -1.0",
+        "contact.stiffness",
+        "> 0",
+    );
+    expect(
+        "[contact]\nenabled = true\nwidth = 0.0",
+        "contact.width",
+        "(0, 1.5800e-3]",
+    );
+    expect(
+        "[contact]\nenabled = true\nwidth = 0.002",
+        "contact.width",
+        "(0, 1.5800e-3]",
+    );
+    let rigid = "setup = \"clamped\"\n[time]\ndt = 0.01\nduration = 0.02\n[contact]\nenabled = true";
+    let e = run(rigid).map(|_| ()).expect_err("rigid");
+    assert_eq!(e.field(), Some("contact.enabled"), "{e}");
+    assert!(run(&pushed_pair("[contact]\nenabled = true\nstiffnes = 1.0")).is_err());
+}

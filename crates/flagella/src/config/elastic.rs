@@ -183,3 +183,70 @@ pub fn elastic_flagella(tables: &[FlagellumConfig]) -> Result<Vec<ElasticFlagell
     }
     Ok(all.into_iter().flatten().collect())
 }
+
+/// The `[contact]` table: rod-rod contact of elastic flagella (docs/elastic.md, "Contact"),
+/// the penalty `E(g) = k/2 (w ln(1 + exp(-g/w)))^2` of
+/// [`crate::elastic::contact::ContactModel`].
+///
+/// ```toml
+/// [contact]
+/// enabled = true       # default false: the rods pass through each other
+/// stiffness = 4.7e3    # N/m, > 0; default E r (smallest modulus and radius of the rods)
+/// width = 1.58e-5      # m, in (0, r]; default r / 100
+/// ```
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
+#[serde(deny_unknown_fields, default)]
+pub struct ContactConfig {
+    /// Whether the rods touch (default false).
+    pub enabled: bool,
+    /// `k` (N/m); default `E r`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub stiffness: Option<f64>,
+    /// `w` (m); default `r / 100`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub width: Option<f64>,
+}
+
+/// The default width `w` of the penalty in units of the rod radius.
+pub const DEFAULT_CONTACT_WIDTH: f64 = 0.01;
+
+impl ContactConfig {
+    /// The contact model of `elastic` flagella, `None` when disabled. Defaults from the
+    /// smallest Young's modulus `E` and radius `r` of the rods: `k = E r` (a load `F` per
+    /// contact overlaps the rods by `F / (E r)`, a fraction `F / (E r^2)` of the radius: small
+    /// while the load is small against the force `E r^2` that would flatten the section) and
+    /// `w = r / 100`.
+    pub fn model(
+        &self,
+        elastic: &[ElasticFlagellum],
+    ) -> Result<Option<crate::elastic::contact::ContactModel>> {
+        if !self.enabled {
+            return Ok(None);
+        }
+        if elastic.is_empty() {
+            return Err(FlagellaError::invalid(
+                "contact.enabled",
+                "true",
+                "contact acts between elastic flagella: give [flagellum.elastic] or set enabled = false",
+            ));
+        }
+        let modulus = elastic
+            .iter()
+            .map(|e| e.material.youngs_modulus)
+            .fold(f64::INFINITY, f64::min);
+        let radius = elastic
+            .iter()
+            .map(|e| e.material.radius)
+            .fold(f64::INFINITY, f64::min);
+        let stiffness = self.stiffness.unwrap_or(modulus * radius);
+        let width = self.width.unwrap_or(DEFAULT_CONTACT_WIDTH * radius);
+        if !(width.is_finite() && width > 0.0 && width <= radius) {
+            return Err(FlagellaError::invalid(
+                "contact.width",
+                width,
+                format!("in (0, {radius:.4e}] m (0 < w <= the smallest filament_radius)"),
+            ));
+        }
+        crate::elastic::contact::ContactModel::new(stiffness, width).map(Some)
+    }
+}

@@ -19,7 +19,7 @@ pub use run_wall::{check_clearance, initial_pose};
 
 pub use body::{BodyConfig, BodyShapeName, WallConfig, DEFAULT_EPSILON_OVER_CELL, DEFAULT_RESOLUTION};
 pub use control::{ControlConfig, ControlProblem, ControlSection, ControllerName};
-pub use elastic::{elastic_flagella, ElasticConfig, FlagellumShapeName};
+pub use elastic::{elastic_flagella, ContactConfig, ElasticConfig, FlagellumShapeName};
 pub use hydro::{
     DiscretizationConfig, FilamentConfig, FluidConfig, ModelName, ResistanceConfig, ResistanceProblem,
 };

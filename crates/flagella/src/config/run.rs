@@ -146,6 +146,9 @@ pub struct RunConfig {
     /// A no-slip plane wall, inertial frame (docs/bodies.md).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub wall: Option<super::WallConfig>,
+    /// Rod-rod contact of elastic flagella (docs/elastic.md).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub contact: Option<super::ContactConfig>,
 }
 
 pub use crate::dynamics::simulation::Setup;
@@ -188,6 +191,8 @@ pub struct RunProblem {
     pub elastic: Vec<crate::elastic::ElasticFlagellum>,
     /// A no-slip plane wall, inertial frame.
     pub wall: Option<crate::hydro::wall::Wall>,
+    /// Rod-rod contact (`[contact]`), `None` when off.
+    pub contact: Option<crate::elastic::contact::ContactModel>,
 }
 
 impl RunConfig {
@@ -372,6 +377,10 @@ impl RunConfig {
             SetupName::Clamped => Setup::Clamped,
         };
         let elastic = super::elastic::elastic_flagella(&self.flagellum)?;
+        let contact = match &self.contact {
+            Some(c) => c.model(&elastic)?,
+            None => None,
+        };
         let model = self.discretization.model(self.model)?;
         let wall = self.wall.as_ref().map(|w| w.wall()).transpose()?;
         if robot.head.is_surface() || wall.is_some() {
@@ -396,6 +405,7 @@ impl RunConfig {
             vtk_every: self.time.vtk_every,
             setup,
             elastic,
+            contact,
         })
     }
 }
@@ -416,6 +426,7 @@ impl RunProblem {
             frame_every: self.vtk_every,
             elastic: self.elastic.clone(),
             wall: self.wall,
+            contact: self.contact,
         }
     }
 }

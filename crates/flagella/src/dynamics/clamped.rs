@@ -20,6 +20,9 @@ pub struct ClampedSample {
     pub torque: Vec<Vec3>,
     /// Tip (free end) of each elastic flagellum, lab frame (m); empty for rigid flagella.
     pub tips: Vec<Vec3>,
+    /// Elastic flagella: the smallest surface gap between two rods (m; negative: overlap),
+    /// `None` for rigid flagella or a single rod.
+    pub min_gap: Option<f64>,
 }
 
 /// Output of a clamped run.
@@ -83,6 +86,7 @@ impl ClampedModel {
                     force: l.force,
                     torque: l.torque,
                     tips: Vec::new(),
+                    min_gap: None,
                 });
             }
             if frame_every > 0 && (n % frame_every == 0 || n == steps) {

@@ -52,6 +52,8 @@ pub struct ElasticModel {
     pub spin: SpinSchedule,
     /// Time stepping (`dt` is the rods' implicit step).
     pub time: TimeStepping,
+    /// Rod-rod contact, `None`: off.
+    pub contact: Option<crate::elastic::contact::ContactModel>,
 }
 
 /// The rods of a run and their evolving states.
@@ -232,6 +234,7 @@ impl ElasticModel {
             force: force.to_vec(),
             torque: torque.to_vec(),
             tips: rods.tips(),
+            min_gap: rods.min_gap(),
         }
     }
 
@@ -292,6 +295,14 @@ impl ElasticRods {
             .collect()
     }
 
+    /// The smallest surface gap between two different rods (m; negative: overlap), `None`
+    /// for a single rod.
+    pub fn min_gap(&self) -> Option<f64> {
+        let rods: Vec<&ElasticRod> = self.rods.iter().collect();
+        let q: Vec<&[f64]> = self.states.iter().map(|s| s.config.q.as_slice()).collect();
+        crate::elastic::contact::assembly::min_gap_between(&rods, &q)
+    }
+
     /// The clamped unknowns of rod `r` at the end of a step to the head `pose` with its motor
     /// turned by `turned`: the first edge's nodes carried by the head, and the material angle
     /// that puts `m1` on the body-frame director turned by `-turned` about the edge (the
@@ -350,7 +361,7 @@ impl ElasticRods {
         RodSystem {
             steppers,
             rss,
-            contact: None,
+            contact: model.contact,
         }
         .step(&mut self.states, &prescribed)
     }

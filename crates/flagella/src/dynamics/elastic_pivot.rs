@@ -162,6 +162,7 @@ impl ElasticPivot {
             torque_approx_y: self.pivot.approximate_torque_y(force),
             damping: self.head_damping(),
             tips: rods.tips(),
+            min_gap: rods.min_gap(),
         }
     }
 

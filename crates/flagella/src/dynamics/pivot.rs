@@ -73,6 +73,9 @@ pub struct PivotSample {
     /// Tip (free end) of each elastic flagellum, lab frame (origin at the pivot; m); empty
     /// for rigid flagella.
     pub tips: Vec<Vec3>,
+    /// Elastic flagella: the smallest surface gap between two rods (m; negative: overlap),
+    /// `None` for rigid flagella or a single rod.
+    pub min_gap: Option<f64>,
 }
 
 /// The pivot model assembled from its parts.
@@ -323,6 +326,7 @@ impl PivotModel {
             torque: l.torque,
             damping: coefficients.damping,
             tips: Vec::new(),
+            min_gap: None,
         }
     }
 

@@ -75,6 +75,8 @@ pub struct Simulation {
     pub elastic: Vec<ElasticFlagellum>,
     /// A no-slip plane wall, inertial frame (`[wall]`; docs/bodies.md).
     pub wall: Option<crate::hydro::wall::Wall>,
+    /// Rod-rod contact of elastic flagella (`[contact]`; docs/elastic.md), `None`: off.
+    pub contact: Option<crate::elastic::contact::ContactModel>,
 }
 
 /// What a run produced.
@@ -164,6 +166,7 @@ impl Simulation {
             frame_every: 0,
             elastic: Vec::new(),
             wall: None,
+            contact: None,
         }
     }
 
@@ -326,7 +329,17 @@ impl Simulation {
             segment_length: self.segment_length,
             spin: self.spin.clone(),
             time: self.time,
+            contact: self.contact,
         }
+    }
+
+    /// The helix diameter `2 R` of flagellum 1 (m): the tip separation below which two
+    /// flagella count as bundled.
+    fn helix_diameter(&self) -> f64 {
+        self.robot
+            .flagella
+            .first()
+            .map_or(0.0, |f| 2.0 * f.design.helix_radius)
     }
 
     /// Runs a simulation with elastic flagella.
@@ -335,7 +348,10 @@ impl Simulation {
             Setup::Clamped => {
                 let model = self.elastic_model();
                 let run = model.simulate_clamped(self.frame_every, progress)?;
-                let summary = summary::clamped_summary(self.info(), &run, self.reynolds());
+                let mut summary = summary::clamped_summary(self.info(), &run, self.reynolds());
+                let samples = run.samples.iter().map(|s| (s.time, s.min_gap, s.tips.as_slice()));
+                (summary.min_gap, summary.bundled) =
+                    summary::rod_pair_summary(samples, self.helix_diameter());
                 Ok(SimulationRun::Clamped { run, summary })
             }
             Setup::Pivot(setup) => {
@@ -351,6 +367,9 @@ impl Simulation {
                 let mut summary =
                     summary::pivot_summary(self.info(), &model.pivot, &mut direct, &run, self.reynolds())?;
                 summary::elastic_pivot_averages(&mut summary, &model.pivot, &run);
+                let samples = run.samples.iter().map(|s| (s.time, s.min_gap, s.tips.as_slice()));
+                (summary.min_gap, summary.bundled) =
+                    summary::rod_pair_summary(samples, self.helix_diameter());
                 Ok(SimulationRun::Pivot { run, summary })
             }
             Setup::Free(_) => Err(crate::FlagellaError::invalid(

@@ -126,6 +126,14 @@ pub struct PivotSummary {
     /// Elastic flagella: the tip of each at the end of the run, lab frame (m).
     #[serde(rename = "final_tip_position_m", skip_serializing_if = "Option::is_none")]
     pub final_tip_position: Option<Vec<[f64; 3]>>,
+    /// Two or more elastic rods: the smallest surface gap between two rods over the run
+    /// (m; negative: overlap).
+    #[serde(rename = "min_gap_m", skip_serializing_if = "Option::is_none")]
+    pub min_gap: Option<f64>,
+    /// Two or more elastic rods: whether the tips of flagella 1 and 2 stay closer than the
+    /// helix diameter `2 R` of flagellum 1 over the last quarter of the run.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub bundled: Option<bool>,
 }
 
 /// The samples of the last `window` seconds.
@@ -214,6 +222,8 @@ pub fn pivot_summary(
         pivot_point_m: [model.setup.pivot.x, model.setup.pivot.y, model.setup.pivot.z],
         condition_estimate_1norm: condition,
         final_tip_position: final_tips(samples.last().map(|s| s.tips.as_slice())),
+        min_gap: None,
+        bundled: None,
     })
 }
 
@@ -331,6 +341,33 @@ fn path_length(points: impl Iterator<Item = Vec3>) -> f64 {
     total
 }
 
+/// The distance (m) between the tips of flagella 1 and 2, `None` with fewer than two tips.
+pub fn tip_separation(tips: &[Vec3]) -> Option<f64> {
+    match tips {
+        [a, b, ..] => Some((a - b).norm()),
+        _ => None,
+    }
+}
+
+/// `min_gap_m` and `bundled` of a run of two or more elastic rods from its samples
+/// `(time, min_gap, tips)`: the smallest gap over the run, and whether the tip separation
+/// stays below `diameter` (m) at every sample of the last quarter of the run; `(None, None)`
+/// for rigid flagella or a single rod.
+pub fn rod_pair_summary<'a>(
+    samples: impl Iterator<Item = (f64, Option<f64>, &'a [Vec3])> + Clone,
+    diameter: f64,
+) -> (Option<f64>, Option<bool>) {
+    let end = samples.clone().map(|s| s.0).fold(0.0, f64::max);
+    let min_gap = samples.clone().filter_map(|s| s.1).reduce(f64::min);
+    if min_gap.is_none() {
+        return (None, None);
+    }
+    let bundled = samples
+        .filter(|s| s.0 >= 0.75 * end)
+        .all(|s| tip_separation(s.2).is_some_and(|d| d < diameter));
+    (min_gap, Some(bundled))
+}
+
 /// The tips of the last sample (elastic flagella), `None` for rigid flagella.
 fn final_tips(tips: Option<&[Vec3]>) -> Option<Vec<[f64; 3]>> {
     tips.filter(|t| !t.is_empty())
@@ -362,6 +399,14 @@ pub struct ClampedSummary {
     /// Elastic flagella: the tip of each at the end of the run, lab frame (m).
     #[serde(rename = "final_tip_position_m", skip_serializing_if = "Option::is_none")]
     pub final_tip_position: Option<Vec<[f64; 3]>>,
+    /// Two or more elastic rods: the smallest surface gap between two rods over the run
+    /// (m; negative: overlap).
+    #[serde(rename = "min_gap_m", skip_serializing_if = "Option::is_none")]
+    pub min_gap: Option<f64>,
+    /// Two or more elastic rods: whether the tips of flagella 1 and 2 stay closer than the
+    /// helix diameter `2 R` of flagellum 1 over the last quarter of the run.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub bundled: Option<bool>,
 }
 
 /// Summarises a clamped run.
@@ -387,5 +432,7 @@ pub fn clamped_summary(info: RunInfo, run: &ClampedRun, reynolds: ReynoldsNumber
         reynolds,
         fluid_inertia: "neglected (Stokes flow); see reynolds",
         final_tip_position: final_tips(run.samples.last().map(|s| s.tips.as_slice())),
+        min_gap: None,
+        bundled: None,
     }
 }

@@ -73,6 +73,8 @@ pub fn pivot(run: &PivotRun) -> Table {
     header.extend(vector_columns("torque_", "N_m"));
     header.extend(["torque_approx_y_N_m".to_string(), "damping_N_m_s".to_string()]);
     header.extend(tip_columns(run.samples.first().map_or(0, |s| s.tips.len())));
+    let rods = run.samples.first().is_some_and(|s| s.min_gap.is_some());
+    header.extend(rod_pair_columns(rods));
     let mut table = Table::new(header);
     for s in &run.samples {
         let total = s.torque.iter().fold(Vec3::zeros(), |a, t| a + t);
@@ -81,6 +83,7 @@ pub fn pivot(run: &PivotRun) -> Table {
         push_loads(&mut row, &s.force, &s.torque);
         row.extend([total.x, s.torque_y, total.z, s.torque_approx_y, s.damping]);
         s.tips.iter().for_each(|t| row.extend(t.iter()));
+        push_rod_pair(&mut row, rods, s.min_gap, &s.tips);
         table.push(row);
     }
     table
@@ -124,6 +127,8 @@ pub fn clamped(run: &ClampedRun) -> Table {
     header.extend(vector_columns("force_", "N"));
     header.extend(vector_columns("torque_", "N_m"));
     header.extend(tip_columns(run.samples.first().map_or(0, |s| s.tips.len())));
+    let rods = run.samples.first().is_some_and(|s| s.min_gap.is_some());
+    header.extend(rod_pair_columns(rods));
     let mut table = Table::new(header);
     for s in &run.samples {
         let mut row = vec![s.time];
@@ -132,7 +137,25 @@ pub fn clamped(run: &ClampedRun) -> Table {
         row.extend(s.force.iter().fold(Vec3::zeros(), |a, f| a + f).iter());
         row.extend(s.torque.iter().fold(Vec3::zeros(), |a, t| a + t).iter());
         s.tips.iter().for_each(|t| row.extend(t.iter()));
+        push_rod_pair(&mut row, rods, s.min_gap, &s.tips);
         table.push(row);
     }
     table
+}
+
+/// Elastic runs with two or more rods: `min_gap_m` (the smallest surface gap between two
+/// rods; negative: overlap) and `tip_separation_m` (between the tips of flagella 1 and 2).
+fn rod_pair_columns(rods: bool) -> Vec<String> {
+    if rods {
+        vec!["min_gap_m".into(), "tip_separation_m".into()]
+    } else {
+        Vec::new()
+    }
+}
+
+fn push_rod_pair(row: &mut Vec<f64>, rods: bool, min_gap: Option<f64>, tips: &[Vec3]) {
+    if rods {
+        row.push(min_gap.unwrap_or(f64::NAN));
+        row.push(crate::dynamics::summary::tip_separation(tips).unwrap_or(f64::NAN));
+    }
 }
