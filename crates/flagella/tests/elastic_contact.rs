@@ -393,3 +393,41 @@ fn bad_contact_input_names_the_key_and_the_range() {
     assert_eq!(e.field(), Some("contact.enabled"), "{e}");
     assert!(run(&pushed_pair("[contact]\nenabled = true\nstiffnes = 1.0")).is_err());
 }
+
+/// `examples/{name}` with its duration replaced by `duration` (s).
+fn example(name: &str, duration: f64) -> String {
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../../examples")
+        .join(name);
+    let text = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    text.lines()
+        .map(|l| {
+            if l.starts_with("duration = ") {
+                format!("duration = {duration}")
+            } else {
+                l.to_string()
+            }
+        })
+        .collect::<Vec<_>>()
+        .join("\n")
+}
+
+#[test]
+fn the_bundling_and_flexible_robot_examples_run_shortened() {
+    // The full runs are recorded in docs/elastic.md ("Bundling"); here their first steps.
+    for (name, duration, radius) in [
+        ("bundling.toml", 0.5, 1e-3),
+        ("bundling_counter.toml", 0.5, 1e-3),
+        ("flexible_robot.toml", 0.02, 1.58e-3),
+    ] {
+        let out = run(&example(name, duration)).unwrap_or_else(|e| panic!("{name}: {e}"));
+        let summary = out.summary_json();
+        let gap = summary["min_gap_m"].as_f64().unwrap();
+        println!(
+            "{name}, {duration} s: min_gap_m {gap:.4e}, bundled {}",
+            summary["bundled"]
+        );
+        assert!(gap >= -0.05 * radius, "{name}: {gap}");
+        assert!(summary["bundled"].is_boolean(), "{name}");
+    }
+}
