@@ -64,20 +64,6 @@ fn centre_height(state: &RodState) -> f64 {
     0.5 * (n[SEGMENTS / 2].z + n[SEGMENTS / 2 + 1].z)
 }
 
-/// The gap `g` at which the penalty pushes with `force` (bisection of the monotone force law).
-fn gap_of_force(model: &ContactModel, force: f64) -> f64 {
-    let (mut lo, mut hi) = (-RADIUS, RADIUS);
-    for _ in 0..200 {
-        let mid = 0.5 * (lo + hi);
-        if model.force_of_gap(mid) > force {
-            lo = mid;
-        } else {
-            hi = mid;
-        }
-    }
-    0.5 * (lo + hi)
-}
-
 #[test]
 fn rods_pressed_together_stop_at_contact_carrying_the_load() {
     // k = E r (the default), w = r / 1000: F / (k w) = 10, the quadratic branch.
@@ -129,7 +115,7 @@ fn rods_pressed_together_stop_at_contact_carrying_the_load() {
         )
     });
     let gap = terms.min_gap.unwrap();
-    let expected = gap_of_force(&model, force);
+    let expected = model.gap_of_force(force, RADIUS);
     println!(
         "contact force on the upper rod {on_b:?} N (load {force} N), gap {gap:.6e} m, force law root {expected:.6e} m, -F/k = {:.3e} m",
         -force / model.stiffness

@@ -211,7 +211,7 @@ fn a_cantilever_under_its_tip_force_deflects_f_l3_over_3ei() {
     };
     let ei = 1e6 * PI * 1e-12 / 4.0;
     let expected = force * 0.1f64.powi(3) / (3.0 * ei);
-    let tip = summary.final_tip_position.unwrap()[0];
+    let tip = summary.rods.final_tip_position.unwrap()[0];
     println!("tip deflection {:.6e} m, F L^3/(3 EI) = {expected:.6e} m", tip[0]);
     assert!((tip[0] / expected - 1.0).abs() < 1e-2);
     assert!((tip[2] - (0.0215 + 0.1)).abs() < 1e-2 * 0.1);

@@ -10,6 +10,7 @@ mod bodies;
 mod config_errors;
 mod config_fuzz;
 mod control;
+mod elastic_contact;
 mod elastic_dynamics;
 mod elastic_energies;
 mod elastic_modulus;

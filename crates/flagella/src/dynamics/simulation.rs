@@ -350,7 +350,7 @@ impl Simulation {
                 let run = model.simulate_clamped(self.frame_every, progress)?;
                 let mut summary = summary::clamped_summary(self.info(), &run, self.reynolds());
                 let samples = run.samples.iter().map(|s| (s.time, s.min_gap, s.tips.as_slice()));
-                (summary.min_gap, summary.bundled) =
+                (summary.rods.min_gap, summary.rods.bundled) =
                     summary::rod_pair_summary(samples, self.helix_diameter());
                 Ok(SimulationRun::Clamped { run, summary })
             }
@@ -368,7 +368,7 @@ impl Simulation {
                     summary::pivot_summary(self.info(), &model.pivot, &mut direct, &run, self.reynolds())?;
                 summary::elastic_pivot_averages(&mut summary, &model.pivot, &run);
                 let samples = run.samples.iter().map(|s| (s.time, s.min_gap, s.tips.as_slice()));
-                (summary.min_gap, summary.bundled) =
+                (summary.rods.min_gap, summary.rods.bundled) =
                     summary::rod_pair_summary(samples, self.helix_diameter());
                 Ok(SimulationRun::Pivot { run, summary })
             }

@@ -59,6 +59,23 @@ impl RunInfo {
     }
 }
 
+/// What elastic flagella add to a pivot or clamped summary; every key is absent for rigid
+/// flagella (and the gap and bundling ones for fewer than two rods).
+#[derive(Debug, Clone, Default, PartialEq, Serialize)]
+pub struct RodSummary {
+    /// Elastic flagella: the tip of each at the end of the run, lab frame (m).
+    #[serde(rename = "final_tip_position_m", skip_serializing_if = "Option::is_none")]
+    pub final_tip_position: Option<Vec<[f64; 3]>>,
+    /// Two or more elastic rods: the smallest surface gap between two rods over the run
+    /// (m; negative: overlap).
+    #[serde(rename = "min_gap_m", skip_serializing_if = "Option::is_none")]
+    pub min_gap: Option<f64>,
+    /// Two or more elastic rods: whether the tips of flagella 1 and 2 stay closer than the
+    /// helix diameter `2 R` of flagellum 1 over the last quarter of the run.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub bundled: Option<bool>,
+}
+
 /// Summary of a pivot run.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct PivotSummary {
@@ -123,17 +140,9 @@ pub struct PivotSummary {
     pub pivot_point_m: [f64; 3],
     /// Estimated 1-norm condition number of the RSS system at the initial phases.
     pub condition_estimate_1norm: Option<f64>,
-    /// Elastic flagella: the tip of each at the end of the run, lab frame (m).
-    #[serde(rename = "final_tip_position_m", skip_serializing_if = "Option::is_none")]
-    pub final_tip_position: Option<Vec<[f64; 3]>>,
-    /// Two or more elastic rods: the smallest surface gap between two rods over the run
-    /// (m; negative: overlap).
-    #[serde(rename = "min_gap_m", skip_serializing_if = "Option::is_none")]
-    pub min_gap: Option<f64>,
-    /// Two or more elastic rods: whether the tips of flagella 1 and 2 stay closer than the
-    /// helix diameter `2 R` of flagellum 1 over the last quarter of the run.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub bundled: Option<bool>,
+    /// Elastic flagella: tips, gaps and bundling (keys absent for rigid flagella).
+    #[serde(flatten)]
+    pub rods: RodSummary,
 }
 
 /// The samples of the last `window` seconds.
@@ -221,9 +230,11 @@ pub fn pivot_summary(
         fluid_inertia: "neglected (Stokes flow); see reynolds",
         pivot_point_m: [model.setup.pivot.x, model.setup.pivot.y, model.setup.pivot.z],
         condition_estimate_1norm: condition,
-        final_tip_position: final_tips(samples.last().map(|s| s.tips.as_slice())),
-        min_gap: None,
-        bundled: None,
+        rods: RodSummary {
+            final_tip_position: final_tips(samples.last().map(|s| s.tips.as_slice())),
+            min_gap: None,
+            bundled: None,
+        },
     })
 }
 
@@ -396,17 +407,9 @@ pub struct ClampedSummary {
     pub reynolds: ReynoldsNumbers,
     /// A reminder that fluid inertia is neglected.
     pub fluid_inertia: &'static str,
-    /// Elastic flagella: the tip of each at the end of the run, lab frame (m).
-    #[serde(rename = "final_tip_position_m", skip_serializing_if = "Option::is_none")]
-    pub final_tip_position: Option<Vec<[f64; 3]>>,
-    /// Two or more elastic rods: the smallest surface gap between two rods over the run
-    /// (m; negative: overlap).
-    #[serde(rename = "min_gap_m", skip_serializing_if = "Option::is_none")]
-    pub min_gap: Option<f64>,
-    /// Two or more elastic rods: whether the tips of flagella 1 and 2 stay closer than the
-    /// helix diameter `2 R` of flagellum 1 over the last quarter of the run.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub bundled: Option<bool>,
+    /// Elastic flagella: tips, gaps and bundling (keys absent for rigid flagella).
+    #[serde(flatten)]
+    pub rods: RodSummary,
 }
 
 /// Summarises a clamped run.
@@ -431,8 +434,10 @@ pub fn clamped_summary(info: RunInfo, run: &ClampedRun, reynolds: ReynoldsNumber
             .collect(),
         reynolds,
         fluid_inertia: "neglected (Stokes flow); see reynolds",
-        final_tip_position: final_tips(run.samples.last().map(|s| s.tips.as_slice())),
-        min_gap: None,
-        bundled: None,
+        rods: RodSummary {
+            final_tip_position: final_tips(run.samples.last().map(|s| s.tips.as_slice())),
+            min_gap: None,
+            bundled: None,
+        },
     }
 }

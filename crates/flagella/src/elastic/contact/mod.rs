@@ -121,6 +121,22 @@ impl ContactModel {
         self.stiffness * self.width * softplus * logistic
     }
 
+    /// The gap (m) at which the penalty pushes with `force` (N > 0): the root of the monotone
+    /// [`force_of_gap`](Self::force_of_gap) by bisection within `[-span, span]` (a bracket
+    /// that holds it, e.g. the rod radius), to round-off.
+    pub fn gap_of_force(&self, force: f64, span: f64) -> f64 {
+        let (mut lo, mut hi) = (-span, span);
+        for _ in 0..200 {
+            let mid = 0.5 * (lo + hi);
+            if self.force_of_gap(mid) > force {
+                lo = mid;
+            } else {
+                hi = mid;
+            }
+        }
+        0.5 * (lo + hi)
+    }
+
     /// The contact of segments `i` and `j`, or `None` when their gap exceeds the cutoff.
     pub fn pair(&self, segments: &[ContactSegment], i: usize, j: usize) -> Option<PairContact> {
         let (a, b) = (&segments[i], &segments[j]);

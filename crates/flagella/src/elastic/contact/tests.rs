@@ -198,16 +198,8 @@ fn crossed_rods_pressed_together_stop_at_contact_with_the_applied_force() {
     );
     assert_eq!(active, 1, "only the crossing pair is within the cutoff");
     // The gap solves force_of_gap(g) = F (bisection, independent of Newton).
-    let (mut lo, mut hi) = (-1e-3, 1e-3);
-    for _ in 0..200 {
-        let mid = 0.5 * (lo + hi);
-        if model.force_of_gap(mid) > force {
-            lo = mid;
-        } else {
-            hi = mid;
-        }
-    }
-    assert!((gap - lo).abs() < 1e-12, "gap {gap} vs {lo}");
+    let expected = model.gap_of_force(force, 1e-3);
+    assert!((gap - expected).abs() < 1e-12, "gap {gap} vs {expected}");
     // Within the stated tolerance of contact: |g| <= F / k + w.
     assert!(gap.abs() <= force / model.stiffness + model.width, "gap {gap}");
 }
