@@ -7,7 +7,7 @@
 //! `--only` takes a comma-separated list of figure names
 //! ([`figure_names`](flagella::studies::figures::figure_names): the twelve figures,
 //! `fig5cd_inset_force_ratio`, `reachable_directions`, `elastic_modulus` and
-//! `elastic_modulus_deformation`); only those figures' files are written, and a partial run
+//! `elastic_modulus_deformation`, `head_wall_drag`); only those figures' files are written, and a partial run
 //! writes `report_<names>.md` and `figures_<names>.json`, the names in output order joined
 //! by `+`, beside (not over) the full set's. The parameter grids run on the sweep engine
 //! with their point files under `DIR/grids/<group>/<grid>/`, so an interrupted run resumes
@@ -19,6 +19,7 @@ mod fig5;
 mod fig6;
 mod fig7;
 mod fig_rss;
+mod head;
 mod reachable;
 
 use crate::output::{write_json, Report};
@@ -141,6 +142,7 @@ fn write(data: &GroupData, figures: &[&str], out: &Path) -> Result<()> {
         GroupData::Fig7(f) => fig7::write(f, figures, out),
         GroupData::Reachable(f) => reachable::write(f, out),
         GroupData::Elastic(f) => elastic::write(f, figures, out),
+        GroupData::HeadWall(f) => head::write(f, out),
     }
 }
 

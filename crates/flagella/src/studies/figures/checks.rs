@@ -28,8 +28,11 @@
 
 use serde::Serialize;
 
+mod head;
 mod loads;
 mod pitch;
+
+pub use head::{fitted_factor_check, head_checks};
 
 pub use loads::{
     approximate_torque_check, fig4_checks, infinite_distance_check, inset_check, map_checks,

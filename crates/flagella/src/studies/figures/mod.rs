@@ -13,6 +13,7 @@
 //! | `fig7` | [`fig7`] | thrust against `omega` with the fitted slopes; the controlled pitch |
 //! | `reachable` | [`reachable`] | the directions the free swimmer can turn to and hold, and the time to reach each (beyond the paper: its future work) |
 //! | `elastic` | [`elastic_modulus`](mod@elastic_modulus) | elastic flagella over Young's modulus and motor speed: thrust, steady pitch, deformation (beyond the paper: its future work) |
+//! | `head` | [`head_wall`](mod@head_wall) | the head drag factors the full model predicts (the fitted `C_t`, `C_r`), free and near a tank wall, and how head and wall change thrust, turnover torque, steady pitch and free speed |
 //!
 //! [`checks`] turns the data into verdicts on the paper's claims, [`report`] renders
 //! `report.md` from the data and the checks; [`grid`] runs the parameter grids on the sweep
@@ -54,6 +55,7 @@ pub mod fig6;
 pub mod fig7;
 pub mod fig_rss;
 pub mod grid;
+pub mod head_wall;
 pub mod pivot;
 pub mod reachable;
 pub mod report;
@@ -69,6 +71,7 @@ pub use fig7::{fig7_control, Fig7Control, PAPER_CONTROL_RPM};
 pub use fig_rss::{fig_rss_forces, FigRssForces};
 pub(crate) use grid::outputs;
 pub use grid::{column, Grid, GridEvaluator, GridRunner};
+pub use head_wall::{head_wall_drag, HeadWallDrag, HeadWallRequest};
 pub use pivot::PitchRun;
 pub use reachable::{reachable_directions, ReachableDirections};
 pub use set::{produce, GroupData, Selection};
@@ -183,7 +186,7 @@ pub struct Group {
 }
 
 /// Every figure group, in output order.
-pub const GROUPS: [Group; 8] = [
+pub const GROUPS: [Group; 9] = [
     Group {
         name: "fig4",
         figures: &["fig4_modes"],
@@ -225,6 +228,10 @@ pub const GROUPS: [Group; 8] = [
     Group {
         name: "elastic",
         figures: &[elastic_modulus::NAME, elastic_modulus::DEFORMATION],
+    },
+    Group {
+        name: "head",
+        figures: &[head_wall::NAME],
     },
 ];
 

@@ -12,6 +12,7 @@ use super::{FigureContext, GroupData};
 use crate::hydro::{HydroModel, Regularization};
 use std::fmt::Write as _;
 
+mod head;
 mod loads;
 mod pitch;
 
@@ -161,6 +162,7 @@ pub fn section(data: &GroupData, figures: &[&str], ctx: &FigureContext, checks: 
         GroupData::Fig7(f) => pitch::fig7(f, checks),
         GroupData::Reachable(f) => f.section(checks),
         GroupData::Elastic(f) => f.section(checks),
+        GroupData::HeadWall(f) => head::section(f, checks),
     }
 }
 

@@ -124,6 +124,8 @@ pub enum GroupData {
     Reachable(super::ReachableDirections),
     /// `elastic`.
     Elastic(super::ElasticModulus),
+    /// `head`.
+    HeadWall(super::HeadWallDrag),
 }
 
 /// Computes the data of `group` for its selected `figures` with the requests of the paper's
@@ -171,6 +173,7 @@ pub fn produce(
             segment_length: ctx.segment_length,
             ..super::ElasticModulusRequest::default()
         })?),
+        "head" => GroupData::HeadWall(super::head_wall_drag(ctx, &super::HeadWallRequest::default())?),
         other => return Err(FlagellaError::invalid("group", other, "not a figure group")),
     })
 }
@@ -199,6 +202,7 @@ impl GroupData {
             GroupData::Fig7(f) => json(serde_json::to_value(f.summary())),
             GroupData::Reachable(f) => json(serde_json::to_value(f.summary())),
             GroupData::Elastic(f) => json(serde_json::to_value(f.summary())),
+            GroupData::HeadWall(f) => json(serde_json::to_value(f.summary())),
         }
     }
 
@@ -217,6 +221,7 @@ impl GroupData {
             GroupData::Fig7(f) => checks::fig7_checks(f),
             GroupData::Reachable(f) => f.checks(),
             GroupData::Elastic(f) => f.checks(),
+            GroupData::HeadWall(f) => checks::head_checks(f),
         }
     }
 
@@ -233,7 +238,7 @@ mod tests {
     #[test]
     fn selections_parse_lists_and_refuse_unknown_names() {
         let all = Selection::all();
-        assert!(all.is_all() && all.names().len() == 16);
+        assert!(all.is_all() && all.names().len() == 17);
         let s = Selection::parse("fig6b_steady_vs_omega, fig4_modes,fig4_modes").unwrap();
         assert_eq!(s.names(), ["fig4_modes", "fig6b_steady_vs_omega"]);
         assert_eq!(s.label(), "fig4_modes+fig6b_steady_vs_omega");
@@ -242,7 +247,7 @@ mod tests {
         let long = Selection::parse(&figure_names()[1..].join(",")).unwrap();
         assert_eq!(
             long.label(),
-            "fig5ab+fig5cd+fig6+fig_rss_a2_forces+fig7+reachable_directions+elastic"
+            "fig5ab+fig5cd+fig6+fig_rss_a2_forces+fig7+reachable_directions+elastic+head_wall_drag"
         );
         let parts = "fig5a_thrust_map,fig5c_torque_vs_spacing,fig5d_thrust_vs_spacing,fig6a_pitch_vs_time,\
                      fig6b_steady_vs_omega,fig6c_steady_vs_radius,fig7a_thrust_vs_omega";
