@@ -54,8 +54,7 @@ pub struct HeadWallRequest {
     pub dynamics_gap: f64,
     /// Phase samples of the pivot's period averages.
     pub phases: usize,
-    /// Phase samples of the free swimmer's period-averaged velocity (it converges slower:
-    /// 8 samples err by 8 %).
+    /// Phase samples of the free swimmer's period-averaged velocity.
     pub free_phases: usize,
     /// Steady-pitch iterations near a wall (the loads depend on the pitch).
     pub wall_iterations: usize,
@@ -368,9 +367,10 @@ fn dynamics_row(
     let average = average.ok_or_else(|| FlagellaError::invalid("phases", "0", "at least one phase"))?;
     // The free swimmer co-rotates with the phases 0 and pi (examples/free_swimmer.toml).
     config.setup = SetupName::Free;
-    if let Some(pair) = config.flagella.as_mut() {
-        pair.phase = [0.0, PI];
-    }
+    config
+        .flagella
+        .get_or_insert_with(crate::config::FlagellaConfig::default)
+        .phase = [0.0, PI];
     config.spin = Some(SpinConfig {
         omega: Some([-OMEGA, -OMEGA]),
         ..SpinConfig::default()
