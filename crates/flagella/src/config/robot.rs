@@ -50,17 +50,25 @@ impl Default for FlagellaConfig {
     }
 }
 
+/// The [`FlagellumDesign`] of a table holding the six geometry keys under their own names
+/// (the `[flagella]` pair shorthand and a `[[flagellum]]` table).
+macro_rules! design_of {
+    ($table:expr) => {
+        FlagellumDesign {
+            helix_radius: $table.helix_radius,
+            pitch: $table.pitch,
+            axial_length: $table.axial_length,
+            filament_radius: $table.filament_radius,
+            handedness: $table.handedness,
+            shaft_length: $table.shaft_length,
+        }
+    };
+}
+
 impl FlagellaConfig {
     /// The shared geometry.
     pub fn design(&self) -> FlagellumDesign {
-        FlagellumDesign {
-            helix_radius: self.helix_radius,
-            pitch: self.pitch,
-            axial_length: self.axial_length,
-            filament_radius: self.filament_radius,
-            handedness: self.handedness,
-            shaft_length: self.shaft_length,
-        }
+        design_of!(self)
     }
 
     /// The pair on `head` with `motors`, checked with the shorthand's key names.
@@ -264,14 +272,7 @@ impl FlagellumConfig {
 
     /// The geometry.
     pub fn design(&self) -> FlagellumDesign {
-        FlagellumDesign {
-            helix_radius: self.helix_radius,
-            pitch: self.pitch,
-            axial_length: self.axial_length,
-            filament_radius: self.filament_radius,
-            handedness: self.handedness,
-            shaft_length: self.shaft_length,
-        }
+        design_of!(self)
     }
 
     /// The motor, checked (`flagellum[index].*`).
