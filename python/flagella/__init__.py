@@ -12,6 +12,7 @@ Functions (one per CLI verb):
 * :func:`modes` -- the locomotion modes of the spin-sign patterns;
 * :func:`control` -- attitude control (open loop, PID, LQR; free-swimming steering);
 * :func:`sweep` -- a resumable parameter sweep;
+* :func:`flow` -- the velocity field around the robot (head and wall in the solve);
 * :func:`fig5_spacing` -- the data of the paper's Fig. 5c, d.
 
 Objects: :class:`Robot`, :class:`Simulation`, :class:`PivotStepper` (a pivot simulation
@@ -37,6 +38,7 @@ from ._native import (
     __version__,
     control,
     fig5_spacing,
+    flow,
     modes,
     resistance,
     run,
@@ -56,6 +58,7 @@ __all__ = [
     "__version__",
     "control",
     "fig5_spacing",
+    "flow",
     "modes",
     "resistance",
     "run",

@@ -135,6 +135,24 @@ def sweep(
     are skipped. ``threads`` workers (default ``SLURM_CPUS_PER_TASK``, else the CPUs).
     Ctrl-C stops it (``KeyboardInterrupt``) with the finished points kept."""
 
+def flow(
+    config: Optional[Config] = None,
+    time: float = 0.0,
+    points: int = 40,
+    out: Optional[Union[str, os.PathLike[str]]] = None,
+) -> dict[str, Any]:
+    """The velocity field around the robot held at rest with its motors spinning
+    (``flagella flow``): the head a regularized Stokeslet surface, a ``[wall]`` in the solve,
+    the flagella at the phase their motors have turned to at ``time`` (s), a grid of about
+    ``points`` points ([4, 200]) along the robot.
+
+    Returns ``x_m``, ``y_m``, ``z_m`` (grid axes, float64 arrays), ``velocity_m_s`` (float64,
+    shape (nx, ny, nz, 3): ``velocity_m_s[i, j, k]`` at ``(x_m[i], y_m[j], z_m[k])``, body
+    frame, zero inside the head and beyond a wall) and the keys of ``flow.json``
+    (``time_s``, ``grid_origin_m``, ``grid_spacing_m``, ``grid_dims``,
+    ``max_speed_m_per_s``, ...). Writes ``flow.vti`` and ``flow.json`` into ``out`` only when
+    it is given (the slice plots are the CLI's)."""
+
 def fig5_spacing(
     d_over_r: Optional[Sequence[float]] = None, phase_samples: Optional[int] = None
 ) -> dict[str, Any]:

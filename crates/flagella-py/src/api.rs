@@ -26,6 +26,7 @@ pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(modes, m)?)?;
     m.add_function(wrap_pyfunction!(control, m)?)?;
     m.add_function(wrap_pyfunction!(sweep, m)?)?;
+    m.add_function(wrap_pyfunction!(flow, m)?)?;
     m.add_function(wrap_pyfunction!(fig5_spacing, m)?)?;
     m.add_function(wrap_pyfunction!(_rust_resistance_seconds, m)?)?;
     Ok(())
@@ -185,6 +186,49 @@ fn control(py: Python<'_>, config: Option<&Bound<'_, PyAny>>, out: Option<PathBu
     })?;
     let (summary, table) = lift(py, outcome, source.as_ref())?;
     RunResult::new(py, "control", &summary, &table, out)
+}
+
+/// The velocity field around the robot held at rest with its motors spinning (`flagella
+/// flow`; the head a regularized Stokeslet surface, a `[wall]` in the solve), at `time` (s)
+/// on a grid of about `points` points along the robot ([4, 200]).
+///
+/// Returns a dict: `x_m`, `y_m`, `z_m` (the grid axes, float64 arrays), `velocity_m_s` (a
+/// float64 array of shape (nx, ny, nz, 3): `velocity_m_s[i, j, k]` at `(x_m[i], y_m[j],
+/// z_m[k])`, body frame, zero inside the head and beyond a wall) and the keys of flow.json
+/// (`time_s`, `grid_origin_m`, `grid_spacing_m`, `grid_dims`, `max_speed_m_per_s`, ...).
+/// Writes flow.vti and flow.json into `out` only when it is given (the plots are the CLI's).
+#[pyfunction]
+#[pyo3(signature = (config=None, time=0.0, points=40, out=None))]
+fn flow<'py>(
+    py: Python<'py>,
+    config: Option<&Bound<'py, PyAny>>,
+    time: f64,
+    points: usize,
+    out: Option<PathBuf>,
+) -> PyResult<Bound<'py, PyDict>> {
+    let source = ConfigSource::from_py(config)?;
+    let (_, problem) = load(py, source.as_ref(), RunConfig::from_toml, RunConfig::build)?;
+    let out = out.as_deref();
+    let outcome = interruptible(py, || {
+        let field = flagella::studies::flow::problem_flow(&problem, time, points)?;
+        let summary = match out {
+            Some(path) => {
+                let dir = OutputDir::create(path)?;
+                let summary = field.write_data(dir.path(), time)?;
+                dir.commit()?;
+                summary
+            }
+            None => field.summary(time),
+        };
+        Ok((field, summary))
+    })?;
+    let (field, summary) = lift(py, outcome, source.as_ref())?;
+    let dict = json_dict(py, &summary)?;
+    for (name, axis) in ["x_m", "y_m", "z_m"].into_iter().zip(field.axes()) {
+        dict.set_item(name, numpy::PyArray1::from_vec(py, axis))?;
+    }
+    dict.set_item("velocity_m_s", crate::convert::grid_vectors_to_py(py, &field)?)?;
+    Ok(dict)
 }
 
 /// A parameter sweep into the directory `out` (`flagella sweep`, unsharded, then merged):

@@ -1,10 +1,10 @@
 //! Library values as Python objects: JSON values as dicts, lists, floats, ints, strings
 //! (the `json` module's reading of the CLI's files: a number written with a fraction or an
 //! exponent is a float, else an int), tables as dicts of 1-D float64 arrays (one per CSV
-//! column), 6x6 matrices as (6, 6) float64 arrays.
+//! column), 6x6 matrices as (6, 6) float64 arrays, flow fields as (nx, ny, nz, 3) arrays.
 
 use flagella::io::Table;
-use numpy::{PyArray1, PyArray2, PyArrayMethods};
+use numpy::{PyArray1, PyArray2, PyArray4, PyArrayMethods};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
 use serde_json::Value;
@@ -61,4 +61,22 @@ pub fn table_to_py<'py>(py: Python<'py>, table: &Table) -> PyResult<Bound<'py, P
 pub fn matrix6_to_py<'py>(py: Python<'py>, rows: &[[f64; 6]; 6]) -> PyResult<Bound<'py, PyArray2<f64>>> {
     let flat: Vec<f64> = rows.iter().flatten().copied().collect();
     PyArray1::from_vec(py, flat).reshape([6, 6])
+}
+
+/// A flow field's velocities as a float64 array of shape (nx, ny, nz, 3), indexed
+/// `[i, j, k, component]` (the field stores x fastest).
+pub fn grid_vectors_to_py<'py>(
+    py: Python<'py>,
+    field: &flagella::studies::flow::FlowField,
+) -> PyResult<Bound<'py, PyArray4<f64>>> {
+    let [nx, ny, nz] = field.grid.dims;
+    let mut flat = Vec::with_capacity(3 * nx * ny * nz);
+    for i in 0..nx {
+        for j in 0..ny {
+            for k in 0..nz {
+                flat.extend_from_slice(field.velocity[i + nx * (j + ny * k)].as_slice());
+            }
+        }
+    }
+    PyArray1::from_vec(py, flat).reshape([nx, ny, nz, 3])
 }

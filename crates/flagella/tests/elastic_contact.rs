@@ -100,13 +100,14 @@ fn rods_pressed_together_stop_at_contact_carrying_the_load() {
         steppers,
         rss: None,
         contact: Some(model),
+        head: None,
     };
     let mut states = vec![state_a, state_b];
     for _ in 0..1000 {
         system.step(&mut states, &[vec![], vec![]]).unwrap();
     }
     let q: Vec<Vec<f64>> = states.iter().map(|s| s.config.q.clone()).collect();
-    let terms = contact_terms(&model, &[&rod_a, &rod_b], &q, &[0, rod_a.dof()]);
+    let terms = contact_terms(&model, &[&rod_a, &rod_b], &q, &[0, rod_a.dof()], None);
     let on_b: Vec3 = (0..=SEGMENTS).fold(Vec3::zeros(), |sum, i| {
         sum - Vec3::new(
             terms.gradient[1][4 * i],
@@ -158,6 +159,7 @@ fn drop_onto(dt: f64, contact: Option<ContactModel>) -> flagella::Result<(f64, f
         steppers,
         rss: None,
         contact,
+        head: None,
     };
     let mut states = vec![state_a, state_b];
     let steps = ((1.0 / dt).ceil() as usize).max(10);
@@ -237,6 +239,7 @@ fn without_fluid_the_energy_never_increases_through_a_contact() {
         steppers,
         rss: None,
         contact: Some(model),
+        head: None,
     };
     let mut states = vec![state_a, state_b];
     let total = |states: &[RodState], contact: f64| -> f64 {

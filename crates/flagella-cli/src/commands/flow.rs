@@ -7,53 +7,21 @@
 
 use crate::commands::run::load;
 use crate::output::Report;
-use flagella::hydro::HydroModel;
 use flagella::io::output::OutputDir;
-use flagella::studies::flow::{robot_flow, FlowField};
+use flagella::studies::flow::{problem_flow, FlowField};
 use flagella_plot::{heat_map, quiver_panels, Arrow, HeatMap, QuiverPanel};
 use std::path::Path;
 
 /// Runs the verb.
 pub fn run(path: Option<&Path>, out: &Path, time: f64, points: usize) -> miette::Result<Report> {
     let (_, problem) = load(path)?;
-    let HydroModel::Rss(options) = problem.model else {
-        return Err(miette::miette!(
-            "hydrodynamics.model: `flagella flow` needs \"rss\" (the flow field of the regularized Stokeslets)"
-        ));
-    };
-    // The wall in the body frame at the set-up's initial pose.
-    let pose = flagella::config::initial_pose(&problem.setup);
-    let wall = problem
-        .wall
-        .map(|w| w.transformed(&pose.inverse()))
-        .transpose()
-        .map_err(|e| miette::miette!("{e}"))?;
-    let field = robot_flow(
-        &problem.robot,
-        &options,
-        problem.viscosity,
-        problem.segment_length,
-        time,
-        points,
-        wall,
-    )
-    .map_err(|e| miette::miette!("{e}"))?;
+    let field = problem_flow(&problem, time, points).map_err(|e| miette::miette!("{e}"))?;
     let dir = OutputDir::create(out).map_err(|e| miette::miette!("{e}"))?;
-    flagella::io::image_data::write_flow(&dir.path().join("flow.vti"), &field)
+    let summary = field
+        .write_data(dir.path(), time)
         .map_err(|e| miette::miette!("{e}"))?;
     write_slice(&field, &dir.path().join("flow_slice")).map_err(|e| miette::miette!("{e}"))?;
-    let max_speed = field.velocity.iter().map(|u| u.norm()).fold(0.0, f64::max);
-    let summary = serde_json::json!({
-        "time_s": time,
-        "grid_origin_m": [field.grid.origin.x, field.grid.origin.y, field.grid.origin.z],
-        "grid_spacing_m": field.grid.spacing,
-        "grid_dims": field.grid.dims,
-        "max_speed_m_per_s": max_speed,
-        "head_body_cells": field.head.surface().cells.len(),
-        "frame": "body frame (z_B along the head axis), robot held at rest, motors spinning",
-    });
-    flagella::io::atomic::write_json(&dir.path().join("flow.json"), &summary)
-        .map_err(|e| miette::miette!("{e}"))?;
+    let max_speed = field.max_speed();
     dir.commit().map_err(|e| miette::miette!("{e}"))?;
     eprintln!("wrote {}", out.display());
     let text = format!(

@@ -184,13 +184,13 @@ pub fn elastic_flagella(tables: &[FlagellumConfig]) -> Result<Vec<ElasticFlagell
     Ok(all.into_iter().flatten().collect())
 }
 
-/// The `[contact]` table: rod-rod contact of elastic flagella (docs/elastic.md, "Contact"),
+/// The `[contact]` table: rod-rod and rod-head contact of elastic flagella (docs/elastic.md, "Contact"),
 /// the penalty `E(g) = k/2 (w ln(1 + exp(-g/w)))^2` of
 /// [`crate::elastic::contact::ContactModel`].
 ///
 /// ```toml
 /// [contact]
-/// enabled = true       # default false: the rods pass through each other
+/// enabled = true       # default false: the rods pass through each other and the head
 /// stiffness = 4.7e3    # N/m, > 0; default E r (smallest modulus and radius of the rods)
 /// width = 1.58e-5      # m, in (0, r]; default r / 100
 /// ```

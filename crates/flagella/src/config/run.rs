@@ -146,7 +146,7 @@ pub struct RunConfig {
     /// A no-slip plane wall, inertial frame (docs/bodies.md).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub wall: Option<super::WallConfig>,
-    /// Rod-rod contact of elastic flagella (docs/elastic.md).
+    /// Contact of elastic flagella with each other and with the head (docs/elastic.md).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub contact: Option<super::ContactConfig>,
 }
@@ -191,7 +191,7 @@ pub struct RunProblem {
     pub elastic: Vec<crate::elastic::ElasticFlagellum>,
     /// A no-slip plane wall, inertial frame.
     pub wall: Option<crate::hydro::wall::Wall>,
-    /// Rod-rod contact (`[contact]`), `None` when off.
+    /// Rod-rod and rod-head contact (`[contact]`), `None` when off.
     pub contact: Option<crate::elastic::contact::ContactModel>,
 }
 

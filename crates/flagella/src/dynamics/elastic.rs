@@ -20,6 +20,7 @@ use super::clamped::{ClampedRun, ClampedSample};
 use super::frame::Frame;
 use super::integrator::TimeStepping;
 use crate::body::{Robot, SpinSchedule};
+use crate::elastic::contact::head::HeadObstacle;
 use crate::elastic::dynamics::{RftDrag, RodDrag, RodState, RodStepper};
 use crate::elastic::flagellum::twist_and_curvature;
 use crate::elastic::frames::{parallel_transport, rotate_about, signed_angle};
@@ -358,17 +359,25 @@ impl ElasticRods {
             .enumerate()
             .map(|(r, a)| self.clamp_targets(r, pose, *a))
             .collect();
+        // With contact on, the rods touch the head too, at its pose at the end of the step.
+        let head = model.contact.map(|_| HeadObstacle {
+            shape: model.robot.head.shape,
+            rotation: pose.rotation,
+            origin: pose.origin,
+        });
         RodSystem {
             steppers,
             rss,
             contact: model.contact,
+            head,
         }
         .step(&mut self.states, &prescribed)
     }
 }
 
 /// Force and torque about the body origin (the COG) on the head from each rod: minus the
-/// constraint force on its clamped first edge.
+/// constraint force on its clamped first edge, plus the reaction to the rod's contact with
+/// the head ([`SystemReport::head_contact`]).
 pub fn head_loads(rods: &ElasticRods, report: &SystemReport) -> (Vec<Vec3>, Vec<Vec3>) {
     let mut force = Vec::new();
     let mut torque = Vec::new();
@@ -379,6 +388,12 @@ pub fn head_loads(rods: &ElasticRods, report: &SystemReport) -> (Vec<Vec3>, Vec<
         let t0 = state.config.frames.tangent[0];
         force.push(-(f0 + f1));
         torque.push(-(x0.cross(&f0) + x1.cross(&f1) + fc[3] * t0));
+    }
+    for ((f, t), (contact_force, contact_torque)) in
+        force.iter_mut().zip(&mut torque).zip(&report.head_contact)
+    {
+        *f += contact_force;
+        *t += contact_torque;
     }
     (force, torque)
 }

@@ -221,6 +221,7 @@ impl<'a> RodStepper<'a> {
             &[prescribed.to_vec()],
             rss.as_ref(),
             None,
+            None,
             &[lagged],
         )?;
         Ok(StepReport {

@@ -23,6 +23,9 @@
 //!   banded one as without contact. Each Newton update is scaled so that no node moves by
 //!   more than half the smallest rod radius ([`CONTACT_STEP_LIMIT`]): an iterate cannot jump
 //!   through another rod before the penalty, evaluated at every iterate, has seen it.
+//!   With a head (`head = Some(obstacle)`, the head at its pose at the end of the step) the
+//!   penalty of every free node against it ([`super::contact::head`]) joins `E_c` too; its
+//!   Hessian stays in each rod's band, and the head's reaction is reported.
 //!
 //! The constrained unknowns (clamped first edges) take their prescribed values; the
 //! generalized force the constraints exert on each rod,
@@ -30,7 +33,8 @@
 //! every node (the force on the fluid), so that the head feels `-f_c` (a force sensor at the
 //! clamp: thrust, and the motor's torque).
 
-use super::contact::assembly::{contact_terms, ContactTerms};
+use super::contact::assembly::{contact_terms, ContactTerms, HeadContact};
+use super::contact::head::HeadObstacle;
 use super::contact::ContactModel;
 use super::dynamics::RodStepper;
 use super::hydro_coupling::node_resistance;
@@ -54,6 +58,12 @@ pub struct SystemReport {
     pub constraint_forces: Vec<Vec<f64>>,
     /// Contact energy `E_c` at the end of the step (J; 0 without contact).
     pub contact_energy: f64,
+    /// The head's reaction to each rod's contact with it at the end of the step: force (N)
+    /// and torque about the lab origin (N m), lab frame (zero without head contact).
+    pub head_contact: Vec<(Vec3, Vec3)>,
+    /// The smallest rod-head surface gap among the nodes within the penalty's reach (m),
+    /// `None` when no node is that close or without head contact.
+    pub min_head_gap: Option<f64>,
 }
 
 /// Several rods stepped together, each with its own [`RodStepper`] (rod, constraints,
@@ -66,6 +76,8 @@ pub struct RodSystem<'a> {
     pub rss: Option<RssOptions>,
     /// Rod-rod contact; `None`: the rods pass through each other.
     pub contact: Option<ContactModel>,
+    /// The head the rods touch (with `contact` only); `None`: no rod-head contact.
+    pub head: Option<HeadObstacle>,
 }
 
 /// With contact, the largest node displacement of one Newton update in units of the
@@ -84,6 +96,7 @@ impl RodSystem<'_> {
             prescribed,
             self.rss.as_ref(),
             self.contact.as_ref(),
+            self.head.as_ref(),
             &lagged,
         )
     }
@@ -153,6 +166,7 @@ pub(super) fn newton_step(
     prescribed: &[Vec<(usize, f64)>],
     rss: Option<&RssOptions>,
     contact: Option<&ContactModel>,
+    head: Option<&HeadObstacle>,
     lagged: &[Vec<f64>],
 ) -> Result<SystemReport> {
     let first = steppers[0];
@@ -203,7 +217,12 @@ pub(super) fn newton_step(
         s.mass[k] * (dq - dt * v_n[r][k]) / (dt * dt) + ddq[k] / dt + lagged[r][k] + g[k] - s.load[k]
     };
     let rods: Vec<&super::ElasticRod> = steppers.iter().map(|s| s.rod).collect();
-    let contact_at = |q: &[Vec<f64>]| contact.map(|m| contact_terms(m, &rods, q, &off));
+    let fixed: Vec<&[bool]> = steppers.iter().map(|s| s.constraints.fixed.as_slice()).collect();
+    let head = head.map(|obstacle| HeadContact {
+        obstacle,
+        fixed: &fixed,
+    });
+    let contact_at = |q: &[Vec<f64>]| contact.map(|m| contact_terms(m, &rods, q, &off, head));
     let limit = CONTACT_STEP_LIMIT
         * steppers
             .iter()
@@ -215,9 +234,12 @@ pub(super) fn newton_step(
         let mut hessians = Vec::with_capacity(steppers.len());
         for (r, s) in steppers.iter().enumerate() {
             let c = states[r].config.moved_to(q[r].clone());
-            let (_, mut g, h) = s.rod.energy_gradient_hessian(&c);
+            let (_, mut g, mut h) = s.rod.energy_gradient_hessian(&c);
             if let Some(t) = &terms {
                 g.iter_mut().zip(&t.gradient[r]).for_each(|(a, b)| *a += b);
+                for &(k, l, v) in &t.rod_hessian[r] {
+                    h.add(k, l, v);
+                }
             }
             grads.push(g);
             hessians.push(h);
@@ -451,5 +473,10 @@ fn finish(
         fluid_forces,
         constraint_forces,
         contact_energy: contact.map_or(0.0, |t| t.energy),
+        head_contact: contact.map_or_else(
+            || vec![(Vec3::zeros(), Vec3::zeros()); steppers.len()],
+            |t| t.head_load.clone(),
+        ),
+        min_head_gap: contact.and_then(|t| t.min_head_gap),
     }
 }

@@ -17,9 +17,11 @@
 
 use crate::body::head::HeadShape;
 use crate::body::Robot;
+use crate::config::RunProblem;
 use crate::geometry::{Body, Filament};
 use crate::hydro::scene::{Scene, SceneSystem, SceneVelocities};
 use crate::hydro::wall::Wall;
+use crate::hydro::HydroModel;
 use crate::hydro::RssOptions;
 use crate::{FlagellaError, Result, Vec3};
 
@@ -62,6 +64,70 @@ pub struct FlowField {
     pub filaments: Vec<Filament>,
     /// The head surface.
     pub head: Body,
+}
+
+impl FlowField {
+    /// The largest speed on the grid (m/s).
+    pub fn max_speed(&self) -> f64 {
+        self.velocity.iter().map(|u| u.norm()).fold(0.0, f64::max)
+    }
+
+    /// The grid points' coordinates along x, y and z (m).
+    pub fn axes(&self) -> [Vec<f64>; 3] {
+        let FlowGrid {
+            origin,
+            spacing,
+            dims,
+        } = self.grid;
+        [0, 1, 2].map(|a| (0..dims[a]).map(|i| origin[a] + spacing * i as f64).collect())
+    }
+
+    /// The field's description in `flow.json` (`time` the flow's time, s).
+    pub fn summary(&self, time: f64) -> serde_json::Value {
+        let o = self.grid.origin;
+        serde_json::json!({
+            "time_s": time,
+            "grid_origin_m": [o.x, o.y, o.z],
+            "grid_spacing_m": self.grid.spacing,
+            "grid_dims": self.grid.dims,
+            "max_speed_m_per_s": self.max_speed(),
+            "head_body_cells": self.head.surface().cells.len(),
+            "frame": "body frame (z_B along the head axis), robot held at rest, motors spinning",
+        })
+    }
+
+    /// Writes the data files of `flagella flow` into `dir`: `flow.vti` (ParaView) and
+    /// `flow.json` ([`FlowField::summary`]); returns the summary.
+    pub fn write_data(&self, dir: &std::path::Path, time: f64) -> Result<serde_json::Value> {
+        crate::io::image_data::write_flow(&dir.join("flow.vti"), self)?;
+        let summary = self.summary(time);
+        crate::io::atomic::write_json(&dir.join("flow.json"), &summary)?;
+        Ok(summary)
+    }
+}
+
+/// The flow of a run configuration's robot (`flagella flow`): [`robot_flow`] with its RSS
+/// options, fluid and discretisation, and its `[wall]` taken into the body frame at the
+/// set-up's initial pose ([`crate::config::initial_pose`]).
+pub fn problem_flow(problem: &RunProblem, time: f64, points: usize) -> Result<FlowField> {
+    let HydroModel::Rss(options) = &problem.model else {
+        return Err(FlagellaError::invalid(
+            "hydrodynamics.model",
+            problem.model.name(),
+            "\"rss\": the flow field is that of the regularized Stokeslets",
+        ));
+    };
+    let pose = crate::config::initial_pose(&problem.setup);
+    let wall = problem.wall.map(|w| w.transformed(&pose.inverse())).transpose()?;
+    robot_flow(
+        &problem.robot,
+        options,
+        problem.viscosity,
+        problem.segment_length,
+        time,
+        points,
+        wall,
+    )
 }
 
 /// The head as a body surface at resolution `resolution` ([`HeadShape::surface_body`]).

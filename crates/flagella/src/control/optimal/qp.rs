@@ -23,8 +23,9 @@ pub struct Row {
 /// The quadratic program.
 #[derive(Debug, Clone)]
 pub struct QuadraticProgram {
-    /// Hessian `P` (symmetric positive semidefinite).
-    pub hessian: DMatrix<f64>,
+    /// Hessian `P` (symmetric positive semidefinite): its upper triangle as CSC
+    /// ([`upper_csc`], [`upper_csc_of`]), sparse so that long horizons stay cheap.
+    pub hessian: CscMatrix<f64>,
     /// Linear term `q`.
     pub gradient: DVector<f64>,
     /// Lower bounds.
@@ -38,14 +39,19 @@ pub struct QuadraticProgram {
 }
 
 /// Upper triangle of a dense symmetric matrix as CSC.
-fn upper_csc(m: &DMatrix<f64>) -> CscMatrix<f64> {
-    let n = m.ncols();
+pub fn upper_csc(m: &DMatrix<f64>) -> CscMatrix<f64> {
+    upper_csc_of(m.ncols(), |r, c| m[(r, c)])
+}
+
+/// Upper triangle as CSC of the `n x n` matrix with entries `entry(r, c)`, symmetrised
+/// (`(P_rc + P_cr) / 2`) and without its zeros.
+pub fn upper_csc_of(n: usize, entry: impl Fn(usize, usize) -> f64) -> CscMatrix<f64> {
     let mut colptr = vec![0];
     let mut rowval = Vec::new();
     let mut nzval = Vec::new();
     for c in 0..n {
         for r in 0..=c {
-            let v = 0.5 * (m[(r, c)] + m[(c, r)]);
+            let v = 0.5 * (entry(r, c) + entry(c, r));
             if v != 0.0 {
                 rowval.push(r);
                 nzval.push(v);
@@ -93,15 +99,15 @@ impl QuadraticProgram {
             colptr.push(rowval.len());
         }
         let a = CscMatrix::new(e + m, n, colptr, rowval, nzval);
-        let p = upper_csc(&self.hessian);
         let cones = [SupportedConeT::ZeroConeT(e), SupportedConeT::NonnegativeConeT(m)];
         let settings = DefaultSettingsBuilder::default()
             .verbose(false)
             .max_iter(200)
             .build()
             .map_err(|e| FlagellaError::non_finite(format!("QP settings: {e}")))?;
-        let mut solver = DefaultSolver::new(&p, self.gradient.as_slice(), &a, &b, &cones, settings)
-            .map_err(|e| FlagellaError::non_finite(format!("QP set-up: {e}")))?;
+        let mut solver =
+            DefaultSolver::new(&self.hessian, self.gradient.as_slice(), &a, &b, &cones, settings)
+                .map_err(|e| FlagellaError::non_finite(format!("QP set-up: {e}")))?;
         solver.solve();
         match solver.solution.status {
             SolverStatus::Solved | SolverStatus::AlmostSolved => {
@@ -129,7 +135,7 @@ mod tests {
     fn box_and_row_constrained_least_squares() {
         // min (x0 - 2)^2 + (x1 - 2)^2, x <= 1.5 componentwise, x0 + x1 <= 2: x = (1, 1).
         let qp = QuadraticProgram {
-            hessian: DMatrix::identity(2, 2) * 2.0,
+            hessian: upper_csc(&(DMatrix::identity(2, 2) * 2.0)),
             gradient: DVector::from_vec(vec![-4.0, -4.0]),
             lower: vec![-10.0; 2],
             upper: vec![1.5; 2],

@@ -4,7 +4,7 @@
 //! [`super::qp`]), and the ratio test that accepts or shrinks the step (Nocedal & Wright,
 //! "Numerical Optimization", ch. 4 and 18).
 
-use super::qp::{QuadraticProgram, Row};
+use super::qp::{upper_csc_of, QuadraticProgram, Row};
 use super::trajectory::{energy, propagate, residual, step, PlanRequest, PlanSettings};
 use crate::{Result, Vec3};
 use nalgebra::{DMatrix, DVector, UnitQuaternion};
@@ -206,7 +206,7 @@ impl Scp<'_> {
     pub(super) fn project(&self, guess: &DVector<f64>) -> Result<DVector<f64>> {
         let m = guess.len();
         QuadraticProgram {
-            hessian: DMatrix::identity(m, m),
+            hessian: clarabel::algebra::CscMatrix::identity(m),
             gradient: -guess,
             lower: vec![-1.0; m],
             upper: vec![1.0; m],
@@ -227,21 +227,19 @@ impl Scp<'_> {
         let mut current = merit(e, &r);
         let mut delta: f64 = 0.5;
         let mut iterations = 0;
+        let m = x.len();
+        let prox = 1e-8;
+        // Variables [x; y] with y = r + J (x' - x) (equalities): the Hessian
+        // [w_e H_E + prox I, 0; 0, 2 w_r I], the same at every iteration, stays banded.
+        let hessian = upper_csc_of(m + 6, |i, j| match (i < m, j < m) {
+            (true, true) => he[(i, j)] * w_e + if i == j { prox } else { 0.0 },
+            (false, false) if i == j => 2.0 * w_r,
+            _ => 0.0,
+        });
         for _ in 0..self.settings.max_iterations {
             iterations += 1;
             let jac = self.jacobian(&x, &q, &r);
             let rv = DVector::from_column_slice(&r);
-            let m = x.len();
-            let prox = 1e-8;
-            // Variables [x; y] with y = r + J (x' - x) (equalities): the Hessian stays banded.
-            let mut hessian = DMatrix::zeros(m + 6, m + 6);
-            hessian.view_mut((0, 0), (m, m)).copy_from(&(&he * w_e));
-            for i in 0..m {
-                hessian[(i, i)] += prox;
-            }
-            for i in 0..6 {
-                hessian[(m + i, m + i)] = 2.0 * w_r;
-            }
             let mut gradient = DVector::zeros(m + 6);
             gradient.rows_mut(0, m).copy_from(&(&ge * w_e - &x * prox));
             let jx = &jac * &x;
@@ -263,7 +261,7 @@ impl Scp<'_> {
             lower.extend([-1e3; 6]);
             upper.extend([1e3; 6]);
             let qp = QuadraticProgram {
-                hessian,
+                hessian: hessian.clone(),
                 gradient,
                 lower,
                 upper,

@@ -13,9 +13,15 @@
 //! The broad phase ([`super::broad_phase::candidate_pairs`], reach: the energy's cutoff
 //! `CUTOFF_WIDTHS w`) is redone at every evaluation, i.e. at every Newton iterate, so a pair
 //! that comes within reach during the iteration is never missed.
+//!
+//! With a head ([`super::head::HeadObstacle`]) every free node's penalty against it joins
+//! `E_c`; its 3 x 3 Hessian stays within the node's own unknowns (`rod_hessian`, banded), and
+//! the head's reaction (force, and torque about the lab origin) is kept per rod.
 
+use super::head::HeadObstacle;
 use super::{ContactModel, ContactSegment};
 use crate::elastic::rod::{node, ElasticRod};
+use crate::Vec3;
 
 /// The contact terms of stacked rods at one configuration.
 #[derive(Debug, Clone, PartialEq)]
@@ -24,10 +30,29 @@ pub struct ContactTerms {
     pub energy: f64,
     /// `grad E_c` per rod (N at node components, 0 at edge angles), each `dof` long.
     pub gradient: Vec<Vec<f64>>,
-    /// `H_c` (N/m) as `(stacked row, stacked column, value)`, duplicates to be summed.
+    /// `H_c` (N/m) of the rod-rod pairs as `(stacked row, stacked column, value)`,
+    /// duplicates to be summed.
     pub hessian: Vec<(usize, usize, f64)>,
+    /// `H_c` (N/m) of the rod-head terms per rod as `(row, column, value)` of that rod's
+    /// unknowns (within one node: inside the rod's band).
+    pub rod_hessian: Vec<Vec<(usize, usize, f64)>>,
     /// The smallest surface gap among the interacting pairs (m), `None` without any.
     pub min_gap: Option<f64>,
+    /// The head's reaction to each rod's contact: force (N) and torque about the lab
+    /// origin (N m), lab frame.
+    pub head_load: Vec<(Vec3, Vec3)>,
+    /// The smallest rod-head gap among the interacting nodes (m), `None` without any.
+    pub min_head_gap: Option<f64>,
+}
+
+/// The head the rods may touch and, per rod, which unknowns the constraints fix (nodes
+/// with all three coordinates fixed, the clamp's, are left out).
+#[derive(Debug, Clone, Copy)]
+pub struct HeadContact<'a> {
+    /// The head at its pose over the step.
+    pub obstacle: &'a HeadObstacle,
+    /// `fixed[r][k]`: unknown `k` of rod `r` is prescribed.
+    pub fixed: &'a [&'a [bool]],
 }
 
 /// The edges of `rods` at unknowns `q[r]` as contact segments, with `(rod, edge)` of each;
@@ -53,12 +78,13 @@ pub fn rod_segments(rods: &[&ElasticRod], q: &[&[f64]]) -> (Vec<ContactSegment>,
 }
 
 /// `E_c`, its gradient and Hessian for rods `rods` at unknowns `q` whose stacked unknowns
-/// start at `offsets[r]`.
+/// start at `offsets[r]`, with the rod-head terms when `head` is given.
 pub fn contact_terms(
     model: &ContactModel,
     rods: &[&ElasticRod],
     q: &[Vec<f64>],
     offsets: &[usize],
+    head: Option<HeadContact>,
 ) -> ContactTerms {
     let views: Vec<&[f64]> = q.iter().map(|v| v.as_slice()).collect();
     let (segments, owners) = rod_segments(rods, &views);
@@ -66,7 +92,10 @@ pub fn contact_terms(
         energy: 0.0,
         gradient: rods.iter().map(|r| vec![0.0; r.dof()]).collect(),
         hessian: Vec::new(),
+        rod_hessian: vec![Vec::new(); rods.len()],
         min_gap: None,
+        head_load: vec![(Vec3::zeros(), Vec3::zeros()); rods.len()],
+        min_head_gap: None,
     };
     for pair in model.contacts(&segments) {
         let (a, b) = (owners[pair.segments.0], owners[pair.segments.1]);
@@ -90,7 +119,40 @@ pub fn contact_terms(
             }
         }
     }
+    if let Some(head) = head {
+        add_head_terms(&mut terms, model, rods, q, head);
+    }
     terms
+}
+
+/// Adds every free node's penalty against the head to `terms`.
+fn add_head_terms(
+    terms: &mut ContactTerms,
+    model: &ContactModel,
+    rods: &[&ElasticRod],
+    q: &[Vec<f64>],
+    head: HeadContact,
+) {
+    for (r, (rod, qr)) in rods.iter().zip(q).enumerate() {
+        let held = |i: usize| (0..3).all(|c| head.fixed[r][4 * i + c]);
+        for i in (0..=rod.rest_length.len()).filter(|&i| !held(i)) {
+            let x = node(qr, i);
+            let Some(c) = head.obstacle.node(model, &x, rod.material.radius) else {
+                continue;
+            };
+            terms.energy += c.energy;
+            terms.min_head_gap = Some(terms.min_head_gap.map_or(c.gap, |g: f64| g.min(c.gap)));
+            for a in 0..3 {
+                terms.gradient[r][4 * i + a] += c.gradient[a];
+                for b in 0..3 {
+                    terms.rod_hessian[r].push((4 * i + a, 4 * i + b, c.hessian[(a, b)]));
+                }
+            }
+            let (force, torque) = &mut terms.head_load[r];
+            *force += c.gradient;
+            *torque += x.cross(&c.gradient);
+        }
+    }
 }
 
 /// The smallest surface gap (m) between two different rods at unknowns `q` (all edge pairs;

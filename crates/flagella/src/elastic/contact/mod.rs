@@ -22,10 +22,12 @@
 //! * [`distance`]: segment-segment distance, generic over the number type.
 //! * [`broad_phase`]: candidate pairs from an R*-tree of inflated boxes.
 //! * [`assembly`]: the summed energy of several rods in the implicit step's unknowns.
+//! * [`head`]: the same penalty between the rods' nodes and the rigid head.
 
 pub mod assembly;
 pub mod broad_phase;
 pub mod distance;
+pub mod head;
 
 use crate::error::FlagellaError;
 use crate::{Result, Vec3};
