@@ -236,6 +236,37 @@ fn elastic_modulus_columns_are_documented() {
 }
 
 #[test]
+fn attitude_map_columns_are_the_contract_and_documented() {
+    // The map takes a minute or two at its default size (`tests/attitude_map.rs` of the
+    // library runs a tiny grid): its columns from the rows the verb writes, in the order the
+    // issue names them.
+    use flagella::studies::figures::attitude_map::AttitudeMapRow;
+    let row = AttitudeMapRow {
+        omega1_rad_s: 1.0,
+        omega2_rad_s: -1.0,
+        rigid_mode: 1,
+        pitch_flexible_deg: 1.0,
+        pitch_rigid_deg: 1.0,
+        pitch_rate_deg_s: 0.0,
+        settled: 1,
+        thrust_flexible_n: 0.0,
+        thrust_rigid_n: 0.0,
+        min_gap_m: 1e-3,
+        tip_separation_m: 1e-2,
+        bundled: 0,
+    };
+    let mut w = csv::Writer::from_writer(Vec::new());
+    w.serialize(&row).unwrap();
+    let text = String::from_utf8(w.into_inner().unwrap()).unwrap();
+    assert_eq!(
+        text.lines().next().unwrap(),
+        "omega1_rad_s,omega2_rad_s,rigid_mode,pitch_flexible_deg,pitch_rigid_deg,pitch_rate_deg_s,settled,\
+         thrust_flexible_N,thrust_rigid_N,min_gap_m,tip_separation_m,bundled"
+    );
+    check("`figures`: `attitude_map.csv`", &header_of(row));
+}
+
+#[test]
 fn fig5_map_columns_are_documented() {
     // The maps take minutes at full size (`tests/figures.rs` covers the cheap figures through
     // the binary): their columns from the rows the verb writes.

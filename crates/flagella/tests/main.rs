@@ -6,6 +6,7 @@
 
 mod common;
 
+mod attitude_map;
 mod bodies;
 mod config_errors;
 mod config_fuzz;

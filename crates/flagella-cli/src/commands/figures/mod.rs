@@ -7,12 +7,14 @@
 //! `--only` takes a comma-separated list of figure names
 //! ([`figure_names`](flagella::studies::figures::figure_names): the twelve figures,
 //! `fig5cd_inset_force_ratio`, `reachable_directions`, `elastic_modulus` and
-//! `elastic_modulus_deformation`, `head_wall_drag`); only those figures' files are written, and a partial run
-//! writes `report_<names>.md` and `figures_<names>.json`, the names in output order joined
-//! by `+`, beside (not over) the full set's. The parameter grids run on the sweep engine
+//! `elastic_modulus_deformation`, `head_wall_drag`, `attitude_map`); only those figures'
+//! files are written, and a partial run writes `report_<names>.md` and
+//! `figures_<names>.json`, the names in output order joined by `+`, beside (not over) the
+//! full set's. The parameter grids run on the sweep engine
 //! with their point files under `DIR/grids/<group>/<grid>/`, so an interrupted run resumes
 //! without recomputing the finished points (delete `DIR/grids` after changing the code).
 
+mod attitude;
 mod elastic;
 mod fig4;
 mod fig5;
@@ -143,6 +145,7 @@ fn write(data: &GroupData, figures: &[&str], out: &Path) -> Result<()> {
         GroupData::Reachable(f) => reachable::write(f, out),
         GroupData::Elastic(f) => elastic::write(f, figures, out),
         GroupData::HeadWall(f) => head::write(f, out),
+        GroupData::Attitude(f) => attitude::write(f, out),
     }
 }
 

@@ -14,6 +14,7 @@
 //! | `reachable` | [`reachable`] | the directions the free swimmer can turn to and hold, and the time to reach each (beyond the paper: its future work) |
 //! | `elastic` | [`elastic_modulus`](mod@elastic_modulus) | elastic flagella over Young's modulus and motor speed: thrust, steady pitch, deformation (beyond the paper: its future work) |
 //! | `head` | [`head_wall`](mod@head_wall) | the head drag factors the full model predicts (the fitted `C_t`, `C_r`), free and near a tank wall, and how head and wall change thrust, turnover torque, steady pitch and free speed |
+//! | `attitude` | [`attitude_map`](mod@attitude_map) | the flexible robot's steady pitch on the pivot over the two motor speeds (both signs), beside the rigid robot's (beyond the paper) |
 //!
 //! [`checks`] turns the data into verdicts on the paper's claims, [`report`] renders
 //! `report.md` from the data and the checks; [`grid`] runs the parameter grids on the sweep
@@ -46,6 +47,7 @@
 //! Every point runs single-threaded linear algebra and the results are collected by index, so
 //! the numbers do not depend on the thread count.
 
+pub mod attitude_map;
 pub mod checks;
 pub mod elastic_modulus;
 pub mod fig4;
@@ -61,6 +63,7 @@ pub mod reachable;
 pub mod report;
 pub mod set;
 
+pub use attitude_map::{attitude_map, AttitudeMap, AttitudeMapRequest};
 pub use checks::{Check, Verdict};
 pub use elastic_modulus::{elastic_modulus, ElasticModulus, ElasticModulusRequest};
 pub use fig4::{fig4_modes, Fig4Modes};
@@ -186,7 +189,7 @@ pub struct Group {
 }
 
 /// Every figure group, in output order.
-pub const GROUPS: [Group; 9] = [
+pub const GROUPS: [Group; 10] = [
     Group {
         name: "fig4",
         figures: &["fig4_modes"],
@@ -232,6 +235,10 @@ pub const GROUPS: [Group; 9] = [
     Group {
         name: "head",
         figures: &[head_wall::NAME],
+    },
+    Group {
+        name: attitude_map::GROUP,
+        figures: &[attitude_map::NAME],
     },
 ];
 

@@ -12,6 +12,7 @@ use super::{FigureContext, GroupData};
 use crate::hydro::{HydroModel, Regularization};
 use std::fmt::Write as _;
 
+mod attitude;
 mod head;
 mod loads;
 mod pitch;
@@ -164,6 +165,7 @@ pub fn section(data: &GroupData, figures: &[&str], ctx: &FigureContext, checks: 
         GroupData::Reachable(f) => f.section(checks),
         GroupData::Elastic(f) => f.section(checks),
         GroupData::HeadWall(f) => head::section(f, checks),
+        GroupData::Attitude(f) => attitude::section(f, checks),
     }
 }
 

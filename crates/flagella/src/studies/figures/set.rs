@@ -126,6 +126,8 @@ pub enum GroupData {
     Elastic(super::ElasticModulus),
     /// `head`.
     HeadWall(super::HeadWallDrag),
+    /// `attitude`.
+    Attitude(super::AttitudeMap),
 }
 
 /// Computes the data of `group` for its selected `figures` with the requests of the paper's
@@ -174,6 +176,15 @@ pub fn produce(
             ..super::ElasticModulusRequest::default()
         })?),
         "head" => GroupData::HeadWall(super::head_wall_drag(ctx, &super::HeadWallRequest::default())?),
+        "attitude" => GroupData::Attitude(super::attitude_map(
+            &super::AttitudeMapRequest {
+                viscosity: ctx.viscosity,
+                segment_length: ctx.segment_length,
+                phase_samples: ctx.phase_samples,
+                ..super::AttitudeMapRequest::default()
+            },
+            runner,
+        )?),
         other => return Err(FlagellaError::invalid("group", other, "not a figure group")),
     })
 }
@@ -203,6 +214,7 @@ impl GroupData {
             GroupData::Reachable(f) => json(serde_json::to_value(f.summary())),
             GroupData::Elastic(f) => json(serde_json::to_value(f.summary())),
             GroupData::HeadWall(f) => json(serde_json::to_value(f.summary())),
+            GroupData::Attitude(f) => json(serde_json::to_value(f.summary())),
         }
     }
 
@@ -222,6 +234,7 @@ impl GroupData {
             GroupData::Reachable(f) => f.checks(),
             GroupData::Elastic(f) => f.checks(),
             GroupData::HeadWall(f) => checks::head_checks(f),
+            GroupData::Attitude(f) => f.checks(),
         }
     }
 
@@ -238,7 +251,7 @@ mod tests {
     #[test]
     fn selections_parse_lists_and_refuse_unknown_names() {
         let all = Selection::all();
-        assert!(all.is_all() && all.names().len() == 17);
+        assert!(all.is_all() && all.names().len() == 18);
         let s = Selection::parse("fig6b_steady_vs_omega, fig4_modes,fig4_modes").unwrap();
         assert_eq!(s.names(), ["fig4_modes", "fig6b_steady_vs_omega"]);
         assert_eq!(s.label(), "fig4_modes+fig6b_steady_vs_omega");
@@ -247,7 +260,7 @@ mod tests {
         let long = Selection::parse(&figure_names()[1..].join(",")).unwrap();
         assert_eq!(
             long.label(),
-            "fig5ab+fig5cd+fig6+fig_rss_a2_forces+fig7+reachable_directions+elastic+head_wall_drag"
+            "fig5ab+fig5cd+fig6+fig_rss_a2_forces+fig7+reachable_directions+elastic+head_wall_drag+attitude_map"
         );
         let parts = "fig5a_thrust_map,fig5c_torque_vs_spacing,fig5d_thrust_vs_spacing,fig6a_pitch_vs_time,\
                      fig6b_steady_vs_omega,fig6c_steady_vs_radius,fig7a_thrust_vs_omega";
