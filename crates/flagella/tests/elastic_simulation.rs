@@ -113,18 +113,12 @@ fn bad_elastic_input_names_the_key_and_the_range() {
     ] {
         expect(&config(CLAMPED, flagellum, elastic), key, message);
     }
-    // Mixed rigid and elastic flagella; setups not available yet.
+    // Mixed rigid and elastic flagella.
     let mixed = format!(
         "{}\n[[flagellum]]\nposition = [0.0, 0.0, -0.0215]\ndirection = [0.0, 0.0, -1.0]\n",
         config(CLAMPED, "", "youngs_modulus = 3e6")
     );
     expect(&mixed, "flagellum[1].elastic", "every flagellum");
-    let free = config(
-        &CLAMPED.replace("\"clamped\"", "\"free\""),
-        "",
-        "youngs_modulus = 3e6",
-    );
-    expect(&free, "setup", "clamped");
     // Unknown keys are parse errors with the line.
     let e = error(&c("youngs_modulus = 3e6\nyoung = 1.0"));
     assert!(e.to_string().contains("young"), "{e}");

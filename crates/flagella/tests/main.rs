@@ -13,6 +13,7 @@ mod control;
 mod elastic_contact;
 mod elastic_dynamics;
 mod elastic_energies;
+mod elastic_free;
 mod elastic_modulus;
 mod elastic_pivot;
 mod elastic_rigid_limit;

@@ -63,7 +63,7 @@ pub struct ElasticRods {
     pub rods: Vec<ElasticRod>,
     /// Current state of each rod (lab frame).
     pub states: Vec<RodState>,
-    pub(super) drags: Vec<RftDrag>,
+    drags: Vec<RftDrag>,
     loads: Vec<Vec<f64>>,
     clamps: Vec<Clamp>,
 }
@@ -284,9 +284,75 @@ impl ElasticModel {
             point_scalars,
         }
     }
+
+    /// The snapshot with the rods taken back to the body frame of the head at `pose`, posed
+    /// in the lab by the head's rotation and translation (as the rigid flagella's frames).
+    pub(super) fn body_frame(
+        &self,
+        rods: &ElasticRods,
+        pose: &HeadPose,
+        report: Option<&SystemReport>,
+    ) -> Frame {
+        let mut frame = self.frame(rods, report);
+        for f in &mut frame.filaments {
+            for x in &mut f.nodes {
+                *x = pose.rotation.inverse_transform_vector(x) + pose.origin;
+            }
+        }
+        for d in frame.densities.iter_mut().flatten() {
+            *d = pose.rotation.inverse_transform_vector(d);
+        }
+        frame.rotation = pose.rotation;
+        frame.translation = -(pose.rotation * pose.origin);
+        frame
+    }
 }
 
 impl ElasticRods {
+    /// The RFT resistance and the lumped mass of the rods as they are to rigid motions of
+    /// the head: `R_ab = u_a^T D u_b` and `M_ab = u_a^T M u_b`, `D` the rods' RFT drag
+    /// matrices, `M` their lumped masses and `u_a` the node velocities `fields[a](x)` of
+    /// motion `a` at every node `x` (lab frame; edge angles at rest).
+    pub(super) fn rigid_motion_matrices(
+        &self,
+        fields: &[&dyn Fn(&Vec3) -> Vec3],
+        dt: f64,
+    ) -> Result<(nalgebra::DMatrix<f64>, nalgebra::DMatrix<f64>)> {
+        let k = fields.len();
+        let (mut resistance, mut mass) = (nalgebra::DMatrix::zeros(k, k), nalgebra::DMatrix::zeros(k, k));
+        for ((rod, state), drag) in self.rods.iter().zip(&self.states).zip(&self.drags) {
+            let d = drag.matrix(rod, &state.config)?;
+            let lumped = RodStepper::new(
+                rod,
+                Constraints::clamped_first_edge(rod.dof()),
+                vec![0.0; rod.dof()],
+                RodDrag::Rft(*drag),
+                dt,
+            )?;
+            let u: Vec<Vec<f64>> = fields
+                .iter()
+                .map(|field| {
+                    let mut u = vec![0.0; rod.dof()];
+                    for i in 0..=rod.rest_length.len() {
+                        let v = field(&state.config.node(i));
+                        u[4 * i..4 * i + 3].copy_from_slice(v.as_slice());
+                    }
+                    u
+                })
+                .collect();
+            let dot = |x: &[f64], y: &[f64]| x.iter().zip(y).map(|(a, b)| a * b).sum::<f64>();
+            for (b, ub) in u.iter().enumerate() {
+                let dub = d.mul_vec(ub);
+                let mub: Vec<f64> = ub.iter().zip(lumped.mass()).map(|(v, m)| v * m).collect();
+                for (a, ua) in u.iter().enumerate() {
+                    resistance[(a, b)] += dot(ua, &dub);
+                    mass[(a, b)] += dot(ua, &mub);
+                }
+            }
+        }
+        Ok((resistance, mass))
+    }
+
     /// The tip (last node) of every rod, lab frame (m).
     pub fn tips(&self) -> Vec<Vec3> {
         self.states

@@ -19,7 +19,6 @@ use super::elastic::{head_loads, ElasticModel, HeadPose};
 use super::frame::Frame;
 use super::integrator::{Integrator, PitchCoefficients, PitchState};
 use super::pivot::{PivotModel, PivotRun, PivotSample};
-use crate::elastic::dynamics::RftDrag;
 use crate::{FlagellaError, Result, Vec3};
 
 /// The pivot with elastic flagella.
@@ -48,18 +47,10 @@ impl ElasticPivot {
 
     /// The RFT resistance of the undeformed rods to a unit pitch rate about the pivot
     /// (N m s): `u^T D u` with the node velocities `u = e_y x (x - p)`.
-    fn rod_resistance(&self, rods: &super::elastic::ElasticRods, drags: &[RftDrag]) -> Result<f64> {
-        let mut total = 0.0;
-        for ((rod, state), drag) in rods.rods.iter().zip(&rods.states).zip(drags) {
-            let d = drag.matrix(rod, &state.config)?;
-            let mut u = vec![0.0; rod.dof()];
-            for i in 0..=rod.rest_length.len() {
-                let v = Vec3::y().cross(&state.config.node(i));
-                u[4 * i..4 * i + 3].copy_from_slice(v.as_slice());
-            }
-            total += u.iter().zip(d.mul_vec(&u)).map(|(a, b)| a * b).sum::<f64>();
-        }
-        Ok(total)
+    fn rod_resistance(&self, rods: &super::elastic::ElasticRods) -> Result<f64> {
+        let (resistance, _) =
+            rods.rigid_motion_matrices(&[&|x: &Vec3| Vec3::y().cross(x)], self.pivot.time.dt)?;
+        Ok(resistance[(0, 0)])
     }
 
     /// Checks the set-up and the time step against the coupling's stability limit.
@@ -75,7 +66,7 @@ impl ElasticPivot {
             ));
         }
         let rods = self.elastic.rods(&self.pose(self.pivot.setup.initial_pitch))?;
-        let resistance = self.rod_resistance(&rods, &rods.drags)?;
+        let resistance = self.rod_resistance(&rods)?;
         let limit = self.pivot.inertia() / resistance;
         if self.pivot.time.dt > limit {
             return Err(FlagellaError::invalid(
@@ -173,18 +164,6 @@ impl ElasticPivot {
         beta: f64,
         report: Option<&crate::elastic::system::SystemReport>,
     ) -> Frame {
-        let pose = self.pose(beta);
-        let mut frame = self.elastic.frame(rods, report);
-        for f in &mut frame.filaments {
-            for x in &mut f.nodes {
-                *x = pose.rotation.inverse_transform_vector(x) + pose.origin;
-            }
-        }
-        for d in frame.densities.iter_mut().flatten() {
-            *d = pose.rotation.inverse_transform_vector(d);
-        }
-        frame.rotation = pose.rotation;
-        frame.translation = -(pose.rotation * pose.origin);
-        frame
+        self.elastic.body_frame(rods, &self.pose(beta), report)
     }
 }

@@ -90,6 +90,11 @@ pub struct FreeSample {
     pub force: Vec<Vec3>,
     /// Spin-induced torque on the body from each flagellum about the COG, body frame (N m).
     pub torque: Vec<Vec3>,
+    /// Tip (free end) of each elastic flagellum, lab frame (m); empty for rigid flagella.
+    pub tips: Vec<Vec3>,
+    /// Elastic flagella: the smallest surface gap between two rods (m; negative: overlap),
+    /// `None` for rigid flagella or a single rod.
+    pub min_gap: Option<f64>,
 }
 
 /// Output of a free run.
@@ -133,15 +138,19 @@ impl FreeModel {
         let coupled = self.coupling == Coupling::Coupled;
         let mut d = match &response.head {
             Some(head) => head.resistance,
-            None => {
-                let (t, r) = self.robot.head.drag(self.viscosity, coupled);
-                Mat6::from_diagonal(&Vector6::new(t.x, t.y, t.z, r.x, r.y, r.z))
-            }
+            None => self.head_drag(coupled),
         };
         if let Some(k) = response.resistance {
             d += k;
         }
         d
+    }
+
+    /// The head's diagonal drag `diag(D_t, D_r)` (body frame, about the COG): the fitted
+    /// paper factors, or with `coupled` the head-only ones.
+    pub fn head_drag(&self, coupled: bool) -> Mat6 {
+        let (t, r) = self.robot.head.drag(self.viscosity, coupled);
+        Mat6::from_diagonal(&Vector6::new(t.x, t.y, t.z, r.x, r.y, r.z))
     }
 
     /// The generalised mass matrix `diag(m, m, m, J)`.
@@ -209,6 +218,8 @@ impl FreeModel {
                 omega: omega.to_vec(),
                 force: l.force,
                 torque: l.torque,
+                tips: Vec::new(),
+                min_gap: None,
             }
         };
         let mut frames = Vec::new();
@@ -253,30 +264,50 @@ impl FreeModel {
         let nu = if self.time.integrator == Integrator::Overdamped {
             self.overdamped_velocity(response, omega, &state.orientation)?
         } else {
-            let mass = self.mass_matrix();
             let (f, tq) = response.loads(omega).total();
-            let tq = tq + self.righting_torque(&state.orientation);
-            let v = state.velocity;
-            let w = state.angular_velocity;
-            let j = Vec3::from(self.robot.head.inertia);
-            let momentum = mass * Vector6::new(v.x, v.y, v.z, w.x, w.y, w.z);
-            let gyro_force = self.robot.head.mass * w.cross(&v);
-            let gyro_torque = w.cross(&j.component_mul(&w));
-            let rhs = momentum / h
-                + Vector6::new(
-                    f.x - gyro_force.x,
-                    f.y - gyro_force.y,
-                    f.z - gyro_force.z,
-                    tq.x - gyro_torque.x,
-                    tq.y - gyro_torque.y,
-                    tq.z - gyro_torque.z,
-                );
-            let system = mass / h + self.drag_matrix(response);
-            system
-                .lu()
-                .solve(&rhs)
-                .ok_or_else(|| FlagellaError::non_finite("free-swimming velocity (singular drag)"))?
+            self.inertial_velocity(state, &f, &tq, &self.drag_matrix(response), h)?
         };
+        self.integrate_pose(state, &nu, h, t)
+    }
+
+    /// The body velocity at the end of a step of length `h` with inertia: the solution of
+    /// `(M/dt + D) nu_{n+1} = M nu_n / dt + W + W_g(q_n) - gyro(nu_n)` for the driving wrench
+    /// `W = (force, torque)` (body frame, about the COG) and the drag matrix `drag`.
+    pub fn inertial_velocity(
+        &self,
+        state: &FreeState,
+        force: &Vec3,
+        torque: &Vec3,
+        drag: &Mat6,
+        h: f64,
+    ) -> Result<Vector6<f64>> {
+        let mass = self.mass_matrix();
+        let tq = torque + self.righting_torque(&state.orientation);
+        let v = state.velocity;
+        let w = state.angular_velocity;
+        let j = Vec3::from(self.robot.head.inertia);
+        let momentum = mass * Vector6::new(v.x, v.y, v.z, w.x, w.y, w.z);
+        let gyro_force = self.robot.head.mass * w.cross(&v);
+        let gyro_torque = w.cross(&j.component_mul(&w));
+        let rhs = momentum / h
+            + Vector6::new(
+                force.x - gyro_force.x,
+                force.y - gyro_force.y,
+                force.z - gyro_force.z,
+                tq.x - gyro_torque.x,
+                tq.y - gyro_torque.y,
+                tq.z - gyro_torque.z,
+            );
+        (mass / h + drag)
+            .lu()
+            .solve(&rhs)
+            .ok_or_else(|| FlagellaError::non_finite("free-swimming velocity (singular drag)"))
+    }
+
+    /// The state after a step of length `h` ending at `t` with the body velocity `nu`:
+    /// `q_{n+1} = q_n exp(W dt / 2)` (renormalised), `x_{n+1} = x_n + dt R(q_{n+1}) V`;
+    /// refuses a non-finite state.
+    pub fn integrate_pose(&self, state: &FreeState, nu: &Vector6<f64>, h: f64, t: f64) -> Result<FreeState> {
         let w = Vec3::new(nu[3], nu[4], nu[5]);
         let v = Vec3::new(nu[0], nu[1], nu[2]);
         let rotation = UnitQuaternion::from_scaled_axis(w * h);

@@ -12,7 +12,8 @@
 //! * [`modes`]: the locomotion modes of the sign combinations of the spins.
 //! * [`clamped`]: the head held fixed (thrust measurements).
 //! * [`elastic`]: elastic flagella (discrete elastic rods) clamped to the head and turned
-//!   by their motors; [`elastic_pivot`]: the same on the pivot.
+//!   by their motors; [`elastic_pivot`]: the same on the pivot; [`elastic_free`]: on the
+//!   free-swimming head.
 //! * [`simulation`]: robot + fluid + discretisation + set-up -> a run ([`simulation::Simulation`]).
 //! * [`summary`]: steady state, rise time, oscillation, drift of a run.
 //! * [`resources`]: the cost of a run, estimated and bounded before it starts.
@@ -21,6 +22,7 @@
 
 pub mod clamped;
 pub mod elastic;
+pub mod elastic_free;
 pub mod elastic_pivot;
 pub mod frame;
 pub mod free;

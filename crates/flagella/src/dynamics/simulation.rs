@@ -372,12 +372,18 @@ impl Simulation {
                     summary::rod_pair_summary(samples, self.helix_diameter());
                 Ok(SimulationRun::Pivot { run, summary })
             }
-            Setup::Free(_) => Err(crate::FlagellaError::invalid(
-                "setup",
-                "free",
-                "elastic flagella ([flagellum.elastic]) run with setup = \"clamped\" or \"pivot\"; \
-                 the free-swimming head with elastic flagella is not available yet",
-            )),
+            Setup::Free(setup) => {
+                let model = super::elastic_free::ElasticFree {
+                    elastic: self.elastic_model(),
+                    free: self.free_model(setup),
+                };
+                let run = model.simulate(self.frame_every, progress)?;
+                let mut summary = summary::free_summary(self.info(), &model.free, &run, self.reynolds());
+                let samples = run.samples.iter().map(|s| (s.time, s.min_gap, s.tips.as_slice()));
+                (summary.rods.min_gap, summary.rods.bundled) =
+                    summary::rod_pair_summary(samples, self.helix_diameter());
+                Ok(SimulationRun::Free { run, summary })
+            }
         }
     }
 

@@ -59,7 +59,7 @@ impl RunInfo {
     }
 }
 
-/// What elastic flagella add to a pivot or clamped summary; every key is absent for rigid
+/// What elastic flagella add to a pivot, free or clamped summary; every key is absent for rigid
 /// flagella (and the gap and bundling ones for fewer than two rods).
 #[derive(Debug, Clone, Default, PartialEq, Serialize)]
 pub struct RodSummary {
@@ -288,6 +288,9 @@ pub struct FreeSummary {
     pub reynolds: ReynoldsNumbers,
     /// A reminder that fluid inertia is neglected.
     pub fluid_inertia: &'static str,
+    /// Elastic flagella: tips, gaps and bundling (keys absent for rigid flagella).
+    #[serde(flatten)]
+    pub rods: RodSummary,
 }
 
 /// Summarises a free-swimming run.
@@ -336,6 +339,11 @@ pub fn free_summary(
             .collect(),
         reynolds,
         fluid_inertia: "neglected (Stokes flow); see reynolds",
+        rods: RodSummary {
+            final_tip_position: final_tips(Some(last.tips.as_slice())),
+            min_gap: None,
+            bundled: None,
+        },
     }
 }
 

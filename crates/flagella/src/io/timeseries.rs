@@ -90,7 +90,8 @@ pub fn pivot(run: &PivotRun) -> Table {
 }
 
 /// Free runs: time, position, orientation quaternion, body-frame velocities, the axis,
-/// tilt, rates, per-flagellum loads about the COG and the total torque.
+/// tilt, rates, per-flagellum loads about the COG and the total torque (elastic flagella:
+/// the tips, and with two or more rods the gap and tip separation).
 pub fn free(run: &FreeRun) -> Table {
     let n = count(run.samples.first().map(|s| s.omega.len()));
     let mut header: Vec<String> = vec!["time_s".into()];
@@ -102,6 +103,9 @@ pub fn free(run: &FreeRun) -> Table {
     header.extend(rate_columns(n));
     header.extend(load_columns(n));
     header.extend(vector_columns("torque_", "N_m"));
+    header.extend(tip_columns(run.samples.first().map_or(0, |s| s.tips.len())));
+    let rods = run.samples.first().is_some_and(|s| s.min_gap.is_some());
+    header.extend(rod_pair_columns(rods));
     let mut table = Table::new(header);
     for s in &run.samples {
         let mut row = vec![s.time];
@@ -113,6 +117,8 @@ pub fn free(run: &FreeRun) -> Table {
         row.extend(&s.omega);
         push_loads(&mut row, &s.force, &s.torque);
         row.extend(s.torque.iter().fold(Vec3::zeros(), |a, t| a + t).iter());
+        s.tips.iter().for_each(|t| row.extend(t.iter()));
+        push_rod_pair(&mut row, rods, s.min_gap, &s.tips);
         table.push(row);
     }
     table
