@@ -269,3 +269,30 @@ fn the_free_coupling_refuses_long_steps_the_overdamped_head_and_heavy_rods() {
     );
     assert!(run(&source(1e-3, "", "1000.0")).is_ok());
 }
+
+/// `examples/elastic_free.toml` (the paper's robot with 3 MPa flagella swimming free) runs,
+/// shortened to 0.05 s: it swims along its axis, the tips and gap are in the outputs.
+#[test]
+fn the_elastic_free_example_runs_shortened() {
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../examples/elastic_free.toml");
+    let source = std::fs::read_to_string(path)
+        .unwrap()
+        .replace("duration = 3.0", "duration = 0.05")
+        .replace("vtk_every = 40", "vtk_every = 0");
+    let problem = RunConfig::from_toml(&source).unwrap().build().unwrap();
+    let result = problem.simulation().run(&mut |_, _| {}).unwrap();
+    let header = result.timeseries().header;
+    for column in ["tip1_x_m", "tip2_z_m", "min_gap_m", "velocity_body_z_m_s"] {
+        assert!(header.iter().any(|h| h == column), "{column} in {header:?}");
+    }
+    let summary = result.summary_json();
+    assert_eq!(
+        summary["final_tip_position_m"].as_array().map(Vec::len),
+        Some(2),
+        "{summary}"
+    );
+    assert!(
+        summary["distance_along_initial_axis_m"].as_f64().unwrap() > 0.0,
+        "{summary}"
+    );
+}
