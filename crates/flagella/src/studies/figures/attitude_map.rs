@@ -12,6 +12,11 @@
 //! the run of `(omega_2, omega_1)` is the mirror `beta -> -beta` of the run of `(omega_1,
 //! omega_2)` and the diagonal `omega_1 = omega_2` keeps `beta = 0`, to rounding.
 //!
+//! Each cell's flexible run starts at the rigid robot's steady pitch of that cell (the
+//! configured pitch where the rigid robot tumbles over): the pitch's own slow rise from zero
+//! (a time constant of about 3 s) is then not what the map shows, but how far the flexible
+//! flagella move the robot from the rigid plateau.
+//!
 //! Per cell, over the last window `W` (the common period of every speed of the grid: the
 //! grid's speeds are integer multiples of `omega_max / k`, `W = 2 pi k / omega_max`):
 //! * the steady pitch (flexible): the mean pitch over `W`;
@@ -183,7 +188,7 @@ impl AttitudeMapRequest {
 
     /// Runs one cell: the flexible run and the rigid period average.
     fn cell(&self, config: &RunConfig, samples: usize) -> Result<Vec<(String, f64)>> {
-        let simulation = config.build()?.simulation();
+        let mut simulation = config.build()?.simulation();
         let Setup::Pivot(setup) = &simulation.setup else {
             return Err(FlagellaError::invalid(
                 "setup",
@@ -192,6 +197,22 @@ impl AttitudeMapRequest {
             ));
         };
         let omega = simulation.spin.omega(0.0);
+        // The rigid robot of the same cell: the torque balance of its period average.
+        let model = simulation.pivot_model(setup);
+        let mut loads = simulation.direct_loads(LoadRequest {
+            check_condition: false,
+            ..model.load_request()
+        });
+        let average = model.period_average(&mut loads, &omega, samples)?;
+        let rigid = model.steady_state(&average).map_or(f64::NAN, |s| s.pitch);
+        // The flexible run starts from the rigid plateau (where the robot tumbles over, from
+        // the configured pitch): what remains is the flagella's own effect, not the pitch's
+        // slow rise from zero.
+        if let Setup::Pivot(setup) = &mut simulation.setup {
+            if rigid.is_finite() {
+                setup.initial_pitch = rigid;
+            }
+        }
         let (run, summary) = match simulation.run(&mut |_, _| {})? {
             SimulationRun::Pivot { run, summary } => (run, summary),
             _ => unreachable!("the map's runs are on the pivot"),
@@ -206,22 +227,14 @@ impl AttitudeMapRequest {
                 .collect()
         };
         let (last, previous) = (within(window, 0.0), within(2.0 * window, window));
-        let average = |set: &[&PivotSample], f: &dyn Fn(&PivotSample) -> f64| {
+        let mean_of = |set: &[&PivotSample], f: &dyn Fn(&PivotSample) -> f64| {
             set.iter().map(|s| f(s)).sum::<f64>() / set.len() as f64
         };
-        let mean = |f: &dyn Fn(&PivotSample) -> f64| average(&last, f);
+        let mean = |f: &dyn Fn(&PivotSample) -> f64| mean_of(&last, f);
         let pitch = mean(&|s| s.beta);
-        let rate = (pitch - average(&previous, &|s| s.beta)) / window;
+        let rate = (pitch - mean_of(&previous, &|s| s.beta)) / window;
         let settled = (rate * window).abs() <= SETTLED_DEG.to_radians() + SETTLED_RELATIVE * pitch.abs();
         let thrust = mean(&|s| s.force.iter().map(|f| f.z).sum());
-        // The rigid robot of the same cell: the torque balance of its period average.
-        let model = simulation.pivot_model(setup);
-        let mut loads = simulation.direct_loads(LoadRequest {
-            check_condition: false,
-            ..model.load_request()
-        });
-        let average = model.period_average(&mut loads, &omega, samples)?;
-        let rigid = model.steady_state(&average).map_or(f64::NAN, |s| s.pitch);
         let rods = &summary.rods;
         let separation = match rods.final_tip_position.as_deref() {
             Some([a, b, ..]) => {

@@ -21,7 +21,8 @@ pub(super) fn section(f: &AttitudeMap, checks: &[Check]) -> String {
         "Beyond the paper (its future work: flexible flagella). The paper's robot on its pivot with flexible \
          flagella (discrete elastic rods, E = {:.1e} Pa, density 1000 kg/m^3, rod-rod contact on; \
          `examples/flexible_robot.toml`), resistive-force drag (Gray & Hancock), {} mm segments, dt = {} s, {} s \
-         per cell from beta = 0, initial phases (0, pi), over a {n} x {n} grid of the two motor speeds in [-{}, {}] \
+         per cell started at the rigid robot's steady pitch of the cell (what remains is the flagella's own \
+         effect, not the pitch's slow rise from zero), initial phases (0, pi), over a {n} x {n} grid of the two motor speeds in [-{}, {}] \
          rad/s. Flexible: the mean pitch over the last {:.3} s (the common period of the grid's speeds); rigid: \
          the analytic steady pitch `m g r_m sin(beta) = <tau>` of rigid flagella of the same cell ({} phases). \
          Entries are flexible / rigid steady pitch (deg); `*` the rods came within a tenth of a filament radius, \
@@ -72,8 +73,8 @@ pub(super) fn section(f: &AttitudeMap, checks: &[Check]) -> String {
             .find(|c| c.rigid_mode == 1 && c.omega1_rad_s == q.omega_max && c.omega2_rad_s == -q.omega_max);
         let drift = match full {
             Some(c) if c.settled == 0 => format!(
-                ", still rising at {:.3} deg/s at the end of the run: the flexible robot relaxes far more slowly \
-                 than the rigid one, so its end-of-run pitch is a lower bound of its plateau, not the plateau",
+                ", still drifting at {:.3} deg/s at the end of the run (the flexible robot relaxes more slowly \
+                 than the rigid one: its plateau lies beyond the end-of-run pitch, on the side of the drift)",
                 c.pitch_rate_deg_s
             ),
             _ => String::new(),
@@ -82,7 +83,7 @@ pub(super) fn section(f: &AttitudeMap, checks: &[Check]) -> String {
             p,
             "Against the rigid robot's four modes (paper Fig. 4; on the pivot the robot can only pitch): the \
              turning modes 1 (omega1 > 0 > omega2, left turn) and 2 (its mirror) {} with flexible flagella: at full \
-             counter-rotation the flexible robot pitches to {:.2} and {:.2} deg after {} s against the rigid plateau \
+             counter-rotation the flexible robot holds {:.2} and {:.2} deg after {} s against the rigid plateau \
              {:.2} and {:.2} deg ({:.0} % of it){drift}. ",
             if kept { "survive" } else { "do not survive" },
             m1.pitch_flexible_deg,
