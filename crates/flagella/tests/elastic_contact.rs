@@ -15,9 +15,11 @@ use flagella::elastic::contact::ContactModel;
 use flagella::elastic::dynamics::{RftDrag, RodDrag, RodState, RodStepper};
 use flagella::elastic::statics::Constraints;
 use flagella::elastic::system::RodSystem;
-use flagella::elastic::{ElasticRod, RodConfiguration, RodMaterial};
+use flagella::elastic::{ElasticRod, RodMaterial};
 use flagella::hydro::RftCoefficients;
 use flagella::Vec3;
+
+use crate::common::elastic::straight_rod;
 
 const LENGTH: f64 = 0.1;
 const RADIUS: f64 = 1e-3;
@@ -26,18 +28,9 @@ const YOUNG: f64 = 1.0e6;
 
 /// A straight rod through `centre` along `axis`.
 fn rod(centre: Vec3, axis: Vec3, density: f64) -> (ElasticRod, RodState) {
-    let nodes: Vec<Vec3> = (0..=SEGMENTS)
-        .map(|i| centre + axis * (LENGTH * (i as f64 / SEGMENTS as f64 - 0.5)))
-        .collect();
-    let config = RodConfiguration::from_nodes(&nodes, Some(Vec3::new(0.0, 0.0, 1.0).cross(&axis)));
     let material = RodMaterial::new(YOUNG, 0.5, density, RADIUS).unwrap();
-    let rod = ElasticRod::new(material, &config, 0.0).unwrap();
-    let state = RodState {
-        velocity: vec![0.0; rod.dof()],
-        config,
-        time: 0.0,
-    };
-    (rod, state)
+    let director = Vec3::new(0.0, 0.0, 1.0).cross(&axis);
+    straight_rod(centre, axis, LENGTH, SEGMENTS, director, material)
 }
 
 fn drag(viscosity: f64) -> RodDrag {

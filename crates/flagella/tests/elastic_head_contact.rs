@@ -16,10 +16,12 @@ use flagella::elastic::contact::ContactModel;
 use flagella::elastic::dynamics::{RftDrag, RodDrag, RodState, RodStepper};
 use flagella::elastic::statics::Constraints;
 use flagella::elastic::system::{RodSystem, SystemReport};
-use flagella::elastic::{ElasticRod, RodConfiguration, RodMaterial};
+use flagella::elastic::{ElasticRod, RodMaterial};
 use flagella::hydro::RftCoefficients;
 use flagella::Vec3;
 use nalgebra::UnitQuaternion;
+
+use crate::common::elastic::straight_rod;
 
 const LENGTH: f64 = 0.02;
 const RADIUS: f64 = 1e-3;
@@ -43,18 +45,8 @@ fn head() -> HeadObstacle {
 /// A straight rod through the lab point `centre` along `axis`, its reference director
 /// `director`.
 fn rod(centre: Vec3, axis: Vec3, director: Vec3) -> (ElasticRod, RodState) {
-    let nodes: Vec<Vec3> = (0..=SEGMENTS)
-        .map(|i| centre + axis * (LENGTH * (i as f64 / SEGMENTS as f64 - 0.5)))
-        .collect();
-    let config = RodConfiguration::from_nodes(&nodes, Some(director));
     let material = RodMaterial::new(YOUNG, 0.5, 1000.0, RADIUS).unwrap();
-    let rod = ElasticRod::new(material, &config, 0.0).unwrap();
-    let state = RodState {
-        velocity: vec![0.0; rod.dof()],
-        config,
-        time: 0.0,
-    };
-    (rod, state)
+    straight_rod(centre, axis, LENGTH, SEGMENTS, director, material)
 }
 
 /// Presses the rod through `centre` along `axis` onto the head with the total load `force`,

@@ -3,6 +3,7 @@
 #![allow(dead_code)]
 
 pub mod control;
+pub mod elastic;
 
 /// Gauss-Kronrod G7-K15 nodes (positive half) and weights on [-1, 1].
 const XGK: [f64; 8] = [
