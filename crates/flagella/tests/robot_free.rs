@@ -8,7 +8,7 @@ use flagella::body::{Robot, SpinSchedule};
 use flagella::dynamics::free::{FreeModel, FreeSetup};
 use flagella::dynamics::integrator::Integrator;
 use flagella::dynamics::integrator::TimeStepping;
-use flagella::dynamics::loads::DirectLoads;
+use flagella::dynamics::loads::{provider_for, DirectLoads};
 use flagella::dynamics::Coupling;
 use flagella::hydro::{HydroModel, RssOptions};
 use flagella::Vec3;
@@ -28,15 +28,27 @@ fn free(omega: [f64; 2], coupling: Coupling, duration: f64) -> FreeModel {
     }
 }
 
-fn run(model: &FreeModel) -> Vec<flagella::dynamics::free::FreeSample> {
-    let mut loads = DirectLoads::new(
+fn direct(model: &FreeModel) -> DirectLoads {
+    DirectLoads::new(
         model.robot.clone(),
         HydroModel::Rss(RssOptions::default()),
         1.0,
         0.005,
         model.load_request(),
-    );
-    model.simulate(&mut loads, 0, &mut |_, _| {}).unwrap().samples
+    )
+}
+
+/// A run with an RSS solve at every step.
+fn run(model: &FreeModel) -> Vec<flagella::dynamics::free::FreeSample> {
+    model.simulate(&mut direct(model), 0, &mut |_, _| {}).unwrap().samples
+}
+
+/// A long run on the simulator's own provider for constant rates: the body-frame loads depend
+/// on the phases alone, tabulated along the phase line (64 samples; equal to the direct solves
+/// to 1e-9, `robot_pivot::simulated_loads_equal_direct_solves_at_the_phases_they_pass_through`).
+fn run_tabulated(model: &FreeModel) -> Vec<flagella::dynamics::free::FreeSample> {
+    let mut table = provider_for(direct(model), &model.spin, 64).unwrap();
+    model.simulate(table.as_mut(), 0, &mut |_, _| {}).unwrap().samples
 }
 
 #[test]
@@ -70,7 +82,7 @@ fn co_rotating_swimmer_translates_along_its_axis() {
 fn counter_rotation_tumbles_the_free_swimmer() {
     let mut model = free([20.94, -20.94], Coupling::Paper, 20.0);
     model.robot.head.com_offset = 0.0; // no righting moment: nothing stops the tumble
-    let samples = run(&model);
+    let samples = run_tabulated(&model);
     let turned = samples
         .last()
         .unwrap()
@@ -89,7 +101,7 @@ fn counter_rotation_tumbles_the_free_swimmer() {
     // the axis may precess at that tilt).
     let mut righted = free([20.94, -20.94], Coupling::Paper, 30.0);
     righted.time.integrator = Integrator::Overdamped;
-    let samples = run(&righted);
+    let samples = run_tabulated(&righted);
     let tilt = |s: &flagella::dynamics::free::FreeSample| s.state.tilt();
     let end = tilt(samples.last().unwrap());
     let before = tilt(&samples[samples.len() - 101]);

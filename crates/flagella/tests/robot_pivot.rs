@@ -7,7 +7,7 @@
 use flagella::body::{Robot, SpinSchedule};
 use flagella::dynamics::integrator::Integrator;
 use flagella::dynamics::integrator::TimeStepping;
-use flagella::dynamics::loads::{DirectLoads, LoadSolver};
+use flagella::dynamics::loads::{provider_for, DirectLoads, LoadSolver};
 use flagella::dynamics::pivot::{PivotModel, PivotSetup};
 use flagella::dynamics::Coupling;
 use flagella::hydro::{HydroModel, RssOptions};
@@ -47,10 +47,14 @@ fn plateau_equals_the_analytic_steady_state() {
         // 2 pi rad/s and 2 pi / 0.3 = 20.944 rad/s (200 rpm): periods of 100 and 30 steps.
         for omega in [2.0 * PI, 2.0 * PI / 0.3] {
             let model = pivot(omega, coupling, Integrator::Bdf2, 0.01, 20.0);
-            let mut provider = loads(&model);
-            let average = model.period_average(&mut provider, &[omega, -omega], 64).unwrap();
+            // The run's own provider (the phase table, equal to the direct solves to 1e-9:
+            // `simulated_loads_equal_direct_solves_at_the_phases_they_pass_through`).
+            let mut provider = provider_for(loads(&model), &model.spin, 64).unwrap();
+            let average = model
+                .period_average(provider.as_mut(), &[omega, -omega], 64)
+                .unwrap();
             let steady = model.steady_state(&average).unwrap();
-            let run = model.simulate(&mut provider, 0, &mut |_, _| {}).unwrap();
+            let run = model.simulate(provider.as_mut(), 0, &mut |_, _| {}).unwrap();
             // Mean pitch over the last three full periods of the spin (whole numbers of steps).
             let period = 2.0 * PI / omega;
             let last: Vec<f64> = run
@@ -107,7 +111,7 @@ fn simulated_loads_equal_direct_solves_at_the_phases_they_pass_through() {
     // solves at the phases the flagella must have reached, phi_j(t) = phi_j(0) - omega_j t
     // (right-handed), scaled by the rates: this fails if the phase law, the table or the
     // linear scaling in the rates is wrong.
-    use flagella::dynamics::loads::{phase_response, provider_for};
+    use flagella::dynamics::loads::phase_response;
     let omega = 2.0 * PI / 0.3;
     let model = pivot(omega, Coupling::Paper, Integrator::Bdf2, 0.01, 0.6);
     let mut table = provider_for(loads(&model), &model.spin, 64).unwrap();
@@ -278,11 +282,11 @@ fn overdamped_limit_reaches_the_same_plateau() {
     // oscillating torque.
     let omega = 2.0 * PI / 0.3;
     let model = pivot(omega, Coupling::Paper, Integrator::Overdamped, 0.01, 20.0);
-    let mut provider = loads(&model);
+    let mut provider = provider_for(loads(&model), &model.spin, 64).unwrap();
     let steady = model
-        .steady_state(&model.period_average(&mut provider, &[omega, -omega], 64).unwrap())
+        .steady_state(&model.period_average(provider.as_mut(), &[omega, -omega], 64).unwrap())
         .unwrap();
-    let run = model.simulate(&mut provider, 0, &mut |_, _| {}).unwrap();
+    let run = model.simulate(provider.as_mut(), 0, &mut |_, _| {}).unwrap();
     let last: Vec<f64> = run
         .samples
         .iter()
