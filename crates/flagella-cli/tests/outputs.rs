@@ -231,6 +231,8 @@ fn elastic_modulus_columns_are_documented() {
             rigid_steady_pitch_deg: 1.0,
             tip_displacement_1_m: 1.0,
             tip_displacement_2_m: 1.0,
+            pivot_pitch_deg: 1.0,
+            pivot_pitch_drift_deg: 1.0,
         }),
     );
 }

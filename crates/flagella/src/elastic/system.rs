@@ -23,6 +23,10 @@
 //!   banded one as without contact. Each Newton update is scaled so that no node moves by
 //!   more than half the smallest rod radius ([`CONTACT_STEP_LIMIT`]): an iterate cannot jump
 //!   through another rod before the penalty, evaluated at every iterate, has seen it.
+//!   The (capped) update is then backtracked, `q + alpha dq` with the largest
+//!   `alpha = 2^-k` that lowers the residual norm by Armijo's condition (a line search on
+//!   `|r|^2`, for which a Newton update is always a descent direction): without it Newton
+//!   can cycle between an open and an overlapping iterate when soft rods collide fast.
 //!   With a head (`head = Some(obstacle)`, the head at its pose at the end of the step) the
 //!   penalty of every free node against it ([`super::contact::head`]) joins `E_c` too; its
 //!   Hessian stays in each rod's band, and the head's reaction is reported.
@@ -228,6 +232,29 @@ pub(super) fn newton_step(
             .iter()
             .map(|s| s.rod.material.radius)
             .fold(f64::INFINITY, f64::min);
+    // The norm of the step's residual at `q` (free unknowns), the merit of the line search.
+    let residual_norm = |q: &[Vec<f64>]| -> f64 {
+        let terms = contact_at(q);
+        let dq: Vec<Vec<f64>> = q
+            .iter()
+            .zip(&q_n)
+            .map(|(a, b)| a.iter().zip(b).map(|(x, y)| x - y).collect())
+            .collect();
+        let ddq = drag_of(&dq);
+        let mut sum = 0.0;
+        for (r, s) in steppers.iter().enumerate() {
+            let (_, mut g, _) = s
+                .rod
+                .energy_gradient_hessian(&states[r].config.moved_to(q[r].clone()));
+            if let Some(t) = &terms {
+                g.iter_mut().zip(&t.gradient[r]).for_each(|(a, b)| *a += b);
+            }
+            for k in (0..s.rod.dof()).filter(|&k| !s.constraints.fixed[k]) {
+                sum += residual(r, &q[r], &g, &ddq[r], k).powi(2);
+            }
+        }
+        sum.sqrt()
+    };
     for iteration in 1..=first.max_iterations {
         let terms = contact_at(&q);
         let mut grads = Vec::with_capacity(steppers.len());
@@ -263,6 +290,7 @@ pub(super) fn newton_step(
                     .collect()
             })
             .collect();
+        let residuals = rhs.clone();
         for (r, h) in hessians.iter_mut().enumerate() {
             for k in 0..steppers[r].rod.dof() {
                 h.add(k, k, steppers[r].mass[k] / (dt * dt));
@@ -315,14 +343,25 @@ pub(super) fn newton_step(
         }
         let mut step_x = 0.0f64;
         let mut step_t = 0.0f64;
+        for (k, dx) in rhs.iter().flat_map(|d| d.iter().enumerate()) {
+            if k % 4 == 3 {
+                step_t = step_t.max(dx.abs());
+            } else {
+                step_x = step_x.max(dx.abs());
+            }
+        }
+        // With contact, backtracking on the residual's norm (module doc): the penalty's stiff,
+        // non-convex response otherwise lets Newton cycle between open and overlapping iterates.
+        let alpha = match &terms {
+            Some(_) => {
+                let start = residuals.iter().flatten().map(|v| v * v).sum::<f64>().sqrt();
+                line_search(&q, &rhs, start, &residual_norm)
+            }
+            None => 1.0,
+        };
         for (qr, d) in q.iter_mut().zip(&rhs) {
-            for (k, (x, dx)) in qr.iter_mut().zip(d).enumerate() {
-                *x += dx;
-                if k % 4 == 3 {
-                    step_t = step_t.max(dx.abs());
-                } else {
-                    step_x = step_x.max(dx.abs());
-                }
+            for (x, dx) in qr.iter_mut().zip(d) {
+                *x += alpha * dx;
             }
         }
         if !q.iter().flatten().all(|v| v.is_finite()) {
@@ -347,6 +386,31 @@ pub(super) fn newton_step(
         }
     }
     Err(first.failure(time))
+}
+
+/// Backtracking along the Newton update `dq` from `q`, whose residual norm is `start`: the
+/// largest `alpha = 2^-k` (`k <= 10`) with `|r(q + alpha dq)| <= (1 - 1e-4 alpha) start`
+/// (Armijo's condition on `|r|^2`, for which the Newton update is always a descent
+/// direction), else the `alpha` tried with the smallest residual.
+fn line_search(q: &[Vec<f64>], dq: &[Vec<f64>], start: f64, norm: &dyn Fn(&[Vec<f64>]) -> f64) -> f64 {
+    let mut alpha = 1.0;
+    let mut best = (f64::INFINITY, 1.0);
+    for _ in 0..=10 {
+        let trial: Vec<Vec<f64>> = q
+            .iter()
+            .zip(dq)
+            .map(|(a, d)| a.iter().zip(d).map(|(x, dx)| x + alpha * dx).collect())
+            .collect();
+        let value = norm(&trial);
+        if value <= (1.0 - 1e-4 * alpha) * start {
+            return alpha;
+        }
+        if value < best.0 {
+            best = (value, alpha);
+        }
+        alpha *= 0.5;
+    }
+    best.1
 }
 
 /// The local (banded) drag matrices of every rod placed in one dense stacked matrix.

@@ -1,5 +1,5 @@
 //! `elastic_modulus` files: the CSV (one row per drag model, motor speed and Young's
-//! modulus), the thrust and steady pitch relative to the rigid robot against the modulus
+//! modulus), the thrust, the steady pitch (torque balance) and the pitch on the pivot relative to the rigid robot against the modulus
 //! (`elastic_modulus`), and the tip displacement from the rigid helix against the modulus
 //! (`elastic_modulus_deformation`).
 
@@ -37,9 +37,14 @@ pub fn write(f: &ElasticModulus, figures: &[&str], out: &Path) -> Result<()> {
             "steady pitch",
             Style::Dashed,
         ));
+        all.extend(series(
+            &|r| r.pivot_pitch_deg / r.rigid_steady_pitch_deg,
+            "pitch on the pivot",
+            Style::Points,
+        ));
         line_plot(
             &LinePlot {
-                title: "Elastic flagella: thrust of flagellum 1 and steady pitch relative to rigid flagella"
+                title: "Elastic flagella: thrust of flagellum 1, steady pitch and pitch on the pivot relative to rigid flagella"
                     .into(),
                 x_label: "Young's modulus E (Pa)".into(),
                 y_label: "elastic / rigid".into(),

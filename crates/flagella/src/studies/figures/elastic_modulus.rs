@@ -13,7 +13,13 @@
 //!   so the rods see what they see on the clamped head (no gravity on the rods), and this is
 //!   the rigid analytic steady state of docs/model.md section 4 with the elastic torque;
 //! * the deformation: the mean distance of each tip from the rigid helix's tip at the same
-//!   motor angle (the rest tip turned by `-omega t` about the motor axis).
+//!   motor angle (the rest tip turned by `-omega t` about the motor axis);
+//! * the steady pitch on the pivot itself (`pivot_periods > 0`): the elastic robot run on its
+//!   pivot (`setup = "pivot"`, BDF2) from the torque-balance pitch above for `pivot_periods`
+//!   motor periods, its mean pitch over the last period and that mean's change from the
+//!   period before (the drift: whether the pivot run settled). The pivot's step is at most
+//!   [`PIVOT_DT_MAX`] (its coupling's start-up check `dt <= I_p / R_RFT`, 5.87e-3 s for this
+//!   robot, docs/elastic.md "The pivot, measured").
 //!
 //! The rigid runs use the rotlet correction with RSS (the rods carry each edge's spin drag,
 //! docs/elastic.md). A point whose implicit step does not converge is kept with NaN values and
@@ -36,6 +42,9 @@ pub const NAME: &str = "elastic_modulus";
 pub const DEFORMATION: &str = "elastic_modulus_deformation";
 /// The two drags of the study: their `model` words.
 pub const MODELS: [&str; 2] = ["rss", "rft-gray-hancock"];
+/// The largest step of the pivot runs (s): the largest stable step measured for the paper's
+/// robot on its pivot, below the coupling's start-up limit 5.87e-3 s.
+pub const PIVOT_DT_MAX: f64 = 5e-3;
 
 /// What to compute.
 #[derive(Debug, Clone, PartialEq)]
@@ -53,21 +62,28 @@ pub struct ElasticModulusRequest {
     pub viscosity: f64,
     /// Segment length (m).
     pub segment_length: f64,
+    /// The drags run (`model` words, a subset of [`MODELS`]).
+    pub models: Vec<&'static str>,
+    /// Length of the pivot runs in motor periods (0: no pivot runs, NaN pivot columns).
+    pub pivot_periods: f64,
 }
 
 impl Default for ElasticModulusRequest {
-    /// The coarse default (half a minute on an idle 2-core machine): 1e6 .. 1e10 Pa (the
-    /// stiff end in the linear regime, where the deformation goes as 1/E), 100 and 200 rpm,
-    /// two periods of 60 steps (dt = 5 ms at 200 rpm: the tip displacement within 1 % of
-    /// dt = 1 ms, docs/elastic.md).
+    /// The default (docs/elastic.md "Young's modulus study" for its cost): 1e6 .. 1e10 Pa,
+    /// finer at the soft end where the helix collapses (the stiff end in the linear regime,
+    /// where the deformation goes as 1/E), 100 and 200 rpm, two periods of 60 steps on the
+    /// clamped head (dt = 5 ms at 200 rpm: the tip displacement within 1 % of dt = 1 ms),
+    /// both drags, pivot runs of six periods.
     fn default() -> Self {
         ElasticModulusRequest {
-            moduli: vec![1e6, 1e7, 1e8, 1e9, 1e10],
+            moduli: vec![1e6, 2e6, 3e6, 5e6, 1e7, 2e7, 5e7, 1e8, 1e9, 1e10],
             omegas: vec![10.47, 20.94],
             periods: 2.0,
             steps_per_period: 60,
             viscosity: 1.0,
             segment_length: 5e-3,
+            models: MODELS.to_vec(),
+            pivot_periods: 6.0,
         }
     }
 }
@@ -110,6 +126,10 @@ pub struct ElasticModulusRow {
     pub tip_displacement_1_m: f64,
     /// Mean distance of tip 2 from the rigid helix's tip (m).
     pub tip_displacement_2_m: f64,
+    /// Mean pitch over the last period of the pivot run (deg; NaN: not run or not converged).
+    pub pivot_pitch_deg: f64,
+    /// Change of the pivot run's period mean pitch over its last period (deg).
+    pub pivot_pitch_drift_deg: f64,
 }
 
 /// The study's data.
@@ -136,10 +156,25 @@ const NAN_MEANS: Means = Means {
 };
 
 impl ElasticModulusRequest {
-    /// The run configuration of one point (`modulus`: `None` for the rigid flagella).
-    pub fn source(&self, model: &str, omega: f64, modulus: Option<f64>) -> String {
-        let dt = self.dt(omega);
-        let duration = self.periods * self.steps_per_period as f64 * dt;
+    /// The run configuration of one point (`modulus`: `None` for the rigid flagella) on the
+    /// clamped head, or on the pivot from the initial pitch `pivot` (rad).
+    pub fn source(&self, model: &str, omega: f64, modulus: Option<f64>, pivot: Option<f64>) -> String {
+        let (dt, duration, setup) = match pivot {
+            None => {
+                let dt = self.dt(omega);
+                let duration = self.periods * self.steps_per_period as f64 * dt;
+                (dt, duration, "setup = \"clamped\"\n".to_string())
+            }
+            Some(beta) => {
+                let dt = self.pivot_dt(omega);
+                let duration = self.pivot_periods * 2.0 * PI / omega;
+                (
+                    dt,
+                    duration,
+                    format!("setup = \"pivot\"\n[pivot]\ninitial_pitch = {beta:e}\n"),
+                )
+            }
+        };
         let rotlet = model == "rss";
         let flagellum = |x: f64, w: f64| {
             let elastic = modulus.map_or(String::new(), |e| {
@@ -148,7 +183,7 @@ impl ElasticModulusRequest {
             format!("[[flagellum]]\nposition = [{x}, 0.0, 0.0215]\nomega = {w}\n{elastic}")
         };
         format!(
-            "setup = \"clamped\"\nmodel = \"{model}\"\n[fluid]\nviscosity = {}\n\
+            "model = \"{model}\"\n{setup}[fluid]\nviscosity = {}\n\
              [discretization]\nsegment_length = {}\nrotlet_correction = {rotlet}\n\
              [time]\ndt = {}\nduration = {duration}\noutput_every = 1\nvtk_every = 0\n{}{}",
             self.viscosity,
@@ -164,9 +199,16 @@ impl ElasticModulusRequest {
         2.0 * PI / (omega * self.steps_per_period as f64)
     }
 
+    /// The pivot runs' time step at `omega` (s): a whole number of steps per period, at
+    /// least `steps_per_period` and at most [`PIVOT_DT_MAX`] long.
+    pub fn pivot_dt(&self, omega: f64) -> f64 {
+        let period = 2.0 * PI / omega;
+        period / (period / PIVOT_DT_MAX).ceil().max(self.steps_per_period as f64)
+    }
+
     /// Runs one point and averages its last period.
     fn means(&self, model: &str, omega: f64, modulus: Option<f64>) -> Result<(Means, f64)> {
-        let problem = RunConfig::from_toml(&self.source(model, omega, modulus))?.build()?;
+        let problem = RunConfig::from_toml(&self.source(model, omega, modulus, None))?.build()?;
         let righting = problem.robot.head.righting_stiffness();
         let mounts: Vec<(Vec3, Vec3)> = problem
             .robot
@@ -206,6 +248,30 @@ impl ElasticModulusRequest {
             righting,
         ))
     }
+
+    /// Runs the elastic robot on its pivot from `beta0` (rad): the mean pitch over the last
+    /// period and its change from the period before (rad).
+    fn pivot(&self, model: &str, omega: f64, modulus: f64, beta0: f64) -> Result<(f64, f64)> {
+        let problem =
+            RunConfig::from_toml(&self.source(model, omega, Some(modulus), Some(beta0)))?.build()?;
+        let run = match problem.simulation().run(&mut |_, _| {})? {
+            SimulationRun::Pivot { run, .. } => run,
+            _ => unreachable!("the study's pivot runs are on the pivot"),
+        };
+        let period = 2.0 * PI / omega;
+        let end = run.samples.last().map_or(0.0, |s| s.time);
+        let mean_pitch = |from: f64, to: f64| {
+            let set: Vec<f64> = run
+                .samples
+                .iter()
+                .filter(|s| s.time > end - from + 1e-9 && s.time <= end - to + 1e-9)
+                .map(|s| s.beta)
+                .collect();
+            set.iter().sum::<f64>() / set.len() as f64
+        };
+        let last = mean_pitch(period, 0.0);
+        Ok((last, last - mean_pitch(2.0 * period, period)))
+    }
 }
 
 fn pitch_deg(torque: f64, righting: f64) -> f64 {
@@ -220,7 +286,7 @@ fn pitch_deg(torque: f64, righting: f64) -> f64 {
 /// Runs the study: the rigid and elastic runs of every (model, omega, modulus) in parallel.
 pub fn elastic_modulus(request: &ElasticModulusRequest) -> Result<ElasticModulus> {
     let mut points: Vec<(&str, f64, Option<f64>)> = Vec::new();
-    for model in MODELS {
+    for &model in &request.models {
         for &omega in &request.omegas {
             points.push((model, omega, None));
             for &e in &request.moduli {
@@ -265,7 +331,33 @@ pub fn elastic_modulus(request: &ElasticModulusRequest) -> Result<ElasticModulus
             rigid_steady_pitch_deg: pitch_deg(rigid.torque_y, k),
             tip_displacement_1_m: means.tip[0],
             tip_displacement_2_m: means.tip[1],
+            pivot_pitch_deg: f64::NAN,
+            pivot_pitch_drift_deg: f64::NAN,
         });
+    }
+    // The pivot runs, each from its torque balance (the rigid one where the elastic robot
+    // tumbles over on it).
+    if request.pivot_periods > 0.0 {
+        let pivots: Vec<(f64, f64)> = rows
+            .par_iter()
+            .map(|r| {
+                let start = if r.steady_pitch_deg.is_finite() {
+                    r.steady_pitch_deg
+                } else {
+                    r.rigid_steady_pitch_deg
+                };
+                match (r.converged, start.is_finite()) {
+                    (1, true) => request
+                        .pivot(&r.model, r.omega_rad_s, r.youngs_modulus_pa, start.to_radians())
+                        .unwrap_or((f64::NAN, f64::NAN)),
+                    _ => (f64::NAN, f64::NAN),
+                }
+            })
+            .collect();
+        for (r, (pitch, drift)) in rows.iter_mut().zip(pivots) {
+            r.pivot_pitch_deg = pitch.to_degrees();
+            r.pivot_pitch_drift_deg = drift.to_degrees();
+        }
     }
     Ok(ElasticModulus {
         request: request.clone(),
@@ -296,7 +388,8 @@ impl ElasticModulus {
 
     /// Every `(model, omega)` in output order.
     pub fn keys(&self) -> Vec<(&'static str, f64)> {
-        MODELS
+        self.request
+            .models
             .iter()
             .flat_map(|m| self.request.omegas.iter().map(move |w| (*m, *w)))
             .collect()
@@ -381,22 +474,28 @@ impl ElasticModulus {
             r,
             "The paper's robot on its fixed head with elastic flagella (discrete elastic rods, density \
              1000 kg/m^3), counter-rotating, {} motor periods of {} steps, means over the last period; \
-             steady pitch `asin(<tau_y> / (m g r_m))`; tip displacement from the rigid helix's tip.\n",
-            self.request.periods, self.request.steps_per_period
+             steady pitch `asin(<tau_y> / (m g r_m))`; tip displacement from the rigid helix's tip; \
+             the pitch on the pivot over the last of {} periods started at that balance, and its drift \
+             over that period.\n",
+            self.request.periods, self.request.steps_per_period, self.request.pivot_periods
         );
-        r.push_str("| model | omega (rad/s) | E (Pa) | thrust / rigid | steady pitch (deg; rigid) | tip displacement (mm) |\n");
-        r.push_str("|---|---|---|---|---|---|\n");
+        r.push_str(
+            "| model | omega (rad/s) | E (Pa) | thrust / rigid | steady pitch (deg; rigid) | tip displacement (mm) | pivot pitch (deg; drift) |\n",
+        );
+        r.push_str("|---|---|---|---|---|---|---|\n");
         for row in &self.rows {
             let _ = writeln!(
                 r,
-                "| {} | {} | {:.1e} | {:.4} | {:.3} ({:.3}) | {:.3} |",
+                "| {} | {} | {:.1e} | {:.4} | {:.3} ({:.3}) | {:.3} | {:.3} ({:.3}) |",
                 row.model,
                 row.omega_rad_s,
                 row.youngs_modulus_pa,
                 row.thrust_ratio_1,
                 row.steady_pitch_deg,
                 row.rigid_steady_pitch_deg,
-                1e3 * row.tip_displacement_1_m
+                1e3 * row.tip_displacement_1_m,
+                row.pivot_pitch_deg,
+                row.pivot_pitch_drift_deg
             );
         }
         r.push('\n');
