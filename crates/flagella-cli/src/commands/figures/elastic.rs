@@ -44,8 +44,7 @@ pub fn write(f: &ElasticModulus, figures: &[&str], out: &Path) -> Result<()> {
         ));
         line_plot(
             &LinePlot {
-                title: "Elastic flagella: thrust of flagellum 1, steady pitch and pitch on the pivot relative to rigid flagella"
-                    .into(),
+                title: "Elastic flagella: thrust 1, balance pitch and pivot pitch over rigid".into(),
                 x_label: "Young's modulus E (Pa)".into(),
                 y_label: "elastic / rigid".into(),
                 series: all,
