@@ -55,6 +55,7 @@ fn options(objective: Objective, mpc: bool) -> OptimalOptions {
     OptimalOptions {
         actuation: Actuation::paper(),
         target: [1.0, 1.0, 1.0],
+        waypoints: Vec::new(),
         limits: limits(),
         objective,
         horizon: None,
@@ -273,6 +274,14 @@ fn the_largest_held_tilt_follows_from_the_torque_balance() {
         }
         other => panic!("{:?}", other.map(|r| r.run.final_angle)),
     }
+    // So is a waypoint beyond it, naming its place in the list.
+    far.waypoints = vec![[0.0, 0.1, 1.0], [1.0, 1.0, 1.0]];
+    match simulate_optimal(&model, &mut l, &pm, &far, &mut |_, _| {}) {
+        Err(FlagellaError::Control(flagella::error::ControlError::Unreachable { message, .. })) => {
+            assert!(message.starts_with("control.waypoints[1]"), "{message}");
+        }
+        other => panic!("{:?}", other.map(|r| r.run.final_angle)),
+    }
 }
 
 #[test]
@@ -293,10 +302,30 @@ fn optimal_controller_config() {
             .unwrap();
     assert_eq!(c.build().unwrap_err().field(), Some("control.horizon"));
     assert!(ControlConfig::from_toml("setup = \"free\"\n[control]\nobjective = \"fast\"\n").is_err());
+    // Waypoints: directions [x, y, z]; a zero one, a short row or another controller is
+    // refused naming the key.
+    let free = |keys: &str| ControlConfig::from_toml(&format!("setup = \"free\"\n[control]\n{keys}\n"));
+    let p = free("controller = \"optimal\"\nwaypoints = [[0.1, 0.0, 1.0], [0.0, 0.1, 1.0]]")
+        .unwrap()
+        .build()
+        .unwrap();
+    assert_eq!(p.optimal.unwrap().waypoints.len(), 2);
+    let e = free("controller = \"optimal\"\nwaypoints = [[0.1, 0.0, 1.0], [0.0, 0.0, 0.0]]")
+        .unwrap()
+        .build()
+        .unwrap_err();
+    assert_eq!(e.field(), Some("control.waypoints[1]"), "{e}");
+    let e = free("waypoints = [[0.1, 0.0, 1.0]]")
+        .unwrap()
+        .build()
+        .unwrap_err();
+    assert_eq!(e.field(), Some("control.waypoints"), "{e}");
+    let e = free("controller = \"optimal\"\nwaypoints = [[0.1, 1.0]]").unwrap_err();
+    assert!(e.to_string().contains("waypoints"), "{e}");
 }
 
 #[test]
-#[ignore = "issue 16: not met yet (failed in its one run, ~5 min on a loaded machine): see docs/optimal_control.md section 4"]
+#[ignore = "issue 16 Must show, passes: 1600 RSS steps and 1600 re-plans take ~40 s idle (7 min on a loaded machine), beyond the CI budget; run with --ignored (docs/optimal_control.md section 4)"]
 fn mpc_on_the_rft_model_aligns_the_rss_plant_by_identifying_the_rate_map_online() {
     // Model mismatch: plans on RFT (no interaction: the pair tilts about y_B), the plant is
     // RSS (the interacting pair tilts about (-0.89, 0.45, 0) at twice the rate), with
@@ -318,11 +347,20 @@ fn mpc_on_the_rft_model_aligns_the_rss_plant_by_identifying_the_rate_map_online(
             - &truth * nalgebra::DVector::from_vec(vec![1.0, -1.0]);
         d.norm() / (&truth * nalgebra::DVector::from_vec(vec![1.0, -1.0])).norm()
     };
+    let trace: Vec<String> = run
+        .run
+        .samples
+        .iter()
+        .filter(|s| (s.time + 1e-9).fract() < 0.05)
+        .map(|s| format!("{:.0}:{:.2}", s.time, s.angle_to_target / DEG))
+        .collect();
+    eprintln!("angle to target by second (deg): {}", trace.join(" "));
     eprintln!(
-        "RFT plans on the RSS plant, online identification: aligned {:?} s, final {:.3} deg, {} replans; tilt map error {:.3} (prior {:.3})\nidentified {identified}\nRSS {truth}",
+        "RFT plans on the RSS plant, online identification: aligned {:?} s, final {:.3} deg, {} replans ({} nominal); tilt map error {:.3} (prior {:.3})\nidentified {identified}\nRSS {truth}",
         run.run.aligned_at,
         run.run.final_angle / DEG,
         run.replans,
+        run.nominal_replans,
         err(&identified),
         err(&prior)
     );
@@ -355,4 +393,49 @@ fn the_reachability_map_reaches_the_cap_and_refuses_beyond_it() {
         .checks()
         .iter()
         .all(|c| c.verdict == flagella::studies::figures::Verdict::Agrees));
+}
+
+#[test]
+fn waypoints_are_reached_in_turn_each_leg_planned_from_where_the_last_ended() {
+    // RFT plant and planning model, open loop: three directions 5-10 deg apart, each leg
+    // planned from the state where the axis came within the tolerance of the previous one.
+    // Each leg takes at least the rigorous bound (angle less the tolerance over the fastest
+    // turn rate), the legs follow each other, and the last ends on its waypoint.
+    let model = free_model(0.0, 6.0);
+    let mut l = loads(&model, RFT);
+    let pm = PlanningModel::tabulate(&model, &mut l, 8).unwrap();
+    // RFT tilts about y_B only (rolling is slow), so the legs stay in the x-z plane.
+    let towards_x = |deg: f64| [(deg * DEG).sin(), 0.0, (deg * DEG).cos()];
+    let mut o = options(Objective::Time, false);
+    o.waypoints = vec![towards_x(5.0), towards_x(10.0), [0.0, 0.0, 1.0]];
+    let run = simulate_optimal(&model, &mut l, &pm, &o, &mut |_, _| {}).unwrap();
+    let legs = &run.waypoints;
+    eprintln!("waypoints: {legs:?}, final {:.3} deg", run.run.final_angle / DEG);
+    let rot = pm.rotation_per_rate();
+    let tilt = 30.0 * (rot[(0, 0)].hypot(rot[(1, 0)]) + rot[(0, 1)].hypot(rot[(1, 1)]));
+    let mut from = Vec3::z();
+    let mut last = 0.0;
+    for (i, leg) in legs.iter().enumerate() {
+        let to = Vec3::from(leg.direction);
+        let reached = leg
+            .reached_at_s
+            .unwrap_or_else(|| panic!("waypoint {i} not reached"));
+        let started = leg.started_at_s.unwrap();
+        assert!(started >= last && reached > started, "{leg:?}");
+        // Within the tolerance already at the start: none needed.
+        let needed = (from.angle(&to) - o.align_tolerance).max(0.0) / tilt;
+        assert!(
+            reached - started >= needed - 0.02,
+            "leg {i}: {leg:?}, bound {needed}"
+        );
+        from = to;
+        last = reached;
+    }
+    assert_eq!(run.run.aligned_at.map(|t| t <= last + 1e-9), Some(true));
+    assert!(run.run.final_angle < 1.0 * DEG);
+    assert!(run
+        .waypoint_index
+        .windows(2)
+        .all(|w| w[1] == w[0] || w[1] == w[0] + 1));
+    assert_eq!(run.waypoint_index.last(), Some(&2));
 }

@@ -32,7 +32,7 @@ pub enum ControlOutcome {
         /// `summary.json`.
         summary: serde_json::Value,
         /// The optimal controller's first plan: its predicted axis at every sample.
-        predicted_axis: Option<Vec<crate::Vec3>>,
+        predicted_axis: Option<(Vec<crate::Vec3>, Vec<usize>)>,
     },
 }
 
@@ -52,8 +52,8 @@ impl ControlOutcome {
                 run, predicted_axis, ..
             } => {
                 let mut table = free_table(run);
-                if let Some(axes) = predicted_axis {
-                    table = with_plan_columns(table, run, axes);
+                if let Some((axes, waypoint)) = predicted_axis {
+                    table = with_plan_columns(table, run, axes, waypoint);
                 }
                 table
             }
@@ -329,6 +329,8 @@ fn run_optimal(
                 "scp_iterations": out.plan.iterations,
             },
             "replans": out.replans,
+            "nominal_replans": out.nominal_replans,
+            "waypoints": out.waypoints,
             "identified_rotation_per_rate": out.identified_rotation.as_ref().map(|b| {
                 b.column_iter().map(|c| c.iter().copied().collect::<Vec<f64>>()).collect::<Vec<_>>()
             }),
@@ -338,11 +340,10 @@ fn run_optimal(
     Ok(ControlOutcome::Free {
         run,
         summary,
-        predicted_axis: Some(out.predicted_axis),
+        predicted_axis: Some((out.predicted_axis, out.waypoint_index)),
     })
 }
 
-/// The free table with the plan's predicted axis and its angles.
 /// The summary of a free-swimming control run: the keys every free controller writes
 /// (setup, model, time stepping, alignment, energy, saturation, final state, Reynolds
 /// numbers) with the controller's own `extra` keys added.
@@ -380,16 +381,21 @@ fn free_run_summary(
     summary
 }
 
-fn with_plan_columns(table: Table, run: &FreeControlRun, axes: &[crate::Vec3]) -> Table {
+/// The free table with the plan's predicted axis, its angle to the simulated one and the
+/// current waypoint (index into `control.waypoints`; 0 for the one target direction).
+fn with_plan_columns(table: Table, run: &FreeControlRun, axes: &[crate::Vec3], waypoint: &[usize]) -> Table {
     let mut header = table.header.clone();
     header.extend(vector_columns("plan_axis_", "dimensionless"));
     header.push("plan_vs_simulated_axis_rad".into());
+    header.push("waypoint_index".into());
     let mut out = Table::new(header);
     out.integer_columns = table.integer_columns.clone();
-    for ((row, s), p) in table.rows.iter().zip(&run.samples).zip(axes) {
+    out.integer_columns.push("waypoint_index".into());
+    for (((row, s), p), w) in table.rows.iter().zip(&run.samples).zip(axes).zip(waypoint) {
         let mut row = row.clone();
         row.extend(p.iter());
         row.push(p.dot(&s.state.axis()).clamp(-1.0, 1.0).acos());
+        row.push(*w as f64);
         out.push(row);
     }
     out

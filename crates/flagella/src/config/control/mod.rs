@@ -269,6 +269,13 @@ impl ControlConfig {
             Some(name) => self.run.discretization.model(name)?,
             None => problem.model,
         };
+        if !c.waypoints.is_empty() && c.controller != ControllerName::Optimal {
+            return Err(FlagellaError::invalid(
+                "control.waypoints",
+                c.waypoints.len(),
+                "waypoints are followed by the optimal controller only: set controller = \"optimal\" (setup = \"free\")",
+            ));
+        }
         let (pivot, free, optimal) = match problem.setup {
             Setup::Pivot(_) => {
                 reference.validate()?;

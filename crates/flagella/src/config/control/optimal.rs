@@ -7,6 +7,9 @@ use crate::control::{Actuation, MotorLimits};
 use crate::limits::{require_in, MAX_DURATION};
 use crate::{FlagellaError, Result};
 
+/// Most waypoints of `control.waypoints`.
+const MAX_WAYPOINTS: usize = 64;
+
 /// `v > 0` and at most `high` (`unit` in the message).
 fn positive(field: &str, v: f64, high: f64, unit: &str) -> Result<f64> {
     crate::error::require_positive(field, v)?;
@@ -67,9 +70,25 @@ pub(super) fn options(
             format!("must be at least the sample period ({sample_period} s)"),
         ));
     }
+    count_in(
+        "control.waypoints",
+        c.waypoints.len(),
+        0..=MAX_WAYPOINTS,
+        "must list at most 64 directions [x, y, z]",
+    )?;
+    for (i, w) in c.waypoints.iter().enumerate() {
+        if !w.iter().all(|v| v.is_finite()) || w.iter().all(|v| *v == 0.0) {
+            return Err(FlagellaError::invalid(
+                format!("control.waypoints[{i}]"),
+                format!("{w:?}"),
+                "must be a finite, non-zero direction [x, y, z]",
+            ));
+        }
+    }
     Ok(Some(OptimalOptions {
         actuation: actuation.clone(),
         target: c.target_direction,
+        waypoints: c.waypoints.clone(),
         limits,
         objective: c.objective,
         horizon: c.horizon,

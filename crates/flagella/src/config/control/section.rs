@@ -83,6 +83,11 @@ pub struct ControlSection {
     /// Free setup: target direction of the axis `z_B`, inertial. Default [1, 1, 1].
     #[serde(deserialize_with = "crate::config::arrays::exact")]
     pub target_direction: [f64; 3],
+    /// Optimal controller: directions of `z_B` (inertial, `[x, y, z]`, normalised) reached
+    /// in turn, replacing `target_direction`; the next leg is planned once the axis is
+    /// within `align_tolerance` of the current one. Default none.
+    #[serde(deserialize_with = "crate::config::arrays::exact_rows")]
+    pub waypoints: Vec<[f64; 3]>,
     /// Free setup: tilt gain (1/s). Default 1.
     pub turn_gain: f64,
     /// Free setup: roll gain (1/s). Default 1.
@@ -158,6 +163,7 @@ impl Default for ControlSection {
             identification_samples: 32,
             paper_reference: 35.0 * DEG,
             target_direction: [1.0, 1.0, 1.0],
+            waypoints: Vec::new(),
             turn_gain: 1.0,
             roll_gain: 1.0,
             swim_rate: 20.0,

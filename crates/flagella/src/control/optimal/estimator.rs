@@ -8,13 +8,16 @@
 //! at 4.94e-3 (the interaction of the pair). Re-planning from the measured attitude alone
 //! cannot absorb a tilt axis 63 deg off (docs/optimal_control.md section 4), so the MPC
 //! re-identifies `B` from what the plant does, a standard input-gain estimator:
-//! over a window `[t_a, t_b]` of the measured attitudes,
+//! over a window `[t_a, t_b]` of the measured attitudes `q_k` (one per sample period),
 //!
-//! `y = log(q_a^-1 q_b) - int Mob_rr tau_g(q) dt = B phi + e`, `phi = int omega dt`
+//! `y = sum_k log(q_{k-1}^-1 q_k) - int Mob_rr tau_g(q) dt = B phi + e`, `phi = int omega dt`
 //!
-//! (first order in the rotation over the window; `phi` are the motor angles turned, known
-//! exactly; `e`: the sensor noise of the two attitudes, the phase ripple and the second-order
-//! terms). Recursive least squares with the planning model's `B_0` as the prior
+//! (`phi`: the motor angles turned, known exactly). The body-frame increments are summed
+//! sample by sample, so `y` is the integral of `Omega_B` to second order in one sample's
+//! rotation, not in the window's (a roll of 0.1 rad over the window would otherwise mix
+//! the tilt components by 5 %); the sensor noise telescopes to that of the window's two
+//! ends (`log(e^-n_a d e^n_b) = d + n_b - n_a + ...`). `e`: that noise, the phase ripple
+//! and the second-order terms. Recursive least squares with the planning model's `B_0` as the prior
 //! (Ljung, "System Identification", 2nd ed., section 11.2, with a Gaussian prior):
 //!
 //! `A = a_0 I + sum phi phi^T`, `C = a_0 B_0^T + sum phi y^T`, `B = (A^-1 C)^T`,
@@ -36,8 +39,10 @@ pub struct RateMapEstimator {
     moment: DMatrix<f64>,
     /// Window length (s).
     window: f64,
-    /// Measured attitude at the window's start.
-    start: Option<UnitQuaternion<f64>>,
+    /// The previous measured attitude.
+    previous: Option<UnitQuaternion<f64>>,
+    /// `sum log(q_{k-1}^-1 q_k)` since the window's start (rad).
+    increments: Vec3,
     /// Motor angles turned at the window's start (rad).
     start_turned: Vec<f64>,
     /// `int Mob_rr tau_g dt` since the window's start (rad).
@@ -60,7 +65,8 @@ impl RateMapEstimator {
             information,
             moment,
             window,
-            start: None,
+            previous: None,
+            increments: Vec3::zeros(),
             start_turned: vec![0.0; n],
             righting: Vec3::zeros(),
             elapsed: 0.0,
@@ -86,17 +92,20 @@ impl RateMapEstimator {
         turned: &[f64],
         dt: f64,
     ) -> bool {
-        let Some(start) = self.start else {
-            self.restart(measured, turned);
+        let Some(previous) = self.previous else {
+            self.restart(turned);
+            self.previous = Some(*measured);
             return false;
         };
+        self.increments += (previous.inverse() * measured).scaled_axis();
+        self.previous = Some(*measured);
         let mrr = model.rotational_mobility();
         self.righting += mrr * model.righting_torque(measured) * dt;
         self.elapsed += dt;
         if self.elapsed < self.window - 1e-9 * dt {
             return false;
         }
-        let rotation = (start.inverse() * measured).scaled_axis() - self.righting;
+        let rotation = self.increments - self.righting;
         let phi = nalgebra::DVector::from_iterator(
             turned.len(),
             turned.iter().zip(&self.start_turned).map(|(a, b)| a - b),
@@ -108,12 +117,12 @@ impl RateMapEstimator {
             }
         }
         self.windows += 1;
-        self.restart(measured, turned);
+        self.restart(turned);
         true
     }
 
-    fn restart(&mut self, measured: &UnitQuaternion<f64>, turned: &[f64]) {
-        self.start = Some(*measured);
+    fn restart(&mut self, turned: &[f64]) {
+        self.increments = Vec3::zeros();
         self.start_turned = turned.to_vec();
         self.righting = Vec3::zeros();
         self.elapsed = 0.0;

@@ -12,7 +12,11 @@
 //! nominal end it keeps re-planning a `min_horizon` hold of the target. With
 //! `identify_online` the plans use the rate map re-identified from the measured attitudes
 //! ([`super::estimator`]): the correction for a planning model of another hydrodynamic
-//! model than the plant's.
+//! model than the plant's; the nominal (time-optimal) plan is re-made from the measured
+//! state when that map moves by [`NOMINAL_REPLAN_CHANGE`] or when the nominal plan ends off
+//! the target. Waypoints (`options.waypoints`): directions of `z_B` reached in turn, the
+//! next leg's nominal plan made from the state where the measured axis came within
+//! `align_tolerance` of the current one.
 
 use super::planning_model::PlanningModel;
 use super::trajectory::{self, Objective, Plan, PlanRequest, PlanSettings};
@@ -32,6 +36,10 @@ pub struct OptimalOptions {
     pub actuation: Actuation,
     /// Target direction (inertial, normalised on use).
     pub target: [f64; 3],
+    /// Directions of `z_B` reached in turn (inertial, normalised on use), replacing
+    /// `target` when not empty: each leg is planned from the state where the previous
+    /// waypoint came within `align_tolerance`.
+    pub waypoints: Vec<[f64; 3]>,
     /// Motor limits.
     pub limits: MotorLimits,
     /// Objective.
@@ -80,12 +88,29 @@ pub struct OptimalRun {
     pub time_optimal_duration: f64,
     /// Predicted (plan) axis at every recorded sample, inertial.
     pub predicted_axis: Vec<Vec3>,
-    /// Number of re-plans.
+    /// Number of MPC re-plans.
     pub replans: usize,
+    /// Number of new nominal plans made for the same target: the identified rate map moved
+    /// (see [`NOMINAL_REPLAN_CHANGE`]), or the nominal plan ended off the target (MPC).
+    pub nominal_replans: usize,
     /// The online estimate of the body rotation per unit rate at the end (3 x n; `None`
     /// without online identification).
     pub identified_rotation: Option<nalgebra::DMatrix<f64>>,
+    /// The waypoints in turn (one leg: the target direction).
+    pub waypoints: Vec<WaypointLeg>,
+    /// The current waypoint (index) at every recorded sample.
+    pub waypoint_index: Vec<usize>,
 }
+
+/// Weight of the planning model's rate map as the online estimator's prior, in windows at
+/// full rate (see [`super::estimator`]).
+pub const IDENTIFICATION_PRIOR_WEIGHT: f64 = 0.05;
+
+/// Relative change of the identified rate map (Frobenius) since the current nominal plan
+/// beyond which the time-optimal nominal plan is re-made from the measured state: the
+/// first plan's duration is that of the planning model, twice too slow with RFT planning
+/// an RSS plant, and it fixes the MPC's remaining time.
+pub const NOMINAL_REPLAN_CHANGE: f64 = 0.1;
 
 /// The feedback law of [`crate::control::free_swimming`] run on the planning model until
 /// within `tolerance` of the target, then ramped to rest: rates every `dt`, and the time.
@@ -161,6 +186,73 @@ pub fn first_plan(request: &PlanRequest, options: &OptimalOptions) -> Result<(Pl
     }
 }
 
+/// One waypoint of a run: the direction, when it was reached and its leg's first plan.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct WaypointLeg {
+    /// Target direction of `z_B` (inertial, unit).
+    pub direction: [f64; 3],
+    /// When the measured axis came within the alignment tolerance (s): the switch to the
+    /// next waypoint.
+    pub reached_at_s: Option<f64>,
+    /// When its leg started (s).
+    pub started_at_s: Option<f64>,
+    /// The leg's planned duration from its start (s).
+    pub planned_duration_s: Option<f64>,
+    /// Motor energy spent when it was reached (J).
+    #[serde(rename = "energy_at_reach_J")]
+    pub energy_at_reach: Option<f64>,
+}
+
+/// The targets of `options`: the waypoints in turn, or the one target direction, each
+/// checked (finite, non-zero, within the tilt that can be held), with the key it came from.
+fn checked_targets(
+    model: &FreeModel,
+    planning: &PlanningModel,
+    options: &OptimalOptions,
+) -> Result<Vec<Vec3>> {
+    let target = checked_target(model, &options.actuation, options.target)?;
+    let balance = super::reachability::largest_hold_tilt(planning, &options.limits)?;
+    let keyed: Vec<(String, [f64; 3])> = if options.waypoints.is_empty() {
+        vec![("control.target_direction".into(), options.target)]
+    } else {
+        (options.waypoints.iter().enumerate())
+            .map(|(i, w)| (format!("control.waypoints[{i}]"), *w))
+            .collect()
+    };
+    let mut targets = Vec::new();
+    for (key, w) in keyed {
+        let v = Vec3::from(w);
+        if !v.iter().all(|c| c.is_finite()) || v.norm() == 0.0 {
+            return Err(FlagellaError::invalid(
+                key,
+                format!("{w:?}"),
+                "must be a finite, non-zero direction",
+            ));
+        }
+        let tilt = super::reachability::tilt_of(&v);
+        if tilt > balance.largest_tilt + 1e-9 {
+            return Err(super::reachability::unreachable(
+                &key,
+                &v,
+                tilt,
+                &balance,
+                options.limits.max_spin_rate,
+            ));
+        }
+        targets.push(v.normalize());
+    }
+    if options.waypoints.is_empty() {
+        targets[0] = target;
+    }
+    Ok(targets)
+}
+
+/// Relative change of the rate map `b` against `a` (Frobenius).
+fn relative_change(a: &PlanningModel, b: &PlanningModel) -> f64 {
+    let (ra, rb) = (a.rotation_per_rate(), b.rotation_per_rate());
+    (&rb - &ra).norm() / rb.norm().max(f64::MIN_POSITIVE)
+}
+
 /// Runs the optimal controller on the plant `model` with `loads`; the plans use `planning`.
 pub fn simulate_optimal(
     model: &FreeModel,
@@ -169,17 +261,7 @@ pub fn simulate_optimal(
     options: &OptimalOptions,
     progress: &mut dyn FnMut(usize, usize),
 ) -> Result<OptimalRun> {
-    let target = checked_target(model, &options.actuation, options.target)?;
-    let balance = super::reachability::largest_hold_tilt(planning, &options.limits)?;
-    let tilt = super::reachability::tilt_of(&target);
-    if tilt > balance.largest_tilt + 1e-9 {
-        return Err(super::reachability::unreachable(
-            &Vec3::from(options.target),
-            tilt,
-            &balance,
-            options.limits.max_spin_rate,
-        ));
-    }
+    let targets = checked_targets(model, planning, options)?;
     let n_motors = model.robot.count();
     let mut plant = FreePlant::new(
         model,
@@ -202,39 +284,59 @@ pub fn simulate_optimal(
             limits,
         }
     }
+    let limits = options.limits;
+    let mut leg = 0;
+    let mut target = targets[0];
+    let mut legs: Vec<WaypointLeg> = targets
+        .iter()
+        .map(|t| WaypointLeg {
+            direction: [t.x, t.y, t.z],
+            reached_at_s: None,
+            started_at_s: None,
+            planned_duration_s: None,
+            energy_at_reach: None,
+        })
+        .collect();
     let (plan, t_min) = first_plan(
         &request(
             planning,
             plant.state.orientation,
             vec![0.0; n_motors],
             target,
-            options.limits,
+            limits,
         ),
         options,
     )?;
-    let plan_end = plan.duration;
+    legs[0].started_at_s = Some(0.0);
+    legs[0].planned_duration_s = Some(plan.duration);
+    // The nominal plan of the current leg (the predicted attitude) and its start.
+    let (mut nominal, mut nominal_start) = (plan.clone(), 0.0);
+    let mut plan_end = plan.duration;
     let mut current = plan.clone();
     let mut current_start = 0.0;
     let mut noise = Noise::new(options.noise_seed);
     let dt = model.time.dt;
     let steps = model.time.steps();
-    let z = Vec3::z();
-    let angle = |s: &FreeState| (s.orientation * z).dot(&target).clamp(-1.0, 1.0).acos();
-    let mut samples = vec![plant.sample(0.0, &plant.omega, angle(&plant.state), 0.0, 0)];
+    let angle_to = |s: &FreeState, t: &Vec3| (s.orientation * Vec3::z()).dot(t).clamp(-1.0, 1.0).acos();
+    let mut samples = vec![plant.sample(0.0, &plant.omega, angle_to(&plant.state, &target), 0.0, 0)];
     let mut predicted_axis = vec![plan.axis_at(0.0)];
+    let mut waypoint_index = vec![0];
+    let last_target = *targets.last().unwrap();
     let (mut energy_to_align, mut aligned_at) = (None, None);
     let mut next_sample = 0.0;
     let mut command = plant.omega.clone();
-    let mut replans = 0;
+    let (mut replans, mut nominal_replans) = (0, 0);
     let mut estimator = (options.mpc && options.identify_online).then(|| {
         super::estimator::RateMapEstimator::new(
             planning,
             options.identification_window,
-            1.0,
+            IDENTIFICATION_PRIOR_WEIGHT,
             options.limits.max_spin_rate,
         )
     });
     let mut corrected = planning.clone();
+    // The rate map the current nominal plan was made with.
+    let mut nominal_model = planning.clone();
     let mut last_sample = 0.0;
     let mpc_settings = PlanSettings {
         max_iterations: options.mpc_iterations,
@@ -246,7 +348,10 @@ pub fn simulate_optimal(
         let t = (step_index as f64 * dt).min(model.time.duration);
         let h = t - t_old;
         if t_old >= next_sample - 1e-9 * dt {
-            if aligned_at.is_none() && angle(&plant.state) < options.align_tolerance {
+            if leg + 1 == targets.len()
+                && aligned_at.is_none()
+                && angle_to(&plant.state, &last_target) < options.align_tolerance
+            {
                 aligned_at = Some(t_old);
                 energy_to_align = Some(plant.energy);
             }
@@ -262,7 +367,41 @@ pub fn simulate_optimal(
                 }
             }
             last_sample = t_old;
-            if options.mpc && step_index > 1 {
+            let measured_angle = (measured * Vec3::z()).dot(&target).clamp(-1.0, 1.0).acos();
+            let reached = measured_angle < options.align_tolerance;
+            if reached && legs[leg].reached_at_s.is_none() {
+                legs[leg].reached_at_s = Some(t_old);
+                legs[leg].energy_at_reach = Some(plant.energy);
+            }
+            // A new nominal plan: the next waypoint once this one is reached, or (time
+            // objective, MPC) the same target once the identified map has moved away from
+            // the one the nominal plan was made with (its duration was that model's).
+            // Also (MPC) when the nominal plan has ended off the target: the receding hold's
+            // short horizon sees, to first order, only the tilt about the body's fixed tilt
+            // axis, so an error across it (which needs a roll first) would stay.
+            let next_leg = reached && leg + 1 < targets.len();
+            let map_moved = options.mpc
+                && options.objective == Objective::Time
+                && !reached
+                && relative_change(&nominal_model, &corrected) > NOMINAL_REPLAN_CHANGE;
+            let lost = options.mpc && !reached && t_old > plan_end;
+            if step_index > 1 && (next_leg || map_moved || lost) {
+                if next_leg {
+                    leg += 1;
+                    target = targets[leg];
+                    legs[leg].started_at_s = Some(t_old);
+                } else {
+                    nominal_replans += 1;
+                }
+                let req = request(&corrected, measured, plant.omega.clone(), target, limits);
+                nominal = first_plan(&req, options)?.0;
+                nominal_start = t_old;
+                nominal_model = corrected.clone();
+                legs[leg].planned_duration_s = Some(nominal.duration);
+                plan_end = t_old + nominal.duration;
+                current = nominal.clone();
+                current_start = t_old;
+            } else if options.mpc && step_index > 1 {
                 let remaining = plan_end - t_old;
                 let (horizon, objective) = if remaining > options.min_horizon {
                     let cap = options
@@ -279,7 +418,7 @@ pub fn simulate_optimal(
                     .map(|k| current.rates_at(offset + horizon * k as f64 / knots as f64))
                     .collect();
                 guess[0] = plant.omega.clone();
-                let req = request(&corrected, measured, plant.omega.clone(), target, options.limits);
+                let req = request(&corrected, measured, plant.omega.clone(), target, limits);
                 current = trajectory::optimise(&req, &mpc_settings, horizon, &guess, objective)?;
                 current_start = t_old;
                 replans += 1;
@@ -290,13 +429,14 @@ pub fn simulate_optimal(
         plant.step(loads, &command, h, t)?;
         if step_index % model.time.output_every == 0 || step_index == steps {
             let phase = u8::from(t > plan_end);
-            samples.push(plant.sample(t, &command, angle(&plant.state), 0.0, phase));
-            predicted_axis.push(plan.axis_at(t));
+            samples.push(plant.sample(t, &command, angle_to(&plant.state, &target), 0.0, phase));
+            predicted_axis.push(nominal.axis_at(t - nominal_start));
+            waypoint_index.push(leg);
         }
         progress(step_index, steps);
         crate::interrupt::check()?;
     }
-    let final_angle = angle(&plant.state);
+    let final_angle = angle_to(&plant.state, &last_target);
     Ok(OptimalRun {
         run: FreeControlRun {
             samples,
@@ -314,6 +454,9 @@ pub fn simulate_optimal(
         time_optimal_duration: t_min,
         predicted_axis,
         replans,
+        nominal_replans,
         identified_rotation: estimator.map(|e| e.rotation_per_rate()),
+        waypoints: legs,
+        waypoint_index,
     })
 }

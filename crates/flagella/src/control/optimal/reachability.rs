@@ -137,7 +137,13 @@ pub fn time_to_reach(
     let balance = largest_hold_tilt(model, &options.limits)?;
     let tilt = tilt_of(target);
     if tilt > balance.largest_tilt + 1e-9 {
-        return Err(unreachable(target, tilt, &balance, options.limits.max_spin_rate));
+        return Err(unreachable(
+            "control.target_direction",
+            target,
+            tilt,
+            &balance,
+            options.limits.max_spin_rate,
+        ));
     }
     let start_axis = start * Vec3::z();
     if start_axis.dot(&target.normalize()) >= 1.0 - 1e-15 {
@@ -157,9 +163,11 @@ pub fn time_to_reach(
     Ok(super::mpc::first_plan(&request, &time)?.1)
 }
 
-/// The error for a `target` at `tilt` beyond `balance.largest_tilt` (field
-/// `control.target_direction`; carries the largest reachable tilt).
+/// The error for a `target` at `tilt` beyond `balance.largest_tilt`, naming the config
+/// `key` it came from (`control.target_direction`, `control.waypoints[i]`); carries the
+/// largest reachable tilt.
 pub fn unreachable(
+    key: &str,
     target: &Vec3,
     tilt: f64,
     balance: &HoldBalance,
@@ -167,7 +175,7 @@ pub fn unreachable(
 ) -> crate::FlagellaError {
     crate::FlagellaError::unreachable(
         format!(
-            "control.target_direction [{:?}, {:?}, {:?}] is {:.2} deg from vertical, beyond the largest tilt that can be held, {:.2} deg: there the righting couple m g r_m sin(theta) = {:.3e} N m exceeds the largest spin torque against it at control.max_spin_rate = {} rad/s ({:.3e} N m)",
+            "{key} [{:?}, {:?}, {:?}] is {:.2} deg from vertical, beyond the largest tilt that can be held, {:.2} deg: there the righting couple m g r_m sin(theta) = {:.3e} N m exceeds the largest spin torque against it at control.max_spin_rate = {} rad/s ({:.3e} N m)",
             target.x,
             target.y,
             target.z,

@@ -64,6 +64,7 @@ fn plan_options(limits: MotorLimits) -> OptimalOptions {
     OptimalOptions {
         actuation: Actuation::paper(),
         target: [0.0, 0.0, 1.0],
+        waypoints: Vec::new(),
         limits,
         objective: crate::control::optimal::Objective::Time,
         horizon: None,
