@@ -322,6 +322,20 @@ fn optimal_controller_config() {
     assert_eq!(e.field(), Some("control.waypoints"), "{e}");
     let e = free("controller = \"optimal\"\nwaypoints = [[0.1, 1.0]]").unwrap_err();
     assert!(e.to_string().contains("waypoints"), "{e}");
+    // The examples of docs/optimal_control.md build: RFT planning, and four waypoints.
+    for (name, waypoints) in [("control_optimal_rft.toml", 0), ("control_waypoints.toml", 4)] {
+        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("../../examples")
+            .join(name);
+        let text = std::fs::read_to_string(&path).unwrap();
+        let o = ControlConfig::from_toml(&text)
+            .unwrap()
+            .build()
+            .unwrap()
+            .optimal
+            .unwrap();
+        assert_eq!(o.waypoints.len(), waypoints, "{name}");
+    }
 }
 
 #[test]
