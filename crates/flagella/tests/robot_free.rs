@@ -40,7 +40,10 @@ fn direct(model: &FreeModel) -> DirectLoads {
 
 /// A run with an RSS solve at every step.
 fn run(model: &FreeModel) -> Vec<flagella::dynamics::free::FreeSample> {
-    model.simulate(&mut direct(model), 0, &mut |_, _| {}).unwrap().samples
+    model
+        .simulate(&mut direct(model), 0, &mut |_, _| {})
+        .unwrap()
+        .samples
 }
 
 /// A long run on the simulator's own provider for constant rates: the body-frame loads depend

@@ -284,7 +284,11 @@ fn overdamped_limit_reaches_the_same_plateau() {
     let model = pivot(omega, Coupling::Paper, Integrator::Overdamped, 0.01, 20.0);
     let mut provider = provider_for(loads(&model), &model.spin, 64).unwrap();
     let steady = model
-        .steady_state(&model.period_average(provider.as_mut(), &[omega, -omega], 64).unwrap())
+        .steady_state(
+            &model
+                .period_average(provider.as_mut(), &[omega, -omega], 64)
+                .unwrap(),
+        )
         .unwrap();
     let run = model.simulate(provider.as_mut(), 0, &mut |_, _| {}).unwrap();
     let last: Vec<f64> = run
