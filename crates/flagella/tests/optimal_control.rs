@@ -69,6 +69,7 @@ fn options(objective: Objective, mpc: bool) -> OptimalOptions {
         noise_seed: 1,
         identify_online: true,
         identification_window: 0.5,
+        planning_mismatch: false,
         plan: PlanSettings::default(),
         seed_gains: [1.0, 1.0],
         frame_every: 0,
@@ -352,6 +353,7 @@ fn mpc_on_the_rft_model_aligns_the_rss_plant_by_identifying_the_rate_map_online(
     let pm_rss = PlanningModel::tabulate(&model, &mut plant, 8).unwrap();
     let mut o = options(Objective::Time, true);
     o.sensor_noise_std = 0.002;
+    o.planning_mismatch = true;
     let run = simulate_optimal(&model, &mut plant, &pm_rft, &o, &mut |_, _| {}).unwrap();
     let identified = run.identified_rotation.clone().unwrap();
     let truth = pm_rss.rotation_per_rate();

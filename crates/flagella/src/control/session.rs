@@ -278,6 +278,10 @@ fn run_optimal(
     let planning = PlanningModel::tabulate(model, &mut planning_loads, problem.section.planning_samples)?;
     let balance = largest_hold_tilt(&planning, &options.limits)?;
     let mut loads = simulation.direct_loads(model.load_request());
+    let options = &super::optimal::OptimalOptions {
+        planning_mismatch: problem.planning_model != simulation.model,
+        ..options.clone()
+    };
     let out = simulate_optimal(model, &mut loads, &planning, options, progress)?;
     let run = out.run;
     // Plan against the simulation, once per second of the plan.

@@ -102,6 +102,7 @@ pub(super) fn options(
         noise_seed: c.noise_seed,
         identify_online: c.identify_online,
         identification_window: c.identification_window,
+        planning_mismatch: false,
         plan: PlanSettings {
             knot_spacing: c.knot_spacing,
             ..Default::default()

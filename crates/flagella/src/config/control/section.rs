@@ -124,7 +124,8 @@ pub struct ControlSection {
     pub knot_spacing: f64,
     /// Optimal controller, MPC: re-identify the planning model's rate map online from the
     /// measured attitudes (the correction for a planning model of another hydrodynamic
-    /// model than the plant's). Default true.
+    /// model than the plant's). Default false: with the plant's own model there is nothing
+    /// to correct (docs/optimal_control.md section 4); turn it on with `planning_model`.
     pub identify_online: bool,
     /// Optimal controller, MPC: window of the online identification (s). Default 0.5.
     pub identification_window: f64,
@@ -177,7 +178,7 @@ impl Default for ControlSection {
             min_horizon: 0.3,
             mpc_horizon: None,
             knot_spacing: 0.1,
-            identify_online: true,
+            identify_online: false,
             identification_window: 0.5,
         }
     }

@@ -68,6 +68,13 @@ pub struct OptimalOptions {
     pub identify_online: bool,
     /// Window of the online identification (s).
     pub identification_window: f64,
+    /// The plans are made on another hydrodynamic model than the plant's (for example RFT
+    /// planning an RSS plant): only then does the estimator start from a weak prior
+    /// ([`IDENTIFICATION_PRIOR_WEIGHT`]) and is the nominal plan re-made when the identified
+    /// map moves or the nominal plan ends off the target. With the plant's own model the
+    /// prior is one window at full rate ([`SAME_MODEL_PRIOR_WEIGHT`]) and the nominal plan
+    /// stands (its noise-driven re-plans would only cost detours).
+    pub planning_mismatch: bool,
     /// Planner settings.
     pub plan: PlanSettings,
     /// Gains of the feedback law that seeds the first plan (1/s).
@@ -105,6 +112,9 @@ pub struct OptimalRun {
 /// Weight of the planning model's rate map as the online estimator's prior, in windows at
 /// full rate (see [`super::estimator`]).
 pub const IDENTIFICATION_PRIOR_WEIGHT: f64 = 0.05;
+
+/// The estimator's prior weight when the plans use the plant's own hydrodynamic model.
+pub const SAME_MODEL_PRIOR_WEIGHT: f64 = 1.0;
 
 /// Relative change of the identified rate map (Frobenius) since the current nominal plan
 /// beyond which the time-optimal nominal plan is re-made from the measured state: the
@@ -330,7 +340,11 @@ pub fn simulate_optimal(
         super::estimator::RateMapEstimator::new(
             planning,
             options.identification_window,
-            IDENTIFICATION_PRIOR_WEIGHT,
+            if options.planning_mismatch {
+                IDENTIFICATION_PRIOR_WEIGHT
+            } else {
+                SAME_MODEL_PRIOR_WEIGHT
+            },
             options.limits.max_spin_rate,
         )
     });
@@ -381,10 +395,11 @@ pub fn simulate_optimal(
             // axis, so an error across it (which needs a roll first) would stay.
             let next_leg = reached && leg + 1 < targets.len();
             let map_moved = options.mpc
+                && options.planning_mismatch
                 && options.objective == Objective::Time
                 && !reached
                 && relative_change(&nominal_model, &corrected) > NOMINAL_REPLAN_CHANGE;
-            let lost = options.mpc && !reached && t_old > plan_end;
+            let lost = options.mpc && options.planning_mismatch && !reached && t_old > plan_end;
             if step_index > 1 && (next_leg || map_moved || lost) {
                 if next_leg {
                     leg += 1;

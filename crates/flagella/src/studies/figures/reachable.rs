@@ -78,6 +78,7 @@ fn plan_options(limits: MotorLimits) -> OptimalOptions {
         noise_seed: 1,
         identify_online: false,
         identification_window: 0.5,
+        planning_mismatch: false,
         plan: PlanSettings::default(),
         seed_gains: [1.0, 1.0],
         frame_every: 0,
