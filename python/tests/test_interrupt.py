@@ -21,6 +21,14 @@ print("finished")
 """
 
 
+def default_sigint() -> None:
+    """In the child before exec: SIGINT to its default action. A process started in the
+    background of a non-interactive shell (``cmd &``, nohup) inherits SIGINT ignored, and a
+    Python started with it ignored installs no KeyboardInterrupt handler: the test would
+    measure the launcher, not flagella."""
+    signal.signal(signal.SIGINT, signal.SIG_DFL)
+
+
 def point_files(out: Path) -> list[Path]:
     points = out / "points"
     return sorted(points.glob("point_*.json")) if points.is_dir() else []
@@ -33,6 +41,7 @@ def test_ctrl_c_during_a_sweep_keeps_the_finished_points(data, tmp_path):
         [sys.executable, "-c", SCRIPT, str(config), str(out)],
         stdout=subprocess.PIPE,
         stderr=subprocess.PIPE,
+        preexec_fn=default_sigint,
         text=True,
     )
     try:
@@ -79,7 +88,11 @@ print("finished")
 
 def test_ctrl_c_stops_a_long_run_promptly():
     child = subprocess.Popen(
-        [sys.executable, "-c", RUN_SCRIPT], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True
+        [sys.executable, "-c", RUN_SCRIPT],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+        preexec_fn=default_sigint,
     )
     try:
         assert child.stdout.readline().strip() == "started"
