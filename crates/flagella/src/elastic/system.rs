@@ -235,12 +235,7 @@ pub(super) fn newton_step(
     // The norm of the step's residual at `q` (free unknowns), the merit of the line search.
     let residual_norm = |q: &[Vec<f64>]| -> f64 {
         let terms = contact_at(q);
-        let dq: Vec<Vec<f64>> = q
-            .iter()
-            .zip(&q_n)
-            .map(|(a, b)| a.iter().zip(b).map(|(x, y)| x - y).collect())
-            .collect();
-        let ddq = drag_of(&dq);
+        let ddq = drag_of(&increments(&q, &q_n));
         let mut sum = 0.0;
         for (r, s) in steppers.iter().enumerate() {
             let (_, mut g, _) = s
@@ -271,12 +266,7 @@ pub(super) fn newton_step(
             grads.push(g);
             hessians.push(h);
         }
-        let dq: Vec<Vec<f64>> = q
-            .iter()
-            .zip(&q_n)
-            .map(|(a, b)| a.iter().zip(b).map(|(x, y)| x - y).collect())
-            .collect();
-        let ddq = drag_of(&dq);
+        let ddq = drag_of(&increments(&q, &q_n));
         let mut rhs: Vec<Vec<f64>> = (0..steppers.len())
             .map(|r| {
                 (0..steppers[r].rod.dof())
@@ -392,6 +382,14 @@ pub(super) fn newton_step(
 /// largest `alpha = 2^-k` (`k <= 10`) with `|r(q + alpha dq)| <= (1 - 1e-4 alpha) start`
 /// (Armijo's condition on `|r|^2`, for which the Newton update is always a descent
 /// direction), else the `alpha` tried with the smallest residual.
+/// The step's increments `q - q_n`, rod by rod.
+fn increments(q: &[Vec<f64>], q_n: &[Vec<f64>]) -> Vec<Vec<f64>> {
+    q.iter()
+        .zip(q_n)
+        .map(|(a, b)| a.iter().zip(b).map(|(x, y)| x - y).collect())
+        .collect()
+}
+
 fn line_search(q: &[Vec<f64>], dq: &[Vec<f64>], start: f64, norm: &dyn Fn(&[Vec<f64>]) -> f64) -> f64 {
     let mut alpha = 1.0;
     let mut best = (f64::INFINITY, 1.0);
