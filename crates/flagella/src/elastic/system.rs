@@ -235,7 +235,7 @@ pub(super) fn newton_step(
     // The norm of the step's residual at `q` (free unknowns), the merit of the line search.
     let residual_norm = |q: &[Vec<f64>]| -> f64 {
         let terms = contact_at(q);
-        let ddq = drag_of(&increments(&q, &q_n));
+        let ddq = drag_of(&increments(q, &q_n));
         let mut sum = 0.0;
         for (r, s) in steppers.iter().enumerate() {
             let (_, mut g, _) = s
