@@ -93,10 +93,16 @@ enum Command {
     /// DIR/grids after an interruption.
     Figures {
         /// Only these figures, a comma-separated list (e.g.
-        /// fig6b_steady_vs_omega,fig5cd_inset_force_ratio); all if absent. A partial run writes
-        /// report_<names>.md and figures_<names>.json, the names joined by `+`.
-        #[arg(long, value_name = "NAME[,NAME...]")]
+        /// fig6b_steady_vs_omega,fig5cd_inset_force_ratio), the paper's or the studies beyond
+        /// it; the paper's figures if absent. A partial run writes report_<names>.md and
+        /// figures_<names>.json, the names joined by `+`.
+        #[arg(long, value_name = "NAME[,NAME...]", conflicts_with = "all")]
         only: Option<String>,
+        /// Every figure: the paper's and the studies beyond it (reachable_directions,
+        /// elastic_modulus, elastic_modulus_deformation, head_wall_drag, attitude_map; these
+        /// take tens of minutes on 2 cores).
+        #[arg(long)]
+        all: bool,
         /// Output directory.
         #[arg(long, default_value = "out/figures")]
         out: PathBuf,
@@ -169,7 +175,7 @@ fn main() -> ExitCode {
         Command::Sweep { sweep, out, shard } => {
             commands::sweep::run(sweep, out.as_deref(), shard.as_deref(), threads)
         }
-        Command::Figures { only, out } => commands::figures::run(only.as_deref(), out),
+        Command::Figures { only, all, out } => commands::figures::run(only.as_deref(), *all, out),
         Command::Flow {
             config,
             out,

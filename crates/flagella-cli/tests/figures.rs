@@ -370,3 +370,40 @@ fn a_list_selects_figures_the_inset_alone_and_unknown_names_are_refused() {
         "{text}"
     );
 }
+
+#[test]
+fn the_default_set_is_the_papers_figures_and_all_adds_the_studies_beyond_it() {
+    let paper = Selection::paper();
+    let all = Selection::all();
+    let studies = [
+        "reachable_directions",
+        "elastic_modulus",
+        "elastic_modulus_deformation",
+        "head_wall_drag",
+        "attitude_map",
+    ];
+    for study in studies {
+        assert!(!paper.contains(study) && all.contains(study), "{study}");
+    }
+    // Every other figure is the paper's, in the same order in both sets.
+    let rest: Vec<&str> = all
+        .names()
+        .iter()
+        .copied()
+        .filter(|n| !studies.contains(n))
+        .collect();
+    assert_eq!(paper.names(), rest.as_slice());
+    assert!(
+        paper.contains("fig4_modes")
+            && paper.contains("fig5a_thrust_map")
+            && paper.contains("fig7b_controlled_pitch")
+    );
+    let both = Command::new(env!("CARGO_BIN_EXE_flagella"))
+        .args(["figures", "--all", "--only", "fig4_modes", "--out"])
+        .arg(Path::new(env!("CARGO_TARGET_TMPDIR")).join("figures-all-and-only"))
+        .output()
+        .expect("run flagella");
+    assert!(!both.status.success());
+    let text = String::from_utf8_lossy(&both.stderr);
+    assert!(text.contains("--all") && text.contains("--only"), "{text}");
+}

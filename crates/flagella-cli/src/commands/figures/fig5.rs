@@ -175,7 +175,7 @@ pub fn write_spacing(f: &Fig5Spacing, figures: &[&str], out: &Path) -> Result<()
                         Style::Dashed,
                     ),
                     Series::new("F_z co / isolated", pts(&f.thrust_ratio_co()), Style::Dashed),
-                    Series::new("", pts(&vec![1.0; n]), Style::Dashed),
+                    Series::new("1: no interaction", pts(&vec![1.0; n]), Style::Dashed).with_color(7),
                 ],
                 ..LinePlot::default()
             },

@@ -1,4 +1,4 @@
-//! `flagella figures [--only NAME[,NAME...]] [--out DIR]`: regenerates the paper's figures,
+//! `flagella figures [--only NAME[,NAME...] | --all] [--out DIR]`: regenerates the paper's figures,
 //! each as `<name>.csv` (units in the column names), `<name>.png` and `<name>.svg`, plus
 //! `report.md` (our numbers beside the paper's claims, with computed verdicts) and
 //! `figures.json` (timings, key numbers, checks). The data, checks and report come from
@@ -7,7 +7,8 @@
 //! `--only` takes a comma-separated list of figure names
 //! ([`figure_names`](flagella::studies::figures::figure_names): the twelve figures,
 //! `fig5cd_inset_force_ratio`, `reachable_directions`, `elastic_modulus` and
-//! `elastic_modulus_deformation`, `head_wall_drag`, `attitude_map`); only those figures'
+//! `elastic_modulus_deformation`, `head_wall_drag`, `attitude_map`: the studies beyond the
+//! paper, which the default set (the paper's figures) leaves out and `--all` adds); only those figures'
 //! files are written, and a partial run writes `report_<names>.md` and
 //! `figures_<names>.json`, the names in output order joined by `+`, beside (not over) the
 //! full set's. The parameter grids run on the sweep engine
@@ -35,14 +36,14 @@ use std::path::Path;
 use std::time::Instant;
 
 /// Runs the verb.
-pub fn run(only: Option<&str>, out: &Path) -> miette::Result<Report> {
+pub fn run(only: Option<&str>, all: bool, out: &Path) -> miette::Result<Report> {
     let selection = match only {
         Some(list) => Some(Selection::parse(list).map_err(|e| miette::miette!("--only: {e}"))?),
         None => None,
     };
     std::fs::create_dir_all(out)
         .map_err(|e| miette::miette!("cannot create output directory {}: {e}", out.display()))?;
-    let summary = run_all(selection.as_ref(), out).map_err(|e| miette::miette!("{e:#}"))?;
+    let summary = run_all(selection.as_ref(), all, out).map_err(|e| miette::miette!("{e:#}"))?;
     eprintln!("wrote {}", out.display());
     let checks = summary["checks"].as_array().map_or(0, Vec::len);
     let text = format!(
@@ -55,9 +56,18 @@ pub fn run(only: Option<&str>, out: &Path) -> miette::Result<Report> {
     Ok(Report::new(summary, text))
 }
 
-fn run_all(only: Option<&Selection>, out: &Path) -> Result<serde_json::Value> {
+fn run_all(only: Option<&Selection>, all: bool, out: &Path) -> Result<serde_json::Value> {
     let ctx = FigureContext::default();
-    let selection = only.cloned().unwrap_or_else(Selection::all);
+    let selection = match (only, all) {
+        (Some(s), _) => s.clone(),
+        (None, true) => Selection::all(),
+        (None, false) => Selection::paper(),
+    };
+    let selection_name = match (only, all) {
+        (Some(_), _) => "only",
+        (None, true) => "all",
+        (None, false) => "paper",
+    };
     let groups = selection.groups();
     // The bar follows the points of the grid being computed (the maps take minutes), and
     // otherwise the figure groups.
@@ -105,6 +115,8 @@ fn run_all(only: Option<&Selection>, out: &Path) -> Result<serde_json::Value> {
     let report_name = format!("report{suffix}.md");
     let summary = json!({
         "only": only.map(|s| s.names().to_vec()),
+        "selection": selection_name,
+        "figures": selection.names(),
         "report": report_name,
         "total_seconds": total_seconds,
         "threads": threads,
@@ -122,7 +134,11 @@ fn run_all(only: Option<&Selection>, out: &Path) -> Result<serde_json::Value> {
     });
     write_json(&out.join(&json_name), &summary)?;
     let meta = ReportMeta {
-        options: only.map_or(String::new(), |s| format!(" --only {}", s.names().join(","))),
+        options: match (only, all) {
+            (Some(s), _) => format!(" --only {}", s.names().join(",")),
+            (None, true) => " --all".to_string(),
+            (None, false) => String::new(),
+        },
         seconds: total_seconds,
         threads,
         json_name,

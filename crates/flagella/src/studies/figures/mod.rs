@@ -186,6 +186,10 @@ pub struct Group {
     pub name: &'static str,
     /// Its figures, in output order.
     pub figures: &'static [&'static str],
+    /// One of the paper's figures (the default selection of `flagella figures`); `false`: a
+    /// study beyond the paper (optimal control, elastic flagella, the head and the wall, the
+    /// attitude map), chosen by name with `--only` or with the rest by `--all`.
+    pub paper: bool,
 }
 
 /// Every figure group, in output order.
@@ -193,11 +197,13 @@ pub const GROUPS: [Group; 10] = [
     Group {
         name: "fig4",
         figures: &["fig4_modes"],
+        paper: true,
     },
     // One factorisation per grid point serves both maps.
     Group {
         name: "fig5ab",
         figures: &["fig5a_thrust_map", "fig5b_torque_map"],
+        paper: true,
     },
     Group {
         name: "fig5cd",
@@ -206,6 +212,7 @@ pub const GROUPS: [Group; 10] = [
             "fig5d_thrust_vs_spacing",
             "fig5cd_inset_force_ratio",
         ],
+        paper: true,
     },
     Group {
         name: "fig6",
@@ -215,36 +222,52 @@ pub const GROUPS: [Group; 10] = [
             "fig6c_steady_vs_radius",
             "fig6d_steady_vs_pitch",
         ],
+        paper: true,
     },
     Group {
         name: "rss",
         figures: &["fig_rss_a2_forces"],
+        paper: true,
     },
     Group {
         name: "fig7",
         figures: &["fig7a_thrust_vs_omega", "fig7b_controlled_pitch"],
+        paper: true,
     },
     Group {
         name: "reachable",
         figures: &[reachable::NAME],
+        paper: false,
     },
     Group {
         name: "elastic",
         figures: &[elastic_modulus::NAME, elastic_modulus::DEFORMATION],
+        paper: false,
     },
     Group {
         name: "head",
         figures: &[head_wall::NAME],
+        paper: false,
     },
     Group {
         name: attitude_map::GROUP,
         figures: &[attitude_map::NAME],
+        paper: false,
     },
 ];
 
 /// Every figure name, in output order (the names of `--only`).
 pub fn figure_names() -> Vec<&'static str> {
     GROUPS.iter().flat_map(|g| g.figures.iter().copied()).collect()
+}
+
+/// The names of the paper's figures, in output order (the default of `flagella figures`).
+pub fn paper_figure_names() -> Vec<&'static str> {
+    GROUPS
+        .iter()
+        .filter(|g| g.paper)
+        .flat_map(|g| g.figures.iter().copied())
+        .collect()
 }
 
 // ---------------------------------------------------------------------------------------

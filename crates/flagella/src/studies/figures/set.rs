@@ -4,7 +4,7 @@
 
 use super::checks::{self, Check};
 use super::{fig4, fig5_maps, fig5_spacing, fig7, fig_rss, report};
-use super::{fig4_modes, fig6_pitch, fig7_control, fig_rss_forces, figure_names};
+use super::{fig4_modes, fig6_pitch, fig7_control, fig_rss_forces, figure_names, paper_figure_names};
 use super::{Fig4Modes, Fig5Maps, Fig5Spacing, Fig6Pitch, Fig6Request, Fig7Control, FigRssForces};
 use super::{FigureContext, GridRunner, Group, MapGrid, GROUPS};
 use crate::body::Robot;
@@ -20,10 +20,17 @@ pub struct Selection {
 }
 
 impl Selection {
-    /// Every figure.
+    /// Every figure: the paper's and the studies beyond it (`flagella figures --all`).
     pub fn all() -> Self {
         Selection {
             names: figure_names(),
+        }
+    }
+
+    /// The paper's figures (the default of `flagella figures`; [`Group::paper`]).
+    pub fn paper() -> Self {
+        Selection {
+            names: paper_figure_names(),
         }
     }
 
