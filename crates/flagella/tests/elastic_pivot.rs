@@ -4,7 +4,8 @@
 //!   of the same configuration does (the rigid model's `coupling = "coupled"`: head-only drag,
 //!   the flagellum resisting the pitch through its own drag, as the rods do);
 //! * a soft flagellum: deterministic, finite, bending away from the stiff one, with the tip
-//!   columns in the time series.
+//!   columns in the time series;
+//! * the summary's analytic steady state: the rigid coupled model's, whatever `coupling` says.
 //!
 //! `cargo test --release --workspace --test integration elastic_pivot:: -- --nocapture` (about 2 s).
 
@@ -97,4 +98,48 @@ fn a_soft_elastic_flagellum_on_the_pivot_is_deterministic_finite_and_bends() {
     for column in ["tip1_x_m", "tip1_y_m", "tip1_z_m"] {
         assert!(header.iter().any(|h| h == column), "{column} in {header:?}");
     }
+}
+
+/// The summary's analytic steady state of an elastic pivot run is that of the rigid flagella
+/// in the elastic pivot's own model, the coupled one (head-only drag, the flagella resisting
+/// the pitch with their own drag), whatever `coupling` says: the elastic pivot always runs
+/// that model, and its steady state is the coupled model's mobility-weighted balance
+/// `<tau / c> / <1 / c>`, not the paper coupling's `<tau>` (docs/elastic.md "Young's
+/// modulus study": the stiff RSS pair settles there).
+#[test]
+fn the_elastic_pivots_analytic_steady_state_is_the_coupled_rigid_ones() {
+    let summary = |source: &str| {
+        let problem = RunConfig::from_toml(source).unwrap().build().unwrap();
+        let json = problem.simulation().run(&mut |_, _| {}).unwrap().summary_json();
+        let value = |key: &str| json[key].as_f64().unwrap_or_else(|| panic!("{key} in {json}"));
+        (
+            value("steady_pitch_analytic_rad"),
+            value("time_constant_analytic_s"),
+        )
+    };
+    let paper = |source: String| source.replace("coupling = \"coupled\"\n", "");
+    let elastic = "[flagellum.elastic]\nyoungs_modulus = 1e12\n";
+    let coupled = summary(&config(0.005, ""));
+    let rigid_paper = summary(&paper(config(0.005, "")));
+    let stiff = summary(&paper(config(0.005, elastic)));
+    println!("analytic pitch, time constant: coupled {coupled:?}, paper {rigid_paper:?}, elastic {stiff:?}");
+    // The two couplings' steady states differ (the test can tell them apart) ...
+    assert!(
+        (rigid_paper.0 / coupled.0 - 1.0).abs() > 1e-3,
+        "{rigid_paper:?} vs {coupled:?}"
+    );
+    assert!(
+        (rigid_paper.1 / coupled.1 - 1.0).abs() > 0.1,
+        "{rigid_paper:?} vs {coupled:?}"
+    );
+    // ... and the elastic run's is the coupled one (the same period averages of the same rigid
+    // loads: to rounding).
+    assert!(
+        (stiff.0 / coupled.0 - 1.0).abs() < 1e-12,
+        "{stiff:?} vs {coupled:?}"
+    );
+    assert!(
+        (stiff.1 / coupled.1 - 1.0).abs() < 1e-12,
+        "{stiff:?} vs {coupled:?}"
+    );
 }

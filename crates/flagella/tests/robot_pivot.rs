@@ -2,7 +2,8 @@
 //! the model (`m g r_m sin(beta) = <tau>`); the forces are periodic with the period of the
 //! counter-rotating pair; the simulated loads equal direct solves at the phases the run passes
 //! through; the BDF2 integrator converges at second order as dt shrinks; forward Euler rings
-//! inside its limit and diverges once `dt > 2 I / c` while BDF2 stays stable.
+//! inside its limit and diverges once `dt > 2 I / c` while BDF2 stays stable; the coupled RSS
+//! pair started at the plain torque balance relaxes to the mobility-weighted one.
 
 use flagella::body::{Robot, SpinSchedule};
 use flagella::dynamics::integrator::Integrator;
@@ -324,4 +325,89 @@ fn coupled_resistance_equals_the_resistance_matrix_of_the_flagella() {
     let k = resistance_matrix(&system, &reference).unwrap().matrix;
     let err = (response.resistance.unwrap() - k).norm() / k.norm();
     assert!(err < 1e-12, "resistance paths differ by {err:e}");
+}
+
+#[test]
+fn from_the_plain_torque_balance_the_rss_pair_relaxes_to_the_mobility_weighted_one() {
+    // The elastic pivot's rigid counterpart (coupled model, RSS with the rotlet correction)
+    // as the Young's-modulus study runs it: the counter-rotating pair at 200 rpm, BDF2, dt 5
+    // ms (60 steps a period), started at rest at the plain torque balance asin(<tau> / k).
+    // Six periods later its period mean sits 2 % above that balance (the study's offset) for
+    // two reasons, each checked: the steady state is the mobility-weighted balance
+    // `<tau / c> / <1 / c>` (with RSS the pair's resistance to pitching varies with the
+    // phase; `k <sin beta> = <tau> - <c beta'>`), and the start (at rest, where the periodic
+    // pitch is below its mean) leaves a slow offset decaying as exp(-t / tau_c), tau_c 1.74 s
+    // (six periods keep 36 % of it).
+    let omega = 2.0 * PI / 0.3;
+    let mut model = pivot(omega, Coupling::Coupled, Integrator::Bdf2, 5e-3, 1.8);
+    let rss = HydroModel::Rss(RssOptions {
+        rotlet_correction: true,
+        ..RssOptions::default()
+    });
+    let direct = solver(rss).direct_loads(model.robot.clone(), model.load_request());
+    let mut provider = provider_for(direct, &model.spin, 64).unwrap();
+    let average = model
+        .period_average(provider.as_mut(), &[omega, -omega], 64)
+        .unwrap();
+    let steady = model.steady_state(&average).unwrap();
+    let plain = (average.torque_y / model.robot.head.righting_stiffness()).asin();
+    model.setup.initial_pitch = plain;
+    let run = model.simulate(provider.as_mut(), 0, &mut |_, _| {}).unwrap();
+    let n = 60;
+    let means: Vec<f64> = (0..6)
+        .map(|k| {
+            run.samples[1 + k * n..=(k + 1) * n]
+                .iter()
+                .map(|s| s.beta)
+                .sum::<f64>()
+                / n as f64
+        })
+        .collect();
+    let [.., m4, m5, m6] = means[..] else {
+        unreachable!()
+    };
+    // Aitken's extrapolation of a geometric approach, and its ratio.
+    let limit = m6 - (m6 - m5).powi(2) / ((m6 - m5) - (m5 - m4));
+    let ratio = (m6 - m5) / (m5 - m4);
+    let q = (-0.3 / steady.time_constant).exp();
+    // The start offset of the slow mode (its period-1 mean is (tau_c / P)(1 - q) of it) against
+    // the start's distance from the periodic orbit at phase 0 (the end is at phase 0 too).
+    let measured = (means[0] - limit) / (steady.time_constant / 0.3 * (1.0 - q));
+    let end = run.samples.last().unwrap().beta;
+    let predicted = plain - (end - m6 + limit);
+    eprintln!(
+        "period means {:?} deg; plain balance {:.4} deg, mobility-weighted {:.4} deg, \
+         extrapolated {:.4} deg; ratio {ratio:.4} vs exp(-P / tau_c) {q:.4}; start offset {:.4} \
+         deg, predicted {:.4} deg",
+        means.iter().map(|m| m.to_degrees()).collect::<Vec<_>>(),
+        plain.to_degrees(),
+        steady.pitch.to_degrees(),
+        limit.to_degrees(),
+        measured.to_degrees(),
+        predicted.to_degrees()
+    );
+    // The study's offset: 2 % above the plain balance after six periods (measured 2.1 %).
+    assert!(
+        (m6 / plain - 1.02).abs() < 5e-3,
+        "{} vs {}",
+        m6.to_degrees(),
+        plain.to_degrees()
+    );
+    // The slow mode is the linearised relaxation (measured: the ratio 7e-4 from q).
+    assert!((ratio - q).abs() < 5e-3, "{ratio} vs {q}");
+    // Its limit is the mobility-weighted balance (1e-3 as the plateau test; measured 2.3e-4),
+    // which is itself 0.9 % above the plain one.
+    assert!(
+        (limit - steady.pitch).abs() < 1e-3 * steady.pitch,
+        "{limit} vs {}",
+        steady.pitch
+    );
+    assert!(steady.pitch / plain - 1.0 > 5e-3, "{} vs {plain}", steady.pitch);
+    // The start offset: the orbit's phase-0 value from the last period, without the head's
+    // inertial response to the start at rest (about 4 %) and the slow mode's decay within a
+    // period: within 10 % (measured 2 %).
+    assert!(
+        (measured / predicted - 1.0).abs() < 0.1,
+        "{measured} vs {predicted}"
+    );
 }

@@ -361,12 +361,18 @@ impl Simulation {
                 };
                 let run = model.simulate(self.frame_every, progress)?;
                 // The analytic steady state and the period averages of the summary are those
-                // of rigid flagella of the same geometry; the simulated values replace the
-                // averages of the loads.
-                let mut direct = self.direct_loads(model.pivot.load_request());
+                // of rigid flagella of the same geometry in the elastic pivot's own model, the
+                // coupled one (head-only drag, the flagella resisting the pitch with their own
+                // drag: its steady state is the mobility-weighted balance, whatever `coupling`
+                // says); the simulated values replace the averages of the loads.
+                let rigid = PivotModel {
+                    coupling: Coupling::Coupled,
+                    ..model.pivot.clone()
+                };
+                let mut direct = self.direct_loads(rigid.load_request());
                 let mut summary =
-                    summary::pivot_summary(self.info(), &model.pivot, &mut direct, &run, self.reynolds())?;
-                summary::elastic_pivot_averages(&mut summary, &model.pivot, &run);
+                    summary::pivot_summary(self.info(), &rigid, &mut direct, &run, self.reynolds())?;
+                summary::elastic_pivot_averages(&mut summary, &rigid, &run);
                 let samples = run.samples.iter().map(|s| (s.time, s.min_gap, s.tips.as_slice()));
                 (summary.rods.min_gap, summary.rods.bundled) =
                     summary::rod_pair_summary(samples, self.helix_diameter());

@@ -240,7 +240,8 @@ pub fn pivot_summary(
 
 /// Elastic flagella on the pivot: the thrust, driving torque and damping averaged over the
 /// simulated last window (one spin period) instead of the rigid flagella's period averages;
-/// the analytic steady state stays that of rigid flagella of the same geometry (noted).
+/// the analytic steady state stays that of rigid flagella of the same geometry (noted), with
+/// `model` the coupled model (the elastic pivot's rigid counterpart).
 pub fn elastic_pivot_averages(summary: &mut PivotSummary, model: &PivotModel, run: &PivotRun) {
     let end = run.samples.last().map_or(0.0, |s| s.time);
     let (_, window) = window(&model.spin.omega(model.time.duration), end);
@@ -256,7 +257,8 @@ pub fn elastic_pivot_averages(summary: &mut PivotSummary, model: &PivotModel, ru
     summary.steady_state_note = Some(
         "elastic flagella: mean_thrust_N, mean_torque_y_N_m and mean_damping_N_m_s are simulated \
          averages over the last window; steady_pitch_analytic_rad and time_constant_analytic_s are \
-         those of rigid flagella of the same geometry"
+         those of rigid flagella of the same geometry with coupling = \"coupled\" (the elastic \
+         pivot's model: head-only drag, the flagella resisting the pitch with their own drag)"
             .into(),
     );
 }
