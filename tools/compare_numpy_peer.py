@@ -11,7 +11,8 @@ right-handed helices at x = -+11 mm, N/2 nodes each, dense assembly + LU + one s
 writes its timings to /tmp/peers/numpy_rss_timings.json (`N`, `t_assemble`, `t_lu`,
 `t_solve`, `t_total`, `F1z`). Run it single-threaded (this script sets
 OPENBLAS_NUM_THREADS=1 etc. for it) on a quiet machine. flagella's side is
-`cargo run --release -p flagella --example peer_problem` (built first). Both report the
+`cargo run --release --workspace --example peer_problem` (built first; `--workspace` keeps the
+features of the workspace build, `-p flagella` would rebuild every dependency). Both report the
 axial force of helix 1 on the fluid; the table shows their relative difference as a check
 that the two solve the same system.
 """
@@ -41,7 +42,7 @@ def run_peer(peer: Path, sizes: list[int]) -> dict[int, dict]:
 
 def run_flagella(sizes: list[int], solver: str, threads: int, repeats: int) -> dict[int, dict]:
     subprocess.run(
-        ["cargo", "build", "--release", "--quiet", "-p", "flagella", "--example", "peer_problem"],
+        ["cargo", "build", "--release", "--quiet", "--workspace", "--example", "peer_problem"],
         check=True,
         cwd=REPO,
     )

@@ -15,6 +15,8 @@
 //! * [`pair`]: a fast solver for two identical helices on parallel axes (block-preconditioned
 //!   GMRES with one factorised, rotated self block).
 
+pub mod congruence;
+pub mod coupling;
 pub mod hmatrix;
 pub mod kernel;
 pub mod krylov;

@@ -5,12 +5,15 @@
 //! filaments, which is weak compared with each filament's self-interaction (its log-singular
 //! local drag), so GMRES converges in a few iterations whatever the discretisation. For
 //! filaments too long to factorise whole, the blocks are consecutive stretches of nodes
-//! (clusters) instead. The blocks are solved in parallel, each sequentially, so the result
-//! does not depend on the thread count.
+//! (clusters) instead. Congruent filaments (`congruence`) share one factorisation: a block
+//! `A_jj = Q_blk A_ii Q_blk^T` is solved as `Q_blk A_ii^-1 Q_blk^T b`, all the blocks of one
+//! factor in one multi-column solve. The factors are solved in parallel, each sequentially,
+//! so the result does not depend on the thread count.
 
+use super::congruence::rotate_nodes;
 use super::krylov::Preconditioner;
 use super::linear::LuFactor;
-use crate::Result;
+use crate::{Mat3, Result};
 use faer::{Mat, MatMut, Par};
 use rayon::prelude::*;
 use std::ops::Range;
@@ -20,8 +23,11 @@ use std::ops::Range;
 pub struct BlockJacobi {
     /// Unknowns of each block, consecutive and covering `0..dim`.
     ranges: Vec<Range<usize>>,
-    /// The factorised blocks.
+    /// The factorisations.
     factors: Vec<LuFactor>,
+    /// For each range: the factor of its block and the rotation `Q` with
+    /// `block = Q_blk factor Q_blk^T` (`None`: the factor's own block).
+    uses: Vec<(usize, Option<Mat3>)>,
     /// The unknowns' order: `permutation[k]` is the unknown at position `k` of the blocks'
     /// order (`None`: the identity).
     permutation: Option<Vec<usize>>,
@@ -42,9 +48,32 @@ impl BlockJacobi {
             ranges.push(range);
             factors.push(factor);
         }
+        let uses = (0..factors.len()).map(|f| (f, None)).collect();
         Ok(BlockJacobi {
             ranges,
             factors,
+            uses,
+            permutation: None,
+        })
+    }
+
+    /// Blocks that share factorisations: `blocks` are the distinct blocks (factorised in
+    /// parallel), and range `k` of `ranges` has the block `Q_blk blocks[f] Q_blk^T` for
+    /// `uses[k] = (f, Some(Q))` (`None`: `blocks[f]` itself).
+    pub fn shared(
+        ranges: Vec<Range<usize>>,
+        blocks: Vec<Mat<f64>>,
+        uses: Vec<(usize, Option<Mat3>)>,
+    ) -> Result<Self> {
+        assert_eq!(ranges.len(), uses.len(), "one use per range");
+        let factors = blocks
+            .into_par_iter()
+            .map(|block| LuFactor::new(block, Par::Seq))
+            .collect::<Result<Vec<_>>>()?;
+        Ok(BlockJacobi {
+            ranges,
+            factors,
+            uses,
             permutation: None,
         })
     }
@@ -74,6 +103,11 @@ impl BlockJacobi {
 
     /// Number of blocks.
     pub fn blocks(&self) -> usize {
+        self.ranges.len()
+    }
+
+    /// Number of distinct factorisations (fewer than the blocks when blocks are congruent).
+    pub fn factorisations(&self) -> usize {
         self.factors.len()
     }
 
@@ -89,23 +123,42 @@ impl BlockJacobi {
 
     /// Bytes held by the factors.
     pub fn bytes(&self) -> usize {
-        self.ranges.iter().map(|r| 8 * r.len() * r.len()).sum()
+        self.factors.iter().map(|f| 8 * f.dim() * f.dim()).sum()
     }
 
+    /// Solves every block in place: per factor, the right-hand sides of all its blocks
+    /// (rotated by `Q^T`) side by side in one solve, rotated back by `Q`.
     fn solve_blocks(&self, mut x: MatMut<'_, f64>) {
-        let mut parts = Vec::with_capacity(self.ranges.len());
-        let mut rest = x.as_mut();
-        let mut taken = 0;
-        for (range, factor) in self.ranges.iter().zip(&self.factors) {
-            let (part, remaining) = rest.split_at_row_mut(range.end - taken);
-            let (_, part) = part.split_at_row_mut(range.start - taken);
-            parts.push((part, factor));
-            taken = range.end;
-            rest = remaining;
-        }
-        parts
+        let k = x.ncols();
+        let solved: Vec<Mat<f64>> = (0..self.factors.len())
             .into_par_iter()
-            .for_each(|(part, factor)| factor.solve_in_place(part));
+            .map(|f| {
+                let members: Vec<usize> = (0..self.ranges.len()).filter(|&b| self.uses[b].0 == f).collect();
+                let n = self.factors[f].dim();
+                let mut rhs = Mat::<f64>::zeros(n, k * members.len());
+                for (slot, &b) in members.iter().enumerate() {
+                    let mut part = rhs.as_mut().subcols_mut(slot * k, k);
+                    part.copy_from(x.as_ref().subrows(self.ranges[b].start, n));
+                    if let Some(q) = &self.uses[b].1 {
+                        rotate_nodes(part, &q.transpose());
+                    }
+                }
+                self.factors[f].solve_in_place(rhs.as_mut());
+                for (slot, &b) in members.iter().enumerate() {
+                    if let Some(q) = &self.uses[b].1 {
+                        rotate_nodes(rhs.as_mut().subcols_mut(slot * k, k), q);
+                    }
+                }
+                rhs
+            })
+            .collect();
+        for (b, range) in self.ranges.iter().enumerate() {
+            let (f, _) = self.uses[b];
+            let slot = (0..b).filter(|&c| self.uses[c].0 == f).count();
+            x.as_mut()
+                .subrows_mut(range.start, range.len())
+                .copy_from(solved[f].as_ref().subcols(slot * k, k));
+        }
     }
 }
 
@@ -160,5 +213,33 @@ mod tests {
             .with_permutation(reversed)
             .apply_inverse(y.as_mut());
         assert!((&y - &x).norm_max() < 1e-14);
+    }
+
+    #[test]
+    fn a_shared_factor_solves_congruent_blocks_as_their_own_factors_do() {
+        use crate::hydro::congruence::classes;
+        use crate::hydro::rss::assemble;
+        use crate::hydro::test_support::paper_helices;
+        use crate::Vec3;
+        let (mut filaments, epsilon) = paper_helices(&[Vec3::zeros(), Vec3::zeros()], 0.04, 4e-3);
+        let q = *nalgebra::Rotation3::from_axis_angle(&Vec3::y_axis(), 2.1).matrix();
+        for x in filaments[1].nodes.iter_mut() {
+            *x = q * *x + Vec3::new(0.02, 0.01, 0.0);
+        }
+        let found = classes(&filaments, &epsilon);
+        assert_eq!(found[1].0, 0);
+        let a = assemble(&filaments, &epsilon);
+        let n = a.nrows();
+        let ranges = vec![0..n / 2, n / 2..n];
+        let separate = BlockJacobi::from_dense(&a, &ranges).unwrap();
+        let own = a.as_ref().submatrix(0, 0, n / 2, n / 2).to_owned();
+        let shared = BlockJacobi::shared(ranges, vec![own], found.clone()).unwrap();
+        assert_eq!((shared.blocks(), shared.factorisations()), (2, 1));
+        let b = Mat::from_fn(n, 2, |i, j| ((i * (j + 1)) as f64 * 0.31).cos());
+        let (mut x1, mut x2) = (b.clone(), b.clone());
+        separate.apply_inverse(x1.as_mut());
+        shared.apply_inverse(x2.as_mut());
+        let error = (&x1 - &x2).norm_max() / x1.norm_max();
+        assert!(error < 1e-12, "{error:e}");
     }
 }

@@ -2,8 +2,10 @@
 //!
 //! * `dense`: LU with partial pivoting of the assembled `3N x 3N` matrix (exact to rounding,
 //!   `O(N^3)` time, `O(N^2)` memory), with a condition estimate.
-//! * `iterative`: the same assembled matrix as an operator, GMRES with one LU-factorised
-//!   block per filament as preconditioner (`O(N^2)` per iteration, a few iterations).
+//! * `iterative`: the matrix by filament blocks as an operator (congruent filaments share
+//!   one self block, cross blocks of well-separated filaments compressed), GMRES with one
+//!   LU-factorised block per class of congruent filaments as preconditioner (`O(N^2)` per
+//!   iteration, a few iterations).
 //! * `fast`: a hierarchical matrix (near blocks dense, far blocks compressed by adaptive
 //!   cross approximation to `tolerance`) with GMRES and a block preconditioner: memory and
 //!   time per iteration about `N log N` (see `hmatrix`).
@@ -51,8 +53,13 @@ impl SolverKind {
     }
 }
 
-/// Up to this many nodes `auto` factorises the dense matrix.
-pub const AUTO_DENSE_MAX_NODES: usize = 300;
+/// Up to this many nodes `auto` factorises the dense matrix. Measured on two congruent
+/// helices (docs/benchmarks.md): the iterative path, one shared `3N/2` block LU and about
+/// ten GMRES iterations, is already faster than the `3N` dense LU at 64 nodes (1.6 against
+/// 1.9 ms) and 1.7 times faster at 128; the threshold stays at 128 so that small systems,
+/// and single filaments (whose preconditioner block is the whole matrix, iterating only
+/// adding to the LU), keep the exact dense solve and its condition estimate.
+pub const AUTO_DENSE_MAX_NODES: usize = 128;
 /// Up to this many nodes `auto` applies the dense matrix iteratively; beyond, the
 /// hierarchical matrix.
 pub const AUTO_ITERATIVE_MAX_NODES: usize = 800;
@@ -117,6 +124,8 @@ mod tests {
     fn auto_picks_by_size_and_explicit_choices_are_kept() {
         let auto = |nodes, ratio, fits| SolverChoice::Auto.resolve(nodes, ratio, fits);
         assert_eq!(auto(64, 3.0, true), SolverKind::Dense);
+        assert_eq!(auto(AUTO_DENSE_MAX_NODES, 3.0, true), SolverKind::Dense);
+        assert_eq!(auto(256, 3.0, true), SolverKind::Iterative);
         assert_eq!(auto(AUTO_DENSE_MAX_NODES + 1, 3.0, true), SolverKind::Iterative);
         assert_eq!(auto(AUTO_ITERATIVE_MAX_NODES + 1, 3.0, true), SolverKind::Fast);
         assert_eq!(auto(AUTO_DENSE_MAX_NODES + 1, 3.0, false), SolverKind::Fast);

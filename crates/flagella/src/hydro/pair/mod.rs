@@ -26,6 +26,8 @@
 
 mod operator;
 
+use super::congruence::rotate_nodes;
+
 use super::linear::LuFactor;
 use super::rss::{assemble_block, assemble_block_into};
 use super::solver::SolverChoice;
@@ -33,7 +35,7 @@ use super::system::{segment_epsilons, HydroModel, HydroSystem, RssOptions};
 use super::{totals, Regularization};
 use crate::geometry::{Filament, Helix, Shape};
 use crate::{Mat3, Result, Vec3};
-use faer::{Mat, MatMut, MatRef, Par};
+use faer::{Mat, MatRef, Par};
 use operator::PairOperator;
 use std::f64::consts::PI;
 
@@ -88,19 +90,6 @@ pub struct PairSolver {
 fn phase_rotation(chirality: f64, phase: f64) -> Mat3 {
     let angle = chirality * phase;
     *nalgebra::Rotation3::from_axis_angle(&Vec3::z_axis(), angle).matrix()
-}
-
-/// Multiplies every node's 3-vector (rows `3i..3i+3` of every column) by `r`.
-fn rotate_nodes(mut m: MatMut<'_, f64>, r: &Mat3) {
-    for col in 0..m.ncols() {
-        for node in 0..m.nrows() / 3 {
-            let v = Vec3::new(m[(3 * node, col)], m[(3 * node + 1, col)], m[(3 * node + 2, col)]);
-            let w = r * v;
-            for c in 0..3 {
-                m[(3 * node + c, col)] = w[c];
-            }
-        }
-    }
 }
 
 impl PairSolver {

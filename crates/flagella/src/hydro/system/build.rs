@@ -1,14 +1,17 @@
-//! Building the linear solver of an RSS system: the dense LU, the iterative solver (dense
-//! operator, per-filament block-Jacobi preconditioner) and the fast solver (hierarchical
+//! Building the linear solver of an RSS system: the dense LU, the iterative solver (filament
+//! blocks, congruent filaments sharing one factorised self block, as block-Jacobi
+//! preconditioner) and the fast solver (hierarchical
 //! matrix, cluster block-Jacobi preconditioner), with their memory and condition checks
 //! (`docs/hydrodynamics.md`, section 1.3a).
 
 use super::{min_length_over_epsilon, RssOptions, Solver};
 use crate::error::SolveError;
 use crate::geometry::Filament;
+use crate::hydro::congruence;
+use crate::hydro::coupling::FilamentBlocks;
 use crate::hydro::hmatrix::entries::RssEntries;
 use crate::hydro::hmatrix::{dense_block, HMatrix, HMatrixPlan};
-use crate::hydro::krylov::{DenseOperator, GmresOptions};
+use crate::hydro::krylov::GmresOptions;
 use crate::hydro::linear::LuFactor;
 use crate::hydro::precondition::BlockJacobi;
 use crate::hydro::rss;
@@ -82,7 +85,10 @@ fn filament_blocks(filaments: &[Filament], offsets: &[usize]) -> Vec<std::ops::R
     ranges
 }
 
-/// The dense matrix as an operator, preconditioned by its per-filament diagonal blocks.
+/// The matrix by filament blocks as an operator (self blocks shared by congruent filaments,
+/// cross blocks of separated filaments compressed to the tolerance, `coupling`),
+/// preconditioned by the self blocks' LU factorisations, one per class of congruent
+/// filaments (long filaments by stretches).
 pub(super) fn iterative_solver(
     filaments: &[Filament],
     epsilon: &[Vec<f64>],
@@ -90,15 +96,48 @@ pub(super) fn iterative_solver(
     options: &RssOptions,
     timing: &mut HydroTiming,
 ) -> Result<Solver> {
-    let a = timed_assembly(filaments, epsilon, timing);
     let start = Instant::now();
-    let preconditioner = BlockJacobi::from_dense(&a, &filament_blocks(filaments, offsets))?;
+    let classes = congruence::classes(filaments, epsilon);
+    let operator = FilamentBlocks::new(filaments, epsilon, classes.clone(), options.tolerance);
+    timing.assemble = solver::seconds_since(start);
+    let start = Instant::now();
+    let ranges = filament_blocks(filaments, offsets);
+    // The stretches of each filament, in order: stretch `p` of a filament is stretch `p` of
+    // its class representative, rotated.
+    let mut distinct = Vec::new();
+    let mut first_factor = vec![usize::MAX; filaments.len()];
+    let mut uses = Vec::with_capacity(ranges.len());
+    for (fi, &(representative, rotation)) in classes.iter().enumerate() {
+        let own: Vec<_> = ranges
+            .iter()
+            .filter(|r| r.start >= 3 * offsets[fi] && r.end <= 3 * offsets[fi + 1])
+            .collect();
+        if representative == fi {
+            first_factor[fi] = distinct.len();
+            let Some(block) = operator.self_block(fi) else {
+                unreachable!("a class representative holds its self block");
+            };
+            for r in &own {
+                let local = r.start - 3 * offsets[fi];
+                distinct.push(
+                    block
+                        .as_ref()
+                        .submatrix(local, local, r.len(), r.len())
+                        .to_owned(),
+                );
+            }
+        }
+        for p in 0..own.len() {
+            uses.push((first_factor[representative] + p, rotation));
+        }
+    }
+    let preconditioner = BlockJacobi::shared(ranges, distinct, uses)?;
     let condition = block_condition(&preconditioner, filaments, epsilon, options)?;
     timing.factor = solver::seconds_since(start);
     Ok(Solver::Krylov {
         kind: SolverKind::Iterative,
         condition,
-        operator: Box::new(DenseOperator::new(a)),
+        operator: Box::new(operator),
         preconditioner,
         options: gmres_options(options),
         compression: None,

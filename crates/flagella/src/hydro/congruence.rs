@@ -1,0 +1,134 @@
+//! Congruent filaments: node sets related by a rigid motion share one self block.
+//!
+//! When the nodes of filament `j` are those of filament `i` moved rigidly,
+//! `x_j,k = Q x_i,k + t` for every node `k` (`Q` a proper rotation), with the same
+//! regularization segment by segment, the regularized Stokeslet is translation invariant
+//! and covariant, `S(Q r) = Q S(r) Q^T`, so the self blocks satisfy
+//! `A_jj = Q_blk A_ii Q_blk^T` with `Q_blk = I (x) Q` acting node by node (exactly, up to
+//! rounding). One assembly and one LU factorisation of `A_ii` then serve both:
+//! `A_jj^-1 b = Q_blk A_ii^-1 Q_blk^T b`. Robots are built from identical flagella, so this
+//! is the common case.
+//!
+//! The rotation is the least-squares fit of the centred node sets (Kabsch 1976: the SVD of
+//! their cross-covariance, its sign fixed to a proper rotation), accepted only when it maps
+//! every node to within [`CONGRUENCE_TOLERANCE`] of the filament's size.
+
+use crate::geometry::Filament;
+use crate::{Mat3, Vec3};
+use faer::MatMut;
+
+/// Largest distance between a moved node and its image, relative to the filament's size
+/// (its largest distance from its centroid), for two filaments to count as congruent.
+pub const CONGRUENCE_TOLERANCE: f64 = 1e-12;
+
+/// The rotation `Q` with `b_k = Q a_k + t` for the nodes of `a` and `b` (and equal
+/// regularizations `eps_a`, `eps_b`), or `None` when they are not congruent.
+pub fn congruence(a: &Filament, eps_a: &[f64], b: &Filament, eps_b: &[f64]) -> Option<Mat3> {
+    let n = a.node_count();
+    if n != b.node_count() || n == 0 || eps_a.len() != eps_b.len() {
+        return None;
+    }
+    let same_eps = eps_a
+        .iter()
+        .zip(eps_b)
+        .all(|(x, y)| (x - y).abs() <= CONGRUENCE_TOLERANCE * x.abs().max(y.abs()));
+    if !same_eps {
+        return None;
+    }
+    let centroid = |f: &Filament| f.nodes.iter().sum::<Vec3>() / n as f64;
+    let (ca, cb) = (centroid(a), centroid(b));
+    let size = a.nodes.iter().map(|x| (x - ca).norm()).fold(0.0, f64::max);
+    let mut covariance = Mat3::zeros();
+    for (x, y) in a.nodes.iter().zip(&b.nodes) {
+        covariance += (y - cb) * (x - ca).transpose();
+    }
+    let svd = covariance.svd(true, true);
+    let (u, v_t) = (svd.u?, svd.v_t?);
+    let sign = (u * v_t).determinant().signum();
+    let q = u * Mat3::from_diagonal(&Vec3::new(1.0, 1.0, sign)) * v_t;
+    let fits =
+        a.nodes.iter().zip(&b.nodes).all(|(x, y)| {
+            (q * (x - ca) + cb - y).norm() <= CONGRUENCE_TOLERANCE * size.max(f64::MIN_POSITIVE)
+        });
+    fits.then_some(q)
+}
+
+/// For every filament, the first filament congruent to it (possibly itself) and the
+/// rotation from that one to it (`None`: the identity, the filament is its own class).
+pub fn classes(filaments: &[Filament], epsilon: &[Vec<f64>]) -> Vec<(usize, Option<Mat3>)> {
+    let mut out: Vec<(usize, Option<Mat3>)> = Vec::with_capacity(filaments.len());
+    for (j, f) in filaments.iter().enumerate() {
+        let found = (0..j)
+            .filter(|&i| out[i].0 == i)
+            .find_map(|i| congruence(&filaments[i], &epsilon[i], f, &epsilon[j]).map(|q| (i, Some(q))));
+        out.push(found.unwrap_or((j, None)));
+    }
+    out
+}
+
+/// Multiplies every node's 3-vector (rows `3i..3i+3` of every column) by `r`: the action of
+/// `I (x) r`.
+pub(crate) fn rotate_nodes(mut m: MatMut<'_, f64>, r: &Mat3) {
+    for col in 0..m.ncols() {
+        for node in 0..m.nrows() / 3 {
+            let v = Vec3::new(m[(3 * node, col)], m[(3 * node + 1, col)], m[(3 * node + 2, col)]);
+            let w = r * v;
+            for c in 0..3 {
+                m[(3 * node + c, col)] = w[c];
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::hydro::rss::assemble_block;
+    use crate::hydro::test_support::paper_helices;
+
+    fn moved(f: &Filament, q: &Mat3, t: Vec3) -> Filament {
+        let mut g = f.clone();
+        for x in g.nodes.iter_mut() {
+            *x = q * *x + t;
+        }
+        g
+    }
+
+    #[test]
+    fn translated_and_rotated_copies_are_detected_and_a_perturbed_copy_is_not() {
+        let (filaments, epsilon) = paper_helices(&[Vec3::zeros()], 0.05, 4e-3);
+        let (f, e) = (&filaments[0], &epsilon[0]);
+        let q = *nalgebra::Rotation3::from_axis_angle(
+            &nalgebra::Unit::new_normalize(Vec3::new(1.0, 2.0, -0.5)),
+            0.7,
+        )
+        .matrix();
+        let shifted = moved(f, &Mat3::identity(), Vec3::new(0.02, -0.01, 0.003));
+        let turned = moved(f, &q, Vec3::new(-0.01, 0.0, 0.04));
+        let found = congruence(f, e, &shifted, e).unwrap();
+        assert!((found - Mat3::identity()).norm() < 1e-12);
+        let found = congruence(f, e, &turned, e).unwrap();
+        assert!((found - q).norm() < 1e-12, "{found} vs {q}");
+        let mut perturbed = turned.clone();
+        perturbed.nodes[3].x += 1e-9;
+        assert!(congruence(f, e, &perturbed, e).is_none());
+        let other_eps: Vec<f64> = e.iter().map(|x| 1.01 * x).collect();
+        assert!(congruence(f, e, &turned, &other_eps).is_none());
+        // A mirror image is not a rigid motion.
+        let mirror = moved(f, &Mat3::from_diagonal(&Vec3::new(-1.0, 1.0, 1.0)), Vec3::zeros());
+        assert!(congruence(f, e, &mirror, e).is_none());
+        let all = [f.clone(), perturbed, turned];
+        let eps = vec![e.clone(); 3];
+        let found = classes(&all, &eps);
+        assert_eq!((found[0].0, found[1].0, found[2].0), (0, 1, 0));
+        // The rotated self block is the moved filament's own self block.
+        let a = assemble_block(&f.nodes, f, e);
+        let b = assemble_block(&all[2].nodes, &all[2], e);
+        let mut rotated = a.clone();
+        rotate_nodes(rotated.as_mut(), &q);
+        let mut rotated = rotated.transpose().to_owned();
+        rotate_nodes(rotated.as_mut(), &q);
+        let error = (rotated.transpose() - &b).norm_max() / b.norm_max();
+        assert!(error < 1e-12, "{error:e}");
+    }
+}

@@ -1,0 +1,281 @@
+//! The RSS matrix of several filaments held by filament blocks, for the iterative solver.
+//!
+//! `A = [A_ij]`, `A_ij` the velocities at the nodes of filament `i` due to the forces at
+//! the nodes of filament `j`. The self blocks `A_ii` are assembled once per class of
+//! congruent filaments (`congruence`: `A_jj = Q_blk A_ii Q_blk^T`) and applied to all the
+//! members of a class in one product. A cross block `A_ij` between well-separated
+//! filaments (their bounding boxes admissible as in `hmatrix`,
+//! `max(diam_i, diam_j) <= ETA dist(i, j)`) is smooth, hence numerically of low rank: it is
+//! compressed by adaptive cross approximation (`hmatrix::aca`) to the relative `tolerance`,
+//! from a few of its rows and columns, which skips most of its assembly and makes its
+//! product cheap. The other cross blocks, and those that do not compress, are assembled
+//! dense: between nearby filaments the rank is high and ACA's row-by-row evaluation costs
+//! more than the batched dense assembly (measured on two helices 0.1 of their length apart,
+//! docs/benchmarks.md). Products run filament by filament in parallel, each
+//! sequentially in a fixed order, so the result does not depend on the thread count.
+
+use super::congruence::rotate_nodes;
+use super::hmatrix::aca::{self, LowRank};
+use super::hmatrix::cluster::Cluster;
+use super::hmatrix::entries::RssEntries;
+use super::hmatrix::ETA;
+use super::kernel::batch::Targets;
+use super::krylov::LinearOperator;
+use super::rss::{self, assemble_block};
+use crate::geometry::Filament;
+use crate::{Mat3, Vec3};
+use faer::linalg::matmul::matmul;
+use faer::{Accum, Mat, MatMut, MatRef, Par};
+use rayon::prelude::*;
+use std::ops::Range;
+
+/// A cross block, dense or compressed.
+#[derive(Debug, Clone)]
+enum CrossBlock {
+    Dense(Mat<f64>),
+    LowRank(LowRank),
+}
+
+/// The RSS matrix by filament blocks (see the module documentation).
+#[derive(Debug, Clone)]
+pub struct FilamentBlocks {
+    /// Unknowns of each filament.
+    ranges: Vec<Range<usize>>,
+    /// Each filament's class representative and rotation from it.
+    classes: Vec<(usize, Option<Mat3>)>,
+    /// The self block of each class representative (`None` for the other filaments).
+    self_blocks: Vec<Option<Mat<f64>>>,
+    /// Row filament `i`'s cross blocks `(j, A_ij)`, `j` increasing.
+    cross: Vec<Vec<(usize, CrossBlock)>>,
+}
+
+/// The bounding box of a filament's nodes as a cluster (for the box distance).
+fn bounding_box(f: &Filament) -> Cluster {
+    let first = f.nodes.first().copied().unwrap_or_else(Vec3::zeros);
+    let (lower, upper) = f
+        .nodes
+        .iter()
+        .fold((first, first), |(lo, hi), x| (lo.inf(x), hi.sup(x)));
+    Cluster {
+        range: 0..f.node_count(),
+        lower,
+        upper,
+        children: None,
+    }
+}
+
+impl FilamentBlocks {
+    /// Assembles the blocks of `filaments` (regularizations `epsilon`; `classes` from
+    /// `congruence::classes`), the cross blocks of well-separated filaments compressed to the
+    /// relative `tolerance`, in parallel.
+    pub fn new(
+        filaments: &[Filament],
+        epsilon: &[Vec<f64>],
+        classes: Vec<(usize, Option<Mat3>)>,
+        tolerance: f64,
+    ) -> Self {
+        let offsets = rss::node_offsets(filaments);
+        let ranges = (0..filaments.len())
+            .map(|i| 3 * offsets[i]..3 * offsets[i + 1])
+            .collect();
+        let entries = RssEntries::new(filaments, epsilon);
+        let boxes: Vec<Cluster> = filaments.iter().map(bounding_box).collect();
+        let self_blocks = (0..filaments.len())
+            .into_par_iter()
+            .map(|i| {
+                (classes[i].0 == i).then(|| assemble_block(&filaments[i].nodes, &filaments[i], &epsilon[i]))
+            })
+            .collect();
+        let pairs: Vec<(usize, usize)> = (0..filaments.len())
+            .flat_map(|i| (0..filaments.len()).filter(move |&j| j != i).map(move |j| (i, j)))
+            .collect();
+        let blocks: Vec<CrossBlock> = pairs
+            .par_iter()
+            .map(|&(i, j)| {
+                let diameter = boxes[i].diameter().max(boxes[j].diameter());
+                let separated = diameter <= ETA * boxes[i].distance(&boxes[j]);
+                let compressed = separated
+                    .then(|| compress(&entries, &offsets, filaments, i, j, tolerance))
+                    .flatten();
+                compressed.map_or_else(
+                    || CrossBlock::Dense(assemble_block(&filaments[i].nodes, &filaments[j], &epsilon[j])),
+                    CrossBlock::LowRank,
+                )
+            })
+            .collect();
+        let mut cross: Vec<Vec<(usize, CrossBlock)>> = vec![Vec::new(); filaments.len()];
+        for (&(i, j), block) in pairs.iter().zip(blocks) {
+            cross[i].push((j, block));
+        }
+        FilamentBlocks {
+            ranges,
+            classes,
+            self_blocks,
+            cross,
+        }
+    }
+
+    /// The self block of a class representative `i` (`None` for the other filaments).
+    pub fn self_block(&self, i: usize) -> Option<&Mat<f64>> {
+        self.self_blocks[i].as_ref()
+    }
+
+    /// Cross blocks stored compressed, and all cross blocks.
+    pub fn compressed_cross_blocks(&self) -> (usize, usize) {
+        let all = self.cross.iter().flatten();
+        let low = all
+            .clone()
+            .filter(|(_, b)| matches!(b, CrossBlock::LowRank(_)))
+            .count();
+        (low, all.count())
+    }
+
+    /// `A_ii x_i` for every filament, the members of a class in one product with its
+    /// representative's block (`Q_blk A Q_blk^T x`).
+    fn self_products(&self, x: MatRef<'_, f64>) -> Vec<Mat<f64>> {
+        let k = x.ncols();
+        let per_class: Vec<(Vec<usize>, Mat<f64>)> = (0..self.ranges.len())
+            .into_par_iter()
+            .filter_map(|r| {
+                let block = self.self_blocks[r].as_ref()?;
+                let members: Vec<usize> = (0..self.ranges.len())
+                    .filter(|&i| self.classes[i].0 == r)
+                    .collect();
+                let n = block.nrows();
+                let mut rotated = Mat::<f64>::zeros(n, k * members.len());
+                for (slot, &i) in members.iter().enumerate() {
+                    let mut part = rotated.as_mut().subcols_mut(slot * k, k);
+                    part.copy_from(x.subrows(self.ranges[i].start, n));
+                    if let Some(q) = &self.classes[i].1 {
+                        rotate_nodes(part, &q.transpose());
+                    }
+                }
+                let mut product = Mat::<f64>::zeros(n, k * members.len());
+                matmul(
+                    product.as_mut(),
+                    Accum::Replace,
+                    block.as_ref(),
+                    rotated.as_ref(),
+                    1.0,
+                    Par::Seq,
+                );
+                for (slot, &i) in members.iter().enumerate() {
+                    if let Some(q) = &self.classes[i].1 {
+                        rotate_nodes(product.as_mut().subcols_mut(slot * k, k), q);
+                    }
+                }
+                Some((members, product))
+            })
+            .collect();
+        let mut out: Vec<Option<Mat<f64>>> = vec![None; self.ranges.len()];
+        for (members, product) in per_class {
+            for (slot, &i) in members.iter().enumerate() {
+                out[i] = Some(product.as_ref().subcols(slot * k, k).to_owned());
+            }
+        }
+        out.into_iter()
+            .map(|m| m.unwrap_or_else(|| Mat::zeros(0, k)))
+            .collect()
+    }
+}
+
+/// The cross block `A_ij` by adaptive cross approximation, or `None` when it does not
+/// compress below its dense size.
+fn compress(
+    entries: &RssEntries<'_>,
+    offsets: &[usize],
+    filaments: &[Filament],
+    i: usize,
+    j: usize,
+    tolerance: f64,
+) -> Option<LowRank> {
+    let targets = Targets::new(&filaments[i].nodes);
+    let cols = offsets[j]..offsets[j + 1];
+    let (m, n) = (3 * filaments[i].node_count(), 3 * cols.len());
+    let column_nodes: Vec<usize> = cols.clone().collect();
+    let segments = entries.segment_set(&column_nodes);
+    let column_of = |g: usize| cols.contains(&g).then(|| g - cols.start);
+    let mut node_rows = |local: usize| {
+        let mut out = Mat::<f64>::zeros(3, n);
+        entries.node_rows(&filaments[i].nodes[local], &segments, &column_of, out.as_mut());
+        out
+    };
+    let mut node_columns = |local: usize| {
+        let mut out = Mat::<f64>::zeros(m, 3);
+        entries.node_columns(&targets, cols.start + local, out.as_mut());
+        out
+    };
+    let max_rank = (m * n) / (m + n);
+    aca::aca(m, n, &mut node_rows, &mut node_columns, tolerance, max_rank).map(|l| l.recompressed(tolerance))
+}
+
+impl LinearOperator for FilamentBlocks {
+    fn dim(&self) -> usize {
+        self.ranges.last().map_or(0, |r| r.end)
+    }
+
+    fn apply(&self, x: MatRef<'_, f64>, y: MatMut<'_, f64>) {
+        let own = self.self_products(x);
+        let mut parts: Vec<(usize, MatMut<'_, f64>)> = Vec::with_capacity(self.ranges.len());
+        let mut rest = y;
+        for (i, range) in self.ranges.iter().enumerate() {
+            let (part, remaining) = rest.split_at_row_mut(range.len());
+            parts.push((i, part));
+            rest = remaining;
+        }
+        parts.into_par_iter().for_each(|(i, mut part)| {
+            part.copy_from(&own[i]);
+            for (j, block) in &self.cross[i] {
+                let xj = x.subrows(self.ranges[*j].start, self.ranges[*j].len());
+                match block {
+                    CrossBlock::Dense(d) => matmul(part.as_mut(), Accum::Add, d.as_ref(), xj, 1.0, Par::Seq),
+                    CrossBlock::LowRank(l) => {
+                        let mut t = Mat::<f64>::zeros(l.rank(), xj.ncols());
+                        matmul(t.as_mut(), Accum::Replace, l.v.transpose(), xj, 1.0, Par::Seq);
+                        matmul(part.as_mut(), Accum::Add, l.u.as_ref(), t.as_ref(), 1.0, Par::Seq);
+                    }
+                }
+            }
+        });
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::hydro::congruence::classes;
+    use crate::hydro::krylov::DenseOperator;
+    use crate::hydro::test_support::{on_threads, paper_helices};
+
+    #[test]
+    fn the_block_product_matches_the_assembled_matrix_on_any_thread_count() {
+        // Blocks of about 100 nodes: smaller ones are cheaper dense than at rank 1e-6.
+        let origins = [Vec3::zeros(), Vec3::new(0.3, 0.0, 0.0), Vec3::new(0.3, 0.01, 0.0)];
+        let (filaments, epsilon) = paper_helices(&origins, 0.03, 5e-4);
+        let dense = DenseOperator::new(rss::assemble(&filaments, &epsilon));
+        let n = dense.dim();
+        let x = Mat::from_fn(n, 2, |i, j| ((i * (j + 3)) as f64 * 0.123).sin());
+        let mut want = Mat::<f64>::zeros(n, 2);
+        dense.apply(x.as_ref(), want.as_mut());
+        let tolerance = 1e-6;
+        let found = classes(&filaments, &epsilon);
+        assert_eq!((found[1].0, found[2].0), (0, 0));
+        let blocks = FilamentBlocks::new(&filaments, &epsilon, found, tolerance);
+        // The first is far from the others (its blocks with them compressed), the third
+        // overlaps the second (dense).
+        assert_eq!(blocks.compressed_cross_blocks(), (4, 6));
+        let on = |threads: usize| {
+            let mut y = Mat::<f64>::zeros(n, 2);
+            on_threads(threads, || blocks.apply(x.as_ref(), y.as_mut()));
+            y
+        };
+        let (one, two) = (on(1), on(2));
+        for j in 0..2 {
+            let error = (one.col(j) - want.col(j)).norm_l2() / want.col(j).norm_l2();
+            assert!(error < 10.0 * tolerance, "error {error:e}");
+            for i in 0..n {
+                assert_eq!(one[(i, j)].to_bits(), two[(i, j)].to_bits());
+            }
+        }
+    }
+}
