@@ -9,6 +9,7 @@ mod progress;
 mod stdout;
 
 use clap::{CommandFactory, Parser, Subcommand};
+use std::io::IsTerminal;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -142,6 +143,13 @@ enum Command {
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
+    // Off a terminal (a log, a SLURM job, a pipe) an error stays on unbroken lines, so that its
+    // words can be searched for; on a terminal miette wraps it at the width as usual.
+    if !std::io::stderr().is_terminal() {
+        let _ = miette::set_hook(Box::new(|_| {
+            Box::new(miette::MietteHandlerOpts::new().wrap_lines(false).build())
+        }));
+    }
     if let Some(gb) = cli.max_memory {
         if !(gb.is_finite() && (1e-6..=1e6).contains(&gb)) {
             eprintln!("--max-memory must be a number of GB in [1e-6, 1e6], not {gb}");
