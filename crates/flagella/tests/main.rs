@@ -7,6 +7,7 @@
 mod common;
 
 mod attitude_map;
+mod block_preconditioner;
 mod bodies;
 mod config_errors;
 mod config_fuzz;

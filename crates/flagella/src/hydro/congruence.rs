@@ -24,8 +24,14 @@ pub const CONGRUENCE_TOLERANCE: f64 = 1e-12;
 /// The rotation `Q` with `b_k = Q a_k + t` for the nodes of `a` and `b` (and equal
 /// regularizations `eps_a`, `eps_b`), or `None` when they are not congruent.
 pub fn congruence(a: &Filament, eps_a: &[f64], b: &Filament, eps_b: &[f64]) -> Option<Mat3> {
-    let n = a.node_count();
-    if n != b.node_count() || n == 0 || eps_a.len() != eps_b.len() {
+    congruent_nodes(&a.nodes, eps_a, &b.nodes, eps_b)
+}
+
+/// [`congruence`] of two node sets `a`, `b` with the regularizations `eps_a`, `eps_b` of
+/// their segments (or of any other per-node or per-segment data that must agree).
+pub fn congruent_nodes(a: &[Vec3], eps_a: &[f64], b: &[Vec3], eps_b: &[f64]) -> Option<Mat3> {
+    let n = a.len();
+    if n != b.len() || n == 0 || eps_a.len() != eps_b.len() {
         return None;
     }
     let same_eps = eps_a
@@ -35,21 +41,21 @@ pub fn congruence(a: &Filament, eps_a: &[f64], b: &Filament, eps_b: &[f64]) -> O
     if !same_eps {
         return None;
     }
-    let centroid = |f: &Filament| f.nodes.iter().sum::<Vec3>() / n as f64;
+    let centroid = |nodes: &[Vec3]| nodes.iter().sum::<Vec3>() / n as f64;
     let (ca, cb) = (centroid(a), centroid(b));
-    let size = a.nodes.iter().map(|x| (x - ca).norm()).fold(0.0, f64::max);
+    let size = a.iter().map(|x| (x - ca).norm()).fold(0.0, f64::max);
     let mut covariance = Mat3::zeros();
-    for (x, y) in a.nodes.iter().zip(&b.nodes) {
+    for (x, y) in a.iter().zip(b) {
         covariance += (y - cb) * (x - ca).transpose();
     }
     let svd = covariance.svd(true, true);
     let (u, v_t) = (svd.u?, svd.v_t?);
     let sign = (u * v_t).determinant().signum();
     let q = u * Mat3::from_diagonal(&Vec3::new(1.0, 1.0, sign)) * v_t;
-    let fits =
-        a.nodes.iter().zip(&b.nodes).all(|(x, y)| {
-            (q * (x - ca) + cb - y).norm() <= CONGRUENCE_TOLERANCE * size.max(f64::MIN_POSITIVE)
-        });
+    let fits = a
+        .iter()
+        .zip(b)
+        .all(|(x, y)| (q * (x - ca) + cb - y).norm() <= CONGRUENCE_TOLERANCE * size.max(f64::MIN_POSITIVE));
     fits.then_some(q)
 }
 

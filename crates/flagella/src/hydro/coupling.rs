@@ -47,6 +47,27 @@ pub struct FilamentBlocks {
     self_blocks: Vec<Option<Mat<f64>>>,
     /// Row filament `i`'s cross blocks `(j, A_ij)`, `j` increasing.
     cross: Vec<Vec<(usize, CrossBlock)>>,
+    /// Per class representative: its members, in order.
+    members: Vec<Vec<usize>>,
+    /// Per class representative: reusable buffers of the rotated inputs and the products of
+    /// its members (side by side), so that an apply allocates nothing once their shape is set.
+    scratch: Vec<Scratch>,
+}
+
+/// The buffers of one class's self products (a fresh, empty one when cloned).
+#[derive(Debug)]
+struct Scratch(std::sync::Mutex<(Mat<f64>, Mat<f64>)>);
+
+impl Default for Scratch {
+    fn default() -> Self {
+        Scratch(std::sync::Mutex::new((Mat::zeros(0, 0), Mat::zeros(0, 0))))
+    }
+}
+
+impl Clone for Scratch {
+    fn clone(&self) -> Self {
+        Scratch::default()
+    }
 }
 
 /// The bounding box of a filament's nodes as a cluster (for the box distance).
@@ -107,11 +128,16 @@ impl FilamentBlocks {
         for (&(i, j), block) in pairs.iter().zip(blocks) {
             cross[i].push((j, block));
         }
+        let members = (0..filaments.len())
+            .map(|r| (0..filaments.len()).filter(|&i| classes[i].0 == r).collect())
+            .collect();
         FilamentBlocks {
             ranges,
             classes,
             self_blocks,
             cross,
+            members,
+            scratch: vec![Scratch::default(); filaments.len()],
         }
     }
 
@@ -130,52 +156,50 @@ impl FilamentBlocks {
         (low, all.count())
     }
 
-    /// `A_ii x_i` for every filament, the members of a class in one product with its
-    /// representative's block (`Q_blk A Q_blk^T x`).
-    fn self_products(&self, x: MatRef<'_, f64>) -> Vec<Mat<f64>> {
+    /// `A_ii x_i` for every filament into its rows `parts[i]` of the result, the members of
+    /// a class in one product with its representative's block (`Q_blk A Q_blk^T x`).
+    fn self_products(&self, x: MatRef<'_, f64>, parts: &mut [MatMut<'_, f64>]) {
         let k = x.ncols();
-        let per_class: Vec<(Vec<usize>, Mat<f64>)> = (0..self.ranges.len())
-            .into_par_iter()
-            .filter_map(|r| {
-                let block = self.self_blocks[r].as_ref()?;
-                let members: Vec<usize> = (0..self.ranges.len())
-                    .filter(|&i| self.classes[i].0 == r)
-                    .collect();
-                let n = block.nrows();
-                let mut rotated = Mat::<f64>::zeros(n, k * members.len());
-                for (slot, &i) in members.iter().enumerate() {
-                    let mut part = rotated.as_mut().subcols_mut(slot * k, k);
-                    part.copy_from(x.subrows(self.ranges[i].start, n));
-                    if let Some(q) = &self.classes[i].1 {
-                        rotate_nodes(part, &q.transpose());
-                    }
-                }
-                let mut product = Mat::<f64>::zeros(n, k * members.len());
-                matmul(
-                    product.as_mut(),
-                    Accum::Replace,
-                    block.as_ref(),
-                    rotated.as_ref(),
-                    1.0,
-                    Par::Seq,
-                );
-                for (slot, &i) in members.iter().enumerate() {
-                    if let Some(q) = &self.classes[i].1 {
-                        rotate_nodes(product.as_mut().subcols_mut(slot * k, k), q);
-                    }
-                }
-                Some((members, product))
-            })
-            .collect();
-        let mut out: Vec<Option<Mat<f64>>> = vec![None; self.ranges.len()];
-        for (members, product) in per_class {
-            for (slot, &i) in members.iter().enumerate() {
-                out[i] = Some(product.as_ref().subcols(slot * k, k).to_owned());
-            }
+        let mut by_class: Vec<Vec<(usize, &mut MatMut<'_, f64>)>> =
+            (0..self.ranges.len()).map(|_| Vec::new()).collect();
+        for (i, part) in parts.iter_mut().enumerate() {
+            by_class[self.classes[i].0].push((i, part));
         }
-        out.into_iter()
-            .map(|m| m.unwrap_or_else(|| Mat::zeros(0, k)))
-            .collect()
+        by_class.into_par_iter().enumerate().for_each(|(r, mut outputs)| {
+            let Some(block) = self.self_blocks[r].as_ref() else {
+                return;
+            };
+            let n = block.nrows();
+            let width = k * self.members[r].len();
+            let mut guard = self.scratch[r].0.lock().unwrap_or_else(|e| e.into_inner());
+            let (rotated, product) = &mut *guard;
+            if rotated.shape() != (n, width) {
+                *rotated = Mat::zeros(n, width);
+                *product = Mat::zeros(n, width);
+            }
+            for (slot, &i) in self.members[r].iter().enumerate() {
+                let mut part = rotated.as_mut().subcols_mut(slot * k, k);
+                part.copy_from(x.subrows(self.ranges[i].start, n));
+                if let Some(q) = &self.classes[i].1 {
+                    rotate_nodes(part, &q.transpose());
+                }
+            }
+            matmul(
+                product.as_mut(),
+                Accum::Replace,
+                block.as_ref(),
+                rotated.as_ref(),
+                1.0,
+                Par::Seq,
+            );
+            for (slot, (i, out)) in outputs.iter_mut().enumerate() {
+                let mut own = product.as_mut().subcols_mut(slot * k, k);
+                if let Some(q) = &self.classes[*i].1 {
+                    rotate_nodes(own.as_mut(), q);
+                }
+                out.copy_from(own.as_ref());
+            }
+        });
     }
 }
 
@@ -215,16 +239,15 @@ impl LinearOperator for FilamentBlocks {
     }
 
     fn apply(&self, x: MatRef<'_, f64>, y: MatMut<'_, f64>) {
-        let own = self.self_products(x);
-        let mut parts: Vec<(usize, MatMut<'_, f64>)> = Vec::with_capacity(self.ranges.len());
+        let mut parts: Vec<MatMut<'_, f64>> = Vec::with_capacity(self.ranges.len());
         let mut rest = y;
-        for (i, range) in self.ranges.iter().enumerate() {
+        for range in &self.ranges {
             let (part, remaining) = rest.split_at_row_mut(range.len());
-            parts.push((i, part));
+            parts.push(part);
             rest = remaining;
         }
-        parts.into_par_iter().for_each(|(i, mut part)| {
-            part.copy_from(&own[i]);
+        self.self_products(x, &mut parts);
+        parts.into_par_iter().enumerate().for_each(|(i, mut part)| {
             for (j, block) in &self.cross[i] {
                 let xj = x.subrows(self.ranges[*j].start, self.ranges[*j].len());
                 match block {

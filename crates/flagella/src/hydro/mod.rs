@@ -28,6 +28,7 @@ pub mod rft;
 pub mod rss;
 pub mod scene;
 pub mod solver;
+pub mod stretch;
 pub mod system;
 #[cfg(test)]
 mod test_support;

@@ -5,7 +5,8 @@
 //! filaments, which is weak compared with each filament's self-interaction (its log-singular
 //! local drag), so GMRES converges in a few iterations whatever the discretisation. For
 //! filaments too long to factorise whole, the blocks are consecutive stretches of nodes
-//! (clusters) instead. Congruent filaments (`congruence`) share one factorisation: a block
+//! (clusters) instead, possibly overlapping: then only a disjoint part of each block's
+//! solution is kept (restricted additive Schwarz, Cai & Sarkis 1999; `stretch`). Congruent filaments (`congruence`) share one factorisation: a block
 //! `A_jj = Q_blk A_ii Q_blk^T` is solved as `Q_blk A_ii^-1 Q_blk^T b`, all the blocks of one
 //! factor in one multi-column solve. The factors are solved in parallel, each sequentially,
 //! so the result does not depend on the thread count.
@@ -28,6 +29,13 @@ pub struct BlockJacobi {
     /// For each range: the factor of its block and the rotation `Q` with
     /// `block = Q_blk factor Q_blk^T` (`None`: the factor's own block).
     uses: Vec<(usize, Option<Mat3>)>,
+    /// The unknowns of each block's solution that are kept (`None`: all, the ranges do not
+    /// overlap). Overlapping blocks keep disjoint parts covering `0..dim`: restricted
+    /// additive Schwarz.
+    kept: Option<Vec<Range<usize>>>,
+    /// The blocks of each factor, in order (a block's place in its factor's multi-column
+    /// solve).
+    members: Vec<Vec<usize>>,
     /// The unknowns' order: `permutation[k]` is the unknown at position `k` of the blocks'
     /// order (`None`: the identity).
     permutation: Option<Vec<usize>>,
@@ -49,12 +57,7 @@ impl BlockJacobi {
             factors.push(factor);
         }
         let uses = (0..factors.len()).map(|f| (f, None)).collect();
-        Ok(BlockJacobi {
-            ranges,
-            factors,
-            uses,
-            permutation: None,
-        })
+        Ok(Self::assembled(ranges, factors, uses))
     }
 
     /// Blocks that share factorisations: `blocks` are the distinct blocks (factorised in
@@ -70,12 +73,38 @@ impl BlockJacobi {
             .into_par_iter()
             .map(|block| LuFactor::new(block, Par::Seq))
             .collect::<Result<Vec<_>>>()?;
-        Ok(BlockJacobi {
+        Ok(Self::assembled(ranges, factors, uses))
+    }
+
+    fn assembled(
+        ranges: Vec<Range<usize>>,
+        factors: Vec<LuFactor>,
+        uses: Vec<(usize, Option<Mat3>)>,
+    ) -> Self {
+        let mut members = vec![Vec::new(); factors.len()];
+        for (b, &(f, _)) in uses.iter().enumerate() {
+            members[f].push(b);
+        }
+        BlockJacobi {
             ranges,
             factors,
             uses,
+            kept: None,
+            members,
             permutation: None,
-        })
+        }
+    }
+
+    /// Overlapping blocks of which only the unknowns `kept[k]` (inside range `k`, disjoint,
+    /// covering `0..dim`) of block `k`'s solution are kept: the restricted additive Schwarz
+    /// preconditioner (Cai & Sarkis 1999), `M^-1 = sum_k R~_k^T A_k^-1 R_k`.
+    pub fn restricted_to(mut self, kept: Vec<Range<usize>>) -> Self {
+        assert_eq!(kept.len(), self.ranges.len(), "one kept range per block");
+        for (k, r) in kept.iter().zip(&self.ranges) {
+            assert!(r.start <= k.start && k.end <= r.end, "kept inside its block");
+        }
+        self.kept = Some(kept);
+        self
     }
 
     /// The same blocks over unknowns reordered by `permutation` (`permutation[k]` is the
@@ -133,7 +162,7 @@ impl BlockJacobi {
         let solved: Vec<Mat<f64>> = (0..self.factors.len())
             .into_par_iter()
             .map(|f| {
-                let members: Vec<usize> = (0..self.ranges.len()).filter(|&b| self.uses[b].0 == f).collect();
+                let members = &self.members[f];
                 let n = self.factors[f].dim();
                 let mut rhs = Mat::<f64>::zeros(n, k * members.len());
                 for (slot, &b) in members.iter().enumerate() {
@@ -152,12 +181,19 @@ impl BlockJacobi {
                 rhs
             })
             .collect();
-        for (b, range) in self.ranges.iter().enumerate() {
-            let (f, _) = self.uses[b];
-            let slot = (0..b).filter(|&c| self.uses[c].0 == f).count();
-            x.as_mut()
-                .subrows_mut(range.start, range.len())
-                .copy_from(solved[f].as_ref().subcols(slot * k, k));
+        for (f, members) in self.members.iter().enumerate() {
+            for (slot, &b) in members.iter().enumerate() {
+                let range = &self.ranges[b];
+                let keep = self.kept.as_ref().map_or(range, |kept| &kept[b]);
+                x.as_mut()
+                    .subrows_mut(keep.start, keep.len())
+                    .copy_from(solved[f].as_ref().submatrix(
+                        keep.start - range.start,
+                        slot * k,
+                        keep.len(),
+                        k,
+                    ));
+            }
         }
     }
 }

@@ -3,9 +3,9 @@
 //! * `dense`: LU with partial pivoting of the assembled `3N x 3N` matrix (exact to rounding,
 //!   `O(N^3)` time, `O(N^2)` memory), with a condition estimate.
 //! * `iterative`: the matrix by filament blocks as an operator (congruent filaments share
-//!   one self block, cross blocks of well-separated filaments compressed), GMRES with one
-//!   LU-factorised block per class of congruent filaments as preconditioner (`O(N^2)` per
-//!   iteration, a few iterations).
+//!   one self block, cross blocks of well-separated filaments compressed), GMRES with the
+//!   LU-factorised blocks of overlapping stretches of the filaments as preconditioner,
+//!   congruent stretches sharing one factor (`O(N^2)` per iteration, a few iterations).
 //! * `fast`: a hierarchical matrix (near blocks dense, far blocks compressed by adaptive
 //!   cross approximation to `tolerance`) with GMRES and a block preconditioner: memory and
 //!   time per iteration about `N log N` (see `hmatrix`).

@@ -1,6 +1,6 @@
 //! Building the linear solver of an RSS system: the dense LU, the iterative solver (filament
-//! blocks, congruent filaments sharing one factorised self block, as block-Jacobi
-//! preconditioner) and the fast solver (hierarchical
+//! blocks, congruent filaments sharing one self block, factorised by congruent stretches as
+//! restricted additive Schwarz preconditioner) and the fast solver (hierarchical
 //! matrix, cluster block-Jacobi preconditioner), with their memory and condition checks
 //! (`docs/hydrodynamics.md`, section 1.3a).
 
@@ -16,6 +16,7 @@ use crate::hydro::linear::LuFactor;
 use crate::hydro::precondition::BlockJacobi;
 use crate::hydro::rss;
 use crate::hydro::solver::{self, HydroTiming, SolverKind};
+use crate::hydro::stretch;
 use crate::Result;
 use faer::Par;
 use std::time::Instant;
@@ -68,6 +69,49 @@ fn check_condition(
 /// for the block preconditioner (each block is factorised, `O(n^3)`).
 pub const MAX_PRECONDITIONER_BLOCK_NODES: usize = 1024;
 
+/// Nodes kept per stretch of the iterative path's preconditioner (restricted additive
+/// Schwarz over overlapping stretches of a filament, `stretch`; filaments of at most this
+/// many nodes keep one block). Measured on two helices of 512 nodes, segment length 0.18
+/// epsilon (docs/benchmarks.md): 96, 128, 192 and 256 nodes took 15, 14, 14 and 13 GMRES
+/// iterations at an overlap of 16 nodes, the factorisation growing like the cube: 128 is
+/// the cheapest in total. Helices of 256 and 384 nodes also solve faster by stretches than
+/// whole (11-12 iterations either way).
+pub const STRETCH_NODES: usize = 128;
+
+/// Overlap of the stretches on either side, in regularization lengths: the stretch blocks'
+/// truncation error decays over a few `epsilon` (measured: 1.5, 2.9 and 5.9 epsilon took 24,
+/// 14 and 12 iterations).
+pub const STRETCH_OVERLAP_EPSILONS: f64 = 4.0;
+
+/// Below this segment length over regularization the preconditioner keeps whole filaments
+/// (split only beyond [`MAX_PRECONDITIONER_BLOCK_NODES`]): the system is then nearly
+/// singular over the whole filament, and stretch blocks stall GMRES (measured: segment
+/// length 0.18 epsilon 12 iterations, 0.12 epsilon 19-178, 0.09 epsilon no convergence in
+/// 600).
+pub const STRETCH_MIN_LENGTH_OVER_EPSILON: f64 = 0.15;
+
+/// The preconditioner's stretches of a filament (regularizations `epsilon` by segment):
+/// overlapping stretches of [`STRETCH_NODES`] nodes for resolved filaments, else the
+/// whole filament (long ones by non-overlapping stretches of at most
+/// [`MAX_PRECONDITIONER_BLOCK_NODES`]).
+fn preconditioner_stretches(filament: &Filament, epsilon: &[f64]) -> Vec<stretch::Stretch> {
+    let n = filament.node_count();
+    let segments = 0..filament.segment_count();
+    let shortest = segments
+        .clone()
+        .map(|k| filament.segment_length(k))
+        .fold(f64::INFINITY, f64::min);
+    let ratio = segments
+        .map(|k| filament.segment_length(k) / epsilon[k])
+        .fold(f64::INFINITY, f64::min);
+    if ratio < STRETCH_MIN_LENGTH_OVER_EPSILON {
+        return stretch::stretches(n, MAX_PRECONDITIONER_BLOCK_NODES, 0);
+    }
+    let widest = epsilon.iter().copied().fold(0.0, f64::max);
+    let overlap = (STRETCH_OVERLAP_EPSILONS * widest / shortest).ceil() as usize;
+    stretch::stretches(n, STRETCH_NODES, overlap)
+}
+
 /// The unknown ranges of the block preconditioner: one block per filament, long filaments
 /// split into near-equal stretches of at most [`MAX_PRECONDITIONER_BLOCK_NODES`] nodes.
 fn filament_blocks(filaments: &[Filament], offsets: &[usize]) -> Vec<std::ops::Range<usize>> {
@@ -87,8 +131,9 @@ fn filament_blocks(filaments: &[Filament], offsets: &[usize]) -> Vec<std::ops::R
 
 /// The matrix by filament blocks as an operator (self blocks shared by congruent filaments,
 /// cross blocks of separated filaments compressed to the tolerance, `coupling`),
-/// preconditioned by the self blocks' LU factorisations, one per class of congruent
-/// filaments (long filaments by stretches).
+/// preconditioned by restricted additive Schwarz over stretches of the filaments
+/// ([`preconditioner_stretches`]), the stretch blocks taken from the assembled self blocks
+/// and factorised once per class of congruent stretches.
 pub(super) fn iterative_solver(
     filaments: &[Filament],
     epsilon: &[Vec<f64>],
@@ -101,37 +146,44 @@ pub(super) fn iterative_solver(
     let operator = FilamentBlocks::new(filaments, epsilon, classes.clone(), options.tolerance);
     timing.assemble = solver::seconds_since(start);
     let start = Instant::now();
-    let ranges = filament_blocks(filaments, offsets);
-    // The stretches of each filament, in order: stretch `p` of a filament is stretch `p` of
-    // its class representative, rotated.
+    // Per class representative: the factor and rotation of each of its stretches; every
+    // member's stretch `p` is its representative's stretch `p`, rotated.
+    let mut ranges = Vec::new();
+    let mut kept = Vec::new();
     let mut distinct = Vec::new();
-    let mut first_factor = vec![usize::MAX; filaments.len()];
-    let mut uses = Vec::with_capacity(ranges.len());
+    let mut own_uses: Vec<Vec<(usize, Option<crate::Mat3>)>> = vec![Vec::new(); filaments.len()];
+    let mut uses = Vec::new();
     for (fi, &(representative, rotation)) in classes.iter().enumerate() {
-        let own: Vec<_> = ranges
-            .iter()
-            .filter(|r| r.start >= 3 * offsets[fi] && r.end <= 3 * offsets[fi + 1])
-            .collect();
+        let pieces = preconditioner_stretches(&filaments[fi], &epsilon[fi]);
         if representative == fi {
-            first_factor[fi] = distinct.len();
             let Some(block) = operator.self_block(fi) else {
                 unreachable!("a class representative holds its self block");
             };
-            for r in &own {
-                let local = r.start - 3 * offsets[fi];
-                distinct.push(
-                    block
-                        .as_ref()
-                        .submatrix(local, local, r.len(), r.len())
-                        .to_owned(),
-                );
+            let found = stretch::stretch_classes(&filaments[fi], &epsilon[fi], &pieces);
+            let mut factor_of = vec![usize::MAX; pieces.len()];
+            for (p, s) in pieces.iter().enumerate() {
+                let (first, q) = found[p];
+                let r = &s.block;
+                if first == p {
+                    factor_of[p] = distinct.len();
+                    distinct.push(
+                        block
+                            .as_ref()
+                            .submatrix(3 * r.start, 3 * r.start, 3 * r.len(), 3 * r.len())
+                            .to_owned(),
+                    );
+                }
+                own_uses[fi].push((factor_of[first], q));
             }
         }
-        for p in 0..own.len() {
-            uses.push((first_factor[representative] + p, rotation));
+        for (p, s) in pieces.iter().enumerate() {
+            let (factor, q) = own_uses[representative][p];
+            uses.push((factor, stretch::compose(rotation, q)));
+            ranges.push(3 * (offsets[fi] + s.block.start)..3 * (offsets[fi] + s.block.end));
+            kept.push(3 * (offsets[fi] + s.kept.start)..3 * (offsets[fi] + s.kept.end));
         }
     }
-    let preconditioner = BlockJacobi::shared(ranges, distinct, uses)?;
+    let preconditioner = BlockJacobi::shared(ranges, distinct, uses)?.restricted_to(kept);
     let condition = block_condition(&preconditioner, filaments, epsilon, options)?;
     timing.factor = solver::seconds_since(start);
     Ok(Solver::Krylov {

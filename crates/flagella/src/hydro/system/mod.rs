@@ -21,6 +21,7 @@ use crate::{FlagellaError, Mat3, Result, Vec3};
 use build::{dense_solver, fast_solver, iterative_solver};
 pub use build::{
     FAST_PRECONDITIONER_NODES, MAX_PRECONDITIONER_BLOCK_NODES, OVER_RESOLVED_LENGTH_OVER_EPSILON,
+    STRETCH_MIN_LENGTH_OVER_EPSILON, STRETCH_NODES, STRETCH_OVERLAP_EPSILONS,
 };
 use faer::{Mat, Par};
 use std::f64::consts::PI;
@@ -235,6 +236,17 @@ impl HydroSystem {
     pub fn compression(&self) -> Option<HMatrixStats> {
         match &self.solver {
             Solver::Krylov { compression, .. } => *compression,
+            _ => None,
+        }
+    }
+
+    /// The iterative solvers' preconditioner: its blocks and its distinct factorisations
+    /// (fewer when blocks are congruent); None for the other solvers.
+    pub fn preconditioner_blocks(&self) -> Option<(usize, usize)> {
+        match &self.solver {
+            Solver::Krylov { preconditioner, .. } => {
+                Some((preconditioner.blocks(), preconditioner.factorisations()))
+            }
             _ => None,
         }
     }
