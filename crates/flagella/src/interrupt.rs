@@ -83,33 +83,3 @@ pub fn check() -> Result<()> {
         Ok(())
     }
 }
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn only_the_current_token_interrupts_and_it_is_restored() {
-        assert!(check().is_ok());
-        let outer = Interrupt::new();
-        let inner = Interrupt::new();
-        within(&outer, || {
-            assert!(check().is_ok());
-            within(&inner, || {
-                inner.request();
-                assert_eq!(check(), Err(FlagellaError::Interrupted));
-            });
-            // Back to the outer token, which was not requested.
-            assert!(check().is_ok());
-            let handed = current();
-            std::thread::spawn(move || {
-                // A new thread has no token until it is handed one.
-                assert!(current().is_none());
-                within_option(handed.as_ref(), || assert!(check().is_ok()));
-            })
-            .join()
-            .unwrap();
-        });
-        assert!(current().is_none());
-    }
-}

@@ -144,21 +144,3 @@ pub fn require_spin_rate(field: &str, value: f64) -> Result<f64> {
 pub fn require_angle(field: &str, value: f64) -> Result<f64> {
     require_in(field, value, -MAX_ANGLE, MAX_ANGLE, "rad")
 }
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn ranges_name_the_field_and_the_range() {
-        assert_eq!(require_length("flagella.pitch", 0.03).unwrap(), 0.03);
-        for bad in [1e300, 1e-300, -1.0, f64::NAN, f64::INFINITY] {
-            let e = require_length("flagella.pitch", bad).unwrap_err();
-            assert_eq!(e.field(), Some("flagella.pitch"));
-            assert!(e.to_string().contains("[1e-9, 1e3] m"), "{e}");
-        }
-        assert_eq!(require_length_or_zero("x", 0.0).unwrap(), 0.0);
-        assert!(require_point("p", &crate::Vec3::new(0.0, 1e7, 0.0)).is_err());
-        assert!(require_spin_rate("w", -2e6).is_err());
-    }
-}

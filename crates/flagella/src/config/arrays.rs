@@ -16,19 +16,17 @@ fn exact_from<E: Error, const N: usize>(values: Vec<f64>) -> Result<[f64; N], E>
 }
 
 /// `[f64; N]`, refusing arrays of another length.
-pub(crate) fn exact<'de, D: Deserializer<'de>, const N: usize>(d: D) -> Result<[f64; N], D::Error> {
+pub fn exact<'de, D: Deserializer<'de>, const N: usize>(d: D) -> Result<[f64; N], D::Error> {
     exact_from(Vec::<f64>::deserialize(d)?)
 }
 
 /// `Option<[f64; N]>` (absent: `None`), refusing arrays of another length.
-pub(crate) fn exact_option<'de, D: Deserializer<'de>, const N: usize>(
-    d: D,
-) -> Result<Option<[f64; N]>, D::Error> {
+pub fn exact_option<'de, D: Deserializer<'de>, const N: usize>(d: D) -> Result<Option<[f64; N]>, D::Error> {
     Option::<Vec<f64>>::deserialize(d)?.map(exact_from).transpose()
 }
 
 /// `Vec<[f64; N]>`, refusing rows of another length.
-pub(crate) fn exact_rows<'de, D: Deserializer<'de>, const N: usize>(d: D) -> Result<Vec<[f64; N]>, D::Error> {
+pub fn exact_rows<'de, D: Deserializer<'de>, const N: usize>(d: D) -> Result<Vec<[f64; N]>, D::Error> {
     Vec::<Vec<f64>>::deserialize(d)?
         .into_iter()
         .map(exact_from)
@@ -36,38 +34,10 @@ pub(crate) fn exact_rows<'de, D: Deserializer<'de>, const N: usize>(d: D) -> Res
 }
 
 /// `Option<Vec<[f64; N]>>`, refusing rows of another length.
-pub(crate) fn exact_rows_option<'de, D: Deserializer<'de>, const N: usize>(
+pub fn exact_rows_option<'de, D: Deserializer<'de>, const N: usize>(
     d: D,
 ) -> Result<Option<Vec<[f64; N]>>, D::Error> {
     Option::<Vec<Vec<f64>>>::deserialize(d)?
         .map(|rows| rows.into_iter().map(exact_from).collect())
         .transpose()
-}
-
-#[cfg(test)]
-mod tests {
-    #[derive(serde::Deserialize, Debug, PartialEq)]
-    struct Keys {
-        #[serde(deserialize_with = "super::exact")]
-        point: [f64; 3],
-        #[serde(default, deserialize_with = "super::exact_option")]
-        rates: Option<[f64; 2]>,
-        #[serde(default, deserialize_with = "super::exact_rows")]
-        rows: Vec<[f64; 2]>,
-    }
-
-    #[test]
-    fn other_lengths_are_refused_with_their_place() {
-        let ok: Keys = toml::from_str("point = [1, 2, 3]\nrows = [[1, 2]]").unwrap();
-        assert_eq!(ok.point, [1.0, 2.0, 3.0]);
-        assert_eq!((ok.rates, ok.rows), (None, vec![[1.0, 2.0]]));
-        for (text, found) in [
-            ("point = [1, 2, 3, 4]", "found 4"),
-            ("point = [1, 2, 3]\nrates = [1, 2, 3]", "found 3"),
-            ("point = [1, 2, 3]\nrows = [[1, 2], [3]]", "found 1"),
-        ] {
-            let e = toml::from_str::<Keys>(text).unwrap_err();
-            assert!(e.message().contains(found) && e.span().is_some(), "{text}: {e}");
-        }
-    }
 }

@@ -115,30 +115,3 @@ fn deepest(table: &DeTable, offset: usize) -> Option<String> {
     }
     None
 }
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn finds_nested_and_array_fields() {
-        let src = "model = \"rss\"\n[fluid]\nviscosity = -1.0\n[[filament]]\nshape = \"rod\"\n[[filament]]\nshape = \"helix\"\npitch = 0.0\n";
-        let loc = field_location(src, "fluid.viscosity").unwrap();
-        assert_eq!((loc.line, loc.column), (3, 13));
-        let loc = field_location(src, "filament[1].pitch").unwrap();
-        assert_eq!(loc.line, 8);
-        // An absent key points at its parent.
-        let loc = field_location(src, "filament[1].helix_radius").unwrap();
-        assert_eq!(loc.line, 6);
-    }
-
-    #[test]
-    fn finds_the_field_at_a_place() {
-        let src = "model = \"rss\"\n[fluid]\nviscosty = 1.0\n[[filament]]\nshape = \"rod\"\n[[filament]]\npitch = 0.0\n";
-        assert_eq!(field_at(src, 1, 1).as_deref(), Some("model"));
-        assert_eq!(field_at(src, 3, 1).as_deref(), Some("fluid.viscosty"));
-        assert_eq!(field_at(src, 3, 12).as_deref(), Some("fluid.viscosty"));
-        assert_eq!(field_at(src, 7, 1).as_deref(), Some("filament[1].pitch"));
-        assert_eq!(field_at(src, 40, 1), None);
-    }
-}

@@ -5,14 +5,14 @@
 //! [`crate::error::ConfigError::InvalidParameter`] naming the dotted field path, which
 //! [`field_location`] maps back to a line and column of the source.
 
-mod arrays;
+pub mod arrays;
 mod body;
 mod control;
 mod elastic;
 mod head;
 mod hydro;
 mod locate;
-mod robot;
+pub mod robot;
 mod run;
 mod run_wall;
 pub use run_wall::{check_clearance, initial_pose};

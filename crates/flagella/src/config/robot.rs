@@ -1,4 +1,4 @@
-//! Configuration of the robot: `[head]` ([`super::head`]), and the flagella either as the paper's pair
+//! Configuration of the robot: `[head]` ([`HeadConfig`]), and the flagella either as the paper's pair
 //! (`[flagella]` + `[spin]`, the shorthand) or as one `[[flagellum]]` table per flagellum.
 //! Without either, the robot is the paper's (Table I), counter-rotating at 20.94 rad/s.
 
@@ -370,53 +370,4 @@ pub fn robot(
     };
     robot.validate()?;
     Ok(robot)
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-    use crate::body::HeadShape;
-
-    fn head(text: &str) -> Result<Head> {
-        toml::from_str::<HeadConfig>(text).unwrap().head()
-    }
-
-    #[test]
-    fn head_keys_belong_to_their_shape() {
-        let cylinder = head("").unwrap();
-        assert_eq!(cylinder, Head::paper());
-        let sphere = head("shape = \"sphere\"\nradius = 0.02\nmass = 0.05").unwrap();
-        assert_eq!(sphere.shape, HeadShape::Sphere { radius: 0.02 });
-        assert_eq!((sphere.c_t, sphere.c_r), (1.0, 1.0));
-        let e = head("shape = \"sphere\"\nradius = 0.02\nheight = 0.04").unwrap_err();
-        assert_eq!(e.field(), Some("head.height"));
-        let e = head("shape = \"sphere\"").unwrap_err();
-        assert_eq!(e.field(), Some("head.radius"));
-        let e = head("shape = \"spheroid\"\nsemi_major = 0.02\nsemi_minor = 0.03").unwrap_err();
-        assert_eq!(e.field(), Some("head.semi_minor"));
-    }
-
-    #[test]
-    fn flagellum_tables_and_the_shorthand_exclude_each_other() {
-        let table = FlagellumConfig::at([0.0, 0.0, 0.0215], 10.0);
-        let r = robot(&HeadConfig::default(), None, None, std::slice::from_ref(&table)).unwrap();
-        assert_eq!(r.count(), 1);
-        assert_eq!(r.flagella[0].motor, Motor::Constant(10.0));
-        let e = robot(
-            &HeadConfig::default(),
-            Some(&FlagellaConfig::default()),
-            None,
-            std::slice::from_ref(&table),
-        )
-        .unwrap_err();
-        assert_eq!(e.field(), Some("flagella"));
-        let mut missing = table.clone();
-        missing.position = None;
-        let e = robot(&HeadConfig::default(), None, None, &[missing]).unwrap_err();
-        assert_eq!(e.field(), Some("flagellum[0].position"));
-        let mut both = table;
-        both.table_time = Some(vec![0.0]);
-        let e = robot(&HeadConfig::default(), None, None, &[both]).unwrap_err();
-        assert_eq!(e.field(), Some("flagellum[0].omega"));
-    }
 }

@@ -264,23 +264,3 @@ pub fn four_modes(
     let patterns = all_patterns(model.robot.count())?;
     modes(model, loads, omega, &patterns, samples)
 }
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn patterns_and_classification() {
-        assert_eq!(all_patterns(2).unwrap()[0], vec![1.0, -1.0]);
-        let p = all_patterns(3).unwrap();
-        assert_eq!(p.len(), 8);
-        assert_eq!(p[5], vec![-1.0, 1.0, -1.0]);
-        assert!(all_patterns(MAX_ALL_PATTERNS + 1).is_err());
-        let v = Vec3::new(0.0, 0.0, 1e-3);
-        assert_eq!(classify(&v, &Vec3::zeros(), 0.1), Motion::Up);
-        assert_eq!(classify(&-v, &Vec3::new(0.0, 0.001, 0.0), 0.1), Motion::Down);
-        assert_eq!(classify(&v, &Vec3::new(0.0, -0.1, 0.0), 0.1), Motion::RightTurn);
-        assert_eq!(classify(&v, &Vec3::new(0.1, 1e-9, 0.0), 0.1), Motion::TurnAboutX);
-        assert_eq!(classify(&Vec3::zeros(), &Vec3::zeros(), 0.1), Motion::AtRest);
-    }
-}

@@ -91,26 +91,3 @@ impl ResourceEstimate {
         )
     }
 }
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn a_million_steps_with_frames_every_ten_are_refused_by_name() {
-        let robot = Robot::paper();
-        let time = |duration: f64, output_every: usize| TimeStepping::bdf2(0.01, duration, output_every);
-        let default = ResourceEstimate::new(&robot, 5e-3, &time(15.0, 1), 10).unwrap();
-        default.check().unwrap();
-        assert_eq!(
-            (default.steps, default.samples, default.frames),
-            (1500, 1502, 152)
-        );
-        let long = ResourceEstimate::new(&robot, 5e-3, &time(1e4, 1), 10).unwrap();
-        let e = long.check().unwrap_err();
-        assert_eq!(e.field(), Some("time.vtk_every"), "{e}");
-        assert!(e.to_string().contains("vtk_every >= 101"), "{e}");
-        let no_frames = ResourceEstimate::new(&robot, 5e-3, &time(1e4, 1), 0).unwrap();
-        no_frames.check().unwrap();
-    }
-}

@@ -45,29 +45,3 @@ pub fn any_perpendicular(t: &Vec3) -> Vec3 {
     let p = trial - t * t.dot(&trial);
     p.normalize()
 }
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-    use approx::assert_relative_eq;
-
-    #[test]
-    fn transport_is_the_minimal_rotation() {
-        let t1 = Vec3::new(1.0, 0.2, -0.3).normalize();
-        let t2 = Vec3::new(0.4, 1.0, 0.5).normalize();
-        let u = any_perpendicular(&t1);
-        let v = parallel_transport(&u, &t1, &t2);
-        // Unit length, perpendicular to t2, and t1 itself goes onto t2.
-        assert_relative_eq!(v.norm(), 1.0, epsilon = 1e-14);
-        assert!(v.dot(&t2).abs() < 1e-14);
-        assert_relative_eq!(parallel_transport(&t1, &t1, &t2), t2, epsilon = 1e-14);
-        // The component along the binormal is untouched.
-        let b = t1.cross(&t2).normalize();
-        assert_relative_eq!(v.dot(&b), u.dot(&b), epsilon = 1e-14);
-        // Rotating by the signed angle between u and v about t2 after the transport is
-        // the identity.
-        assert!(signed_angle(&v, &v, &t2).abs() < 1e-14);
-        let w = rotate_about(&v, &t2, 0.7);
-        assert_relative_eq!(signed_angle(&v, &w, &t2), 0.7, epsilon = 1e-13);
-    }
-}

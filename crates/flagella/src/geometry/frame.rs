@@ -18,21 +18,3 @@ pub fn axis_rotation(axis: &Vec3) -> Rotation3<f64> {
         Rotation3::from_axis_angle(&rot_axis, cos.clamp(-1.0, 1.0).acos())
     }
 }
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn maps_ez_onto_axis() {
-        for axis in [
-            Vec3::new(1.0, 0.0, 0.0),
-            Vec3::new(0.0, 0.0, -1.0),
-            Vec3::new(0.0, 0.0, 1.0),
-            Vec3::new(0.3, -0.4, 0.5),
-        ] {
-            let r = axis_rotation(&axis);
-            assert!((r * Vec3::z() - axis.normalize()).norm() < 1e-14);
-        }
-    }
-}

@@ -208,12 +208,7 @@ impl Shape {
 /// Number of equal segments of length at most `segment_length` that cover `length`;
 /// errors if one segment would be longer than the whole piece (naming `field.length_key`,
 /// the shape's key that sets its length) or if there would be too many.
-pub(crate) fn segment_count_for(
-    length: f64,
-    segment_length: f64,
-    field: &str,
-    length_key: &str,
-) -> Result<usize> {
+pub fn segment_count_for(length: f64, segment_length: f64, field: &str, length_key: &str) -> Result<usize> {
     crate::limits::require_length("discretization.segment_length", segment_length)?;
     if !length.is_finite() {
         return Err(crate::FlagellaError::invalid(
@@ -250,7 +245,7 @@ pub(crate) fn segment_count_for(
 }
 
 /// Validates a direction vector (finite, non-zero) and returns it normalised.
-pub(crate) fn unit_axis(field: &str, axis: &Vec3) -> Result<Vec3> {
+pub fn unit_axis(field: &str, axis: &Vec3) -> Result<Vec3> {
     let norm = axis.norm();
     let bounded = axis
         .iter()

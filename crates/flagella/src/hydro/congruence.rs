@@ -68,7 +68,7 @@ pub fn classes(filaments: &[Filament], epsilon: &[Vec<f64>]) -> Vec<(usize, Opti
 
 /// Multiplies every node's 3-vector (rows `3i..3i+3` of every column) by `r`: the action of
 /// `I (x) r`.
-pub(crate) fn rotate_nodes(mut m: MatMut<'_, f64>, r: &Mat3) {
+pub fn rotate_nodes(mut m: MatMut<'_, f64>, r: &Mat3) {
     for col in 0..m.ncols() {
         for node in 0..m.nrows() / 3 {
             let v = Vec3::new(m[(3 * node, col)], m[(3 * node + 1, col)], m[(3 * node + 2, col)]);
@@ -77,58 +77,5 @@ pub(crate) fn rotate_nodes(mut m: MatMut<'_, f64>, r: &Mat3) {
                 m[(3 * node + c, col)] = w[c];
             }
         }
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-    use crate::hydro::rss::assemble_block;
-    use crate::hydro::test_support::paper_helices;
-
-    fn moved(f: &Filament, q: &Mat3, t: Vec3) -> Filament {
-        let mut g = f.clone();
-        for x in g.nodes.iter_mut() {
-            *x = q * *x + t;
-        }
-        g
-    }
-
-    #[test]
-    fn translated_and_rotated_copies_are_detected_and_a_perturbed_copy_is_not() {
-        let (filaments, epsilon) = paper_helices(&[Vec3::zeros()], 0.05, 4e-3);
-        let (f, e) = (&filaments[0], &epsilon[0]);
-        let q = *nalgebra::Rotation3::from_axis_angle(
-            &nalgebra::Unit::new_normalize(Vec3::new(1.0, 2.0, -0.5)),
-            0.7,
-        )
-        .matrix();
-        let shifted = moved(f, &Mat3::identity(), Vec3::new(0.02, -0.01, 0.003));
-        let turned = moved(f, &q, Vec3::new(-0.01, 0.0, 0.04));
-        let found = congruence(f, e, &shifted, e).unwrap();
-        assert!((found - Mat3::identity()).norm() < 1e-12);
-        let found = congruence(f, e, &turned, e).unwrap();
-        assert!((found - q).norm() < 1e-12, "{found} vs {q}");
-        let mut perturbed = turned.clone();
-        perturbed.nodes[3].x += 1e-9;
-        assert!(congruence(f, e, &perturbed, e).is_none());
-        let other_eps: Vec<f64> = e.iter().map(|x| 1.01 * x).collect();
-        assert!(congruence(f, e, &turned, &other_eps).is_none());
-        // A mirror image is not a rigid motion.
-        let mirror = moved(f, &Mat3::from_diagonal(&Vec3::new(-1.0, 1.0, 1.0)), Vec3::zeros());
-        assert!(congruence(f, e, &mirror, e).is_none());
-        let all = [f.clone(), perturbed, turned];
-        let eps = vec![e.clone(); 3];
-        let found = classes(&all, &eps);
-        assert_eq!((found[0].0, found[1].0, found[2].0), (0, 1, 0));
-        // The rotated self block is the moved filament's own self block.
-        let a = assemble_block(&f.nodes, f, e);
-        let b = assemble_block(&all[2].nodes, &all[2], e);
-        let mut rotated = a.clone();
-        rotate_nodes(rotated.as_mut(), &q);
-        let mut rotated = rotated.transpose().to_owned();
-        rotate_nodes(rotated.as_mut(), &q);
-        let error = (rotated.transpose() - &b).norm_max() / b.norm_max();
-        assert!(error < 1e-12, "{error:e}");
     }
 }

@@ -29,8 +29,6 @@ pub mod rss;
 pub mod scene;
 pub mod solver;
 pub mod system;
-#[cfg(test)]
-mod test_support;
 pub mod totals;
 pub mod wall;
 

@@ -285,27 +285,3 @@ impl ResistanceReport {
         Mat6::from_fn(|i, j| self.resistance[i][j])
     }
 }
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-    use crate::geometry::{Helix, Shape};
-
-    #[test]
-    fn the_report_gives_the_thrust_coefficient_with_the_documented_sign() {
-        // B = -K[2][5]: a right-handed helix spun about +z pushes the fluid towards -z, so the
-        // thrust on the body is along +z and B > 0 (docs/hydrodynamics.md, section 1.5).
-        let helix = Shape::Helix(Helix::paper_table1())
-            .discretize(0.005, "helix")
-            .unwrap();
-        let model = HydroModel::Rss(Default::default());
-        let c = Vec3::new(0.0, 0.0, 0.5 * Helix::paper_table1().axial_length);
-        let report = ResistanceReport::compute(&model, std::slice::from_ref(&helix), 1.0, &c).unwrap();
-        assert_eq!(report.axial.thrust, -report.resistance[2][5]);
-        assert!(report.axial.thrust > 0.0, "{}", report.axial.thrust);
-        assert_eq!(report.axial.drag, report.resistance[2][2]);
-        assert_eq!(report.axial.torque, report.resistance[5][5]);
-        let json = report.json();
-        assert_eq!(json["axial"]["thrust_B_N_s"].as_f64(), Some(report.axial.thrust));
-    }
-}

@@ -115,33 +115,3 @@ impl HydroTiming {
 pub(crate) fn seconds_since(start: std::time::Instant) -> f64 {
     start.elapsed().as_secs_f64()
 }
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn auto_picks_by_size_and_explicit_choices_are_kept() {
-        let auto = |nodes, ratio, fits| SolverChoice::Auto.resolve(nodes, ratio, fits);
-        assert_eq!(auto(64, 3.0, true), SolverKind::Dense);
-        assert_eq!(auto(AUTO_DENSE_MAX_NODES, 3.0, true), SolverKind::Dense);
-        assert_eq!(auto(256, 3.0, true), SolverKind::Iterative);
-        assert_eq!(auto(AUTO_DENSE_MAX_NODES + 1, 3.0, true), SolverKind::Iterative);
-        assert_eq!(auto(AUTO_ITERATIVE_MAX_NODES + 1, 3.0, true), SolverKind::Fast);
-        assert_eq!(auto(AUTO_DENSE_MAX_NODES + 1, 3.0, false), SolverKind::Fast);
-        assert_eq!(
-            auto(AUTO_ITERATIVE_MAX_NODES + 1, 0.5, true),
-            SolverKind::Iterative
-        );
-        assert_eq!(auto(AUTO_ITERATIVE_MAX_NODES + 1, 0.5, false), SolverKind::Fast);
-        assert_eq!(
-            SolverChoice::Dense.resolve(1_000_000, 3.0, false),
-            SolverKind::Dense
-        );
-        assert_eq!(SolverChoice::Fast.resolve(10, 0.1, true), SolverKind::Fast);
-        assert_eq!(
-            SolverChoice::Iterative.resolve(10, 3.0, true),
-            SolverKind::Iterative
-        );
-    }
-}

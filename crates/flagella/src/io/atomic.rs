@@ -7,7 +7,7 @@ use std::io::Write;
 use std::path::{Path, PathBuf};
 
 /// The temporary sibling of `path`: `.<name>.tmp.<pid>`.
-fn temporary(path: &Path) -> PathBuf {
+pub fn temporary(path: &Path) -> PathBuf {
     let name = path
         .file_name()
         .map(|n| n.to_string_lossy().into_owned())
@@ -63,58 +63,4 @@ pub fn write_json<T: serde::Serialize + ?Sized>(path: &Path, value: &T) -> Resul
 /// An I/O problem on `path` described by `e`.
 pub fn io_error(path: &Path, e: impl std::fmt::Display) -> FlagellaError {
     FlagellaError::io_message(path, e.to_string())
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn writes_atomically_and_leaves_no_temporary() {
-        let dir = std::env::temp_dir().join(format!("flagella-atomic-{}", std::process::id()));
-        std::fs::create_dir_all(&dir).unwrap();
-        let path = dir.join("a.txt");
-        write(&path, b"one").unwrap();
-        write(&path, b"two").unwrap();
-        assert_eq!(std::fs::read(&path).unwrap(), b"two");
-        let names: Vec<_> = std::fs::read_dir(&dir)
-            .unwrap()
-            .flatten()
-            .map(|e| e.file_name())
-            .collect();
-        assert_eq!(names.len(), 1, "{names:?}");
-        let e = write(&dir.join("missing").join("b.txt"), b"x").unwrap_err();
-        assert!(e.to_string().contains("missing"), "{e}");
-        std::fs::remove_dir_all(&dir).unwrap();
-    }
-
-    #[test]
-    fn temporary_names_are_recognised_with_their_target_and_pid() {
-        let tmp = temporary(Path::new("out/points/point_000004.json"));
-        assert_eq!(
-            tmp,
-            PathBuf::from(format!(
-                "out/points/.point_000004.json.tmp.{}",
-                std::process::id()
-            ))
-        );
-        let name = tmp.file_name().unwrap().to_str().unwrap();
-        assert_eq!(
-            temporary_target(name),
-            Some(("point_000004.json", std::process::id()))
-        );
-        assert_eq!(temporary_target(".a.tmp.b.tmp.42"), Some(("a.tmp.b", 42)));
-        for other in [
-            "point_000004.json",
-            "point_000004.json.tmp.42",
-            ".point_000004.json",
-            ".point_000004.json.tmp.",
-            ".point_000004.json.tmp.+42",
-            ".point_000004.json.tmp.4x",
-            ".point_000004.json.tmp.99999999999",
-            "..tmp.42",
-        ] {
-            assert_eq!(temporary_target(other), None, "{other}");
-        }
-    }
 }

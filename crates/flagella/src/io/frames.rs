@@ -18,7 +18,7 @@ use crate::Vec3;
 use std::path::Path;
 
 /// Points per circle of the head's surface.
-const HEAD_SEGMENTS: usize = 32;
+pub const HEAD_SEGMENTS: usize = 32;
 /// Parallels of a round head's surface.
 const HEAD_RINGS: usize = 15;
 
@@ -104,73 +104,4 @@ fn head_piece(robot: &Robot, frame: &Frame) -> PolyLineSet {
     head.point_scalars.push(("flagellum".into(), vec![0.0; n]));
     head.point_scalars.push(("radius_m".into(), vec![0.0; n]));
     head
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-    use nalgebra::UnitQuaternion;
-
-    fn paper_frame(robot: &Robot) -> Frame {
-        let filaments = robot.flagella_at(&[0.3, -0.3], 5e-3).unwrap();
-        let densities = filaments
-            .iter()
-            .map(|f| vec![Vec3::new(1.0, 2.0, 3.0); f.nodes.len()])
-            .collect();
-        Frame {
-            time: 0.5,
-            rotation: UnitQuaternion::from_euler_angles(0.0, 0.4, 0.0),
-            translation: Vec3::new(0.0, 0.0, 0.1),
-            filaments,
-            densities,
-            point_scalars: Vec::new(),
-        }
-    }
-
-    #[test]
-    fn flagella_carry_their_radius_and_the_head_is_a_closed_surface() {
-        let robot = Robot::paper();
-        let frame = paper_frame(&robot);
-        let pieces = frame_pieces(&robot, &frame);
-        assert_eq!(pieces.len(), 3);
-        for (j, p) in pieces[..2].iter().enumerate() {
-            assert_eq!(p.name, format!("flagellum {}", j + 1));
-            assert_eq!(p.lines.len(), 1);
-            let (_, radius) = p.point_scalars.iter().find(|(n, _)| n == "radius_m").unwrap();
-            assert_eq!(radius.len(), p.points.len());
-            let r0 = robot.flagella[j].design.filament_radius;
-            assert!(radius.iter().all(|r| (r - r0).abs() <= 1e-12 * r0), "{radius:?}");
-            // The force on the body is minus the force density on the fluid, rotated.
-            let (_, f) = &p.point_vectors[0];
-            let want = frame.rotation * Vec3::new(-1.0, -2.0, -3.0);
-            assert!((Vec3::from(f[0]) - want).norm() < 1e-12);
-        }
-        let head = &pieces[2];
-        assert_eq!(head.name, "head");
-        assert!(head.lines.is_empty());
-        let n = HEAD_SEGMENTS;
-        assert_eq!((head.points.len(), head.polys.len()), (2 * n, n + 2));
-        // The cylinder sits on the body axis at the pose, of the head's size.
-        let (radius, height) = match robot.head.shape {
-            HeadShape::Cylinder { radius, height } => (radius, height),
-            _ => unreachable!("the paper robot's head is a cylinder"),
-        };
-        let axis = frame.rotation * Vec3::z();
-        for (i, p) in head.points.iter().enumerate() {
-            let d = Vec3::from(*p) - frame.translation;
-            let along = d.dot(&axis);
-            assert!((along.abs() - height / 2.0).abs() < 1e-12, "point {i}");
-            assert!(((d - along * axis).norm() - radius).abs() < 1e-12, "point {i}");
-        }
-    }
-
-    #[test]
-    fn the_default_run_writes_at_least_twelve_frames_per_spin_period() {
-        let sim = crate::config::RunConfig::default().build().unwrap().simulation();
-        let fastest = sim.spin.omega(0.0).iter().fold(0.0f64, |m, w| m.max(w.abs()));
-        let period = 2.0 * std::f64::consts::PI / fastest;
-        assert!(sim.frame_every > 0);
-        let per_period = period / (sim.time.dt * sim.frame_every as f64);
-        assert!(per_period >= 12.0, "{per_period} frames per spin period");
-    }
 }

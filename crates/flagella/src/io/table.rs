@@ -114,39 +114,3 @@ pub fn vector_columns(prefix: &str, unit: &str) -> Vec<String> {
         .map(|c| format!("{prefix}{c}_{unit}"))
         .collect()
 }
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn csv_round_trips_the_numbers() {
-        let mut t = Table::new(vec!["a_s".into(), "b_m".into()]);
-        t.push(vec![0.1 + 0.2, -1e-300]);
-        t.push(vec![f64::NAN, 3.0]);
-        let csv = t.to_csv();
-        let lines: Vec<&str> = csv.lines().collect();
-        assert_eq!(lines[0], "a_s,b_m");
-        let cells: Vec<f64> = lines[1].split(',').map(|c| c.parse().unwrap()).collect();
-        assert_eq!(cells, vec![0.1 + 0.2, -1e-300]);
-        assert_eq!(lines[2], ",3e0");
-        assert_eq!(t.column("b_m"), Some(vec![-1e-300, 3.0]));
-    }
-
-    #[test]
-    fn counts_are_written_as_integers() {
-        let mut t = Table::new(vec!["time_s".into(), "phase".into()]).with_integer_column("phase");
-        t.push(vec![1.0, 1.0]);
-        t.push(vec![2.5, 0.0]);
-        assert_eq!(t.to_csv(), "time_s,phase\n1e0,1\n2.5e0,0\n");
-        #[derive(serde::Serialize)]
-        struct Row {
-            #[serde(serialize_with = "serialize_count_cell")]
-            mode: usize,
-            #[serde(serialize_with = "serialize_cell")]
-            x_m: f64,
-        }
-        let row = serde_json::to_value(Row { mode: 3, x_m: 2.0 }).unwrap();
-        assert_eq!(row, serde_json::json!({ "mode": "3", "x_m": "2e0" }));
-    }
-}

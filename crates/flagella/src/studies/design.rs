@@ -159,19 +159,3 @@ pub fn design_point(
         }
     }
 }
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn rft_pair_has_no_interaction() {
-        let design = FlagellumDesign::paper();
-        let model = HydroModel::Rft(crate::hydro::RftCoefficients::Lighthill);
-        let point = design_point(&design, 0.022, &model, 1.0, 0.005, [1.0, -1.0], 8).unwrap();
-        // Each flagellum alone: thrusts equal and opposite to the isolated one's sign pattern.
-        assert!((point.pair.thrust[0] - point.isolated_thrust).abs() < 1e-12 * point.isolated_thrust.abs());
-        assert!((point.pair.thrust[1] + point.isolated_thrust).abs() < 1e-12 * point.isolated_thrust.abs());
-        assert!(point.pair.torque_y > 0.0);
-    }
-}

@@ -4,6 +4,7 @@
 
 pub mod control;
 pub mod elastic;
+pub mod hydro;
 
 /// Gauss-Kronrod G7-K15 nodes (positive half) and weights on [-1, 1].
 const XGK: [f64; 8] = [

@@ -224,25 +224,3 @@ pub fn provider_for(
         None => Box::new(direct),
     })
 }
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn phase_lines_follow_the_motors() {
-        // Counter-rotation of two right-handed flagella: phi = (s, -s) from the start.
-        let line = PhaseLine::new(&[0.2, -0.4], &[1.0, -1.0], &[1.0, 1.0]).unwrap();
-        assert_eq!(line.slope, vec![1.0, -1.0]);
-        let p = line.phase_at(1.3);
-        assert!((p[0] - 1.5).abs() < 1e-15 && (p[1] + 1.7).abs() < 1e-15);
-        assert!((line.parameter(&p).unwrap() - 1.3).abs() < 1e-15);
-        // Modulo 2 pi on the line; off the line: none.
-        assert!(line.parameter(&[p[0], p[1] + 2.0 * PI]).is_some());
-        assert!(line.parameter(&[p[0], p[1] + 0.1]).is_none());
-        // A left-handed flagellum's phase moves the other way; a motor at rest not at all.
-        let line = PhaseLine::new(&[0.0; 3], &[-1.0, 1.0, 0.0], &[1.0, -1.0, 1.0]).unwrap();
-        assert_eq!(line.slope, vec![1.0, 1.0, 0.0]);
-        assert!(PhaseLine::new(&[0.0; 2], &[0.0, 0.0], &[1.0, 1.0]).is_none());
-    }
-}

@@ -199,6 +199,3 @@ pub fn min_gap_between_rods(segments: &[ContactSegment]) -> Option<f64> {
     }
     smallest
 }
-
-#[cfg(test)]
-mod tests;

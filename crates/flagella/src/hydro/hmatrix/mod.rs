@@ -290,7 +290,7 @@ impl LinearOperator for HMatrix {
 }
 
 /// The dense block `A[t, s]` (rows: nodes of cluster `t`, columns: nodes of `s`).
-pub(crate) fn dense_block(entries: &RssEntries<'_>, tree: &ClusterTree, t: usize, s: usize) -> Mat<f64> {
+pub fn dense_block(entries: &RssEntries<'_>, tree: &ClusterTree, t: usize, s: usize) -> Mat<f64> {
     let (rows, cols) = (tree.clusters[t].range.clone(), tree.clusters[s].range.clone());
     let (targets, column_nodes) = block_nodes(entries, tree, &rows, &cols);
     let segments = entries.segments_touching(&column_nodes);
@@ -361,82 +361,5 @@ fn compute_block(
             data: BlockData::LowRank(low.recompressed(tolerance)),
         },
         None => dense(),
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-    use crate::hydro::krylov::DenseOperator;
-    use crate::hydro::rss::assemble;
-    use crate::hydro::test_support::{on_threads, paper_helices};
-    use crate::Vec3;
-
-    fn helices(count: usize, segment: f64) -> (Vec<Filament>, Vec<Vec<f64>>) {
-        let origins: Vec<Vec3> = (0..count)
-            .map(|i| Vec3::new(0.02 * (i % 2) as f64, 0.02 * (i / 2) as f64, 0.0))
-            .collect();
-        paper_helices(&origins, 0.3, segment)
-    }
-
-    #[test]
-    fn the_product_matches_the_dense_matrix_to_the_tolerance_on_any_thread_count() {
-        let (filaments, epsilon) = helices(3, 4e-3);
-        let dense = DenseOperator::new(assemble(&filaments, &epsilon));
-        let n = dense.dim();
-        let x = Mat::from_fn(n, 2, |i, j| ((i * (j + 3)) as f64 * 0.123).sin());
-        let mut want = Mat::<f64>::zeros(n, 2);
-        dense.apply(x.as_ref(), want.as_mut());
-        for tolerance in [1e-6, 1e-10] {
-            let h = HMatrix::new(HMatrixPlan::new(&filaments), &filaments, &epsilon, tolerance).unwrap();
-            assert!(
-                h.stats().low_rank_blocks > 0 && h.stats().compression < 1.0,
-                "{:?}",
-                h.stats()
-            );
-            let on = |threads: usize| {
-                let mut y = Mat::<f64>::zeros(n, 2);
-                on_threads(threads, || h.apply(x.as_ref(), y.as_mut()));
-                y
-            };
-            let (one, two) = (on(1), on(2));
-            for j in 0..2 {
-                let error = (one.col(j) - want.col(j)).norm_l2() / want.col(j).norm_l2();
-                assert!(
-                    error < 10.0 * tolerance,
-                    "tolerance {tolerance:e}: error {error:e}"
-                );
-                for i in 0..n {
-                    assert_eq!(one[(i, j)].to_bits(), two[(i, j)].to_bits());
-                }
-            }
-        }
-    }
-
-    #[test]
-    fn dense_blocks_are_the_submatrices_of_the_assembled_matrix() {
-        let (filaments, epsilon) = helices(2, 6e-3);
-        let a = assemble(&filaments, &epsilon);
-        let plan = HMatrixPlan::new(&filaments);
-        let entries = RssEntries::new(&filaments, &epsilon);
-        let tree = plan.tree();
-        let leaves = tree.leaves();
-        for &t in leaves.iter().take(4) {
-            for &s in leaves.iter().rev().take(3) {
-                let block = dense_block(&entries, tree, t, s);
-                for (bi, p) in tree.clusters[t].range.clone().enumerate() {
-                    for (bj, q) in tree.clusters[s].range.clone().enumerate() {
-                        for (i, j) in (0..3).flat_map(|i| (0..3).map(move |j| (i, j))) {
-                            let want = a[(3 * tree.order[p] + i, 3 * tree.order[q] + j)];
-                            let got = block[(3 * bi + i, 3 * bj + j)];
-                            assert!(
-                                (got - want).abs() <= 1e-14 * want.abs().max(1e-3),
-                                "{got} vs {want}"
-                            );
-                        }
-                    }
-                }
-            }
-        }
     }
 }

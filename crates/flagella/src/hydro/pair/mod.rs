@@ -24,7 +24,7 @@
 //! solver of [`super::system`] ([`SolverKind::Fast`](super::solver::SolverKind::Fast)),
 //! `O(N log N)` per phase, to the same relative tolerance.
 
-mod operator;
+pub mod operator;
 
 use super::congruence::rotate_nodes;
 
@@ -87,12 +87,23 @@ pub struct PairSolver {
 
 /// Rotation of a helix of chirality `chi` at phase `phi` relative to phase 0 (about its axis
 /// `z`): the angle `chi phi`.
-fn phase_rotation(chirality: f64, phase: f64) -> Mat3 {
+pub fn phase_rotation(chirality: f64, phase: f64) -> Mat3 {
     let angle = chirality * phase;
     *nalgebra::Rotation3::from_axis_angle(&Vec3::z_axis(), angle).matrix()
 }
 
 impl PairSolver {
+    /// The discretised helix of the first filament (at the origin, phase 0); the second is
+    /// this one rotated about the spin axis and translated by the spacing.
+    pub fn base(&self) -> &Filament {
+        &self.base
+    }
+
+    /// The regularisation length of each segment of [`base`](Self::base) (m).
+    pub fn epsilon(&self) -> &[f64] {
+        &self.epsilon
+    }
+
     /// The pair of `helix` with axes `spacing` apart as in the paper's experiment: the
     /// paper's regularization, glycerin (1 Pa s), 5 mm segments, spin axis `-e_z`, the
     /// solver chosen automatically ([`with_solver`](Self::with_solver)).
@@ -347,139 +358,5 @@ impl PairSolver {
     /// The regularization in use.
     pub fn regularization(&self) -> Regularization {
         self.regularization
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-    use crate::hydro::rss::assemble;
-    use faer::linalg::matmul::matmul;
-    use faer::Accum;
-
-    #[test]
-    fn hierarchical_pair_matches_the_self_block_solve() {
-        // A long helix (about 320 nodes per flagellum, so that the hierarchical matrix has
-        // compressed blocks): both methods to tight tolerances give the same loads.
-        let helix = Helix {
-            axial_length: 10.0 * Helix::paper_table1().axial_length,
-            ..Helix::paper_table1()
-        };
-        let solve = |solver, tolerance| {
-            let s = PairSolver::with_solver(
-                &helix,
-                0.022,
-                Regularization::paper(),
-                1.0,
-                0.005,
-                -Vec3::z(),
-                solver,
-            )
-            .unwrap();
-            let thrust = s.isolated_thrust().unwrap();
-            (
-                s.is_hierarchical(),
-                thrust,
-                s.pair_loads([1.0, -1.0], 4, tolerance).unwrap(),
-            )
-        };
-        let (dense_kind, dense_thrust, dense) = solve(SolverChoice::Dense, 1e-12);
-        let (fast_kind, fast_thrust, fast) = solve(SolverChoice::Fast, 1e-10);
-        assert!(!dense_kind && fast_kind);
-        // Compression and residual at 1e-10; the torque is a difference of larger terms:
-        // 1e-8 relative leaves a factor 100 for it.
-        let close = |a: f64, b: f64, scale: f64| (a - b).abs() <= 1e-8 * scale.abs();
-        assert!(
-            close(fast_thrust, dense_thrust, dense_thrust),
-            "{fast_thrust} {dense_thrust}"
-        );
-        assert!(
-            close(fast.torque_y, dense.torque_y, dense.torque_y),
-            "{fast:?} {dense:?}"
-        );
-        for j in 0..2 {
-            assert!(
-                close(fast.thrust[j], dense.thrust[j], dense.thrust[0]),
-                "{fast:?} {dense:?}"
-            );
-        }
-        assert!((fast.torque_amplitude - dense.torque_amplitude).abs() <= 1e-8 * dense.torque_y.abs());
-        // Auto: dense below the threshold.
-        assert!(!solve(SolverChoice::Auto, 1e-8).0);
-    }
-
-    #[test]
-    fn counter_rotation_solves_five_of_eight_phases() {
-        let solver = PairSolver::in_glycerin(&Helix::paper_table1(), 0.022).unwrap();
-        let counter = solver.pair_loads([1.0, -1.0], 8, 1e-10).unwrap();
-        let co = solver.pair_loads([1.0, 1.0], 8, 1e-10).unwrap();
-        assert_eq!((counter.solves, co.solves), (5, 8));
-        assert_eq!(solver.pair_loads([1.0, -1.0], 16, 1e-10).unwrap().solves, 9);
-    }
-
-    #[test]
-    fn operator_matches_the_assembled_matrix() {
-        let helix = Helix {
-            shaft_length: 5e-3,
-            ..Helix::paper_table1()
-        };
-        let solver = PairSolver::in_glycerin(&helix, 0.022).unwrap();
-        let phase = [0.4, -0.9];
-        let (f0, _) = solver.flagellum(0, phase[0]);
-        let (f1, _) = solver.flagellum(1, phase[1]);
-        let eps = segment_epsilons(&[f0.clone(), f1.clone()], &Regularization::paper()).unwrap();
-        let full = assemble(&[f0.clone(), f1.clone()], &eps);
-        let n = solver.nodes();
-        let c01 = assemble_block(&f0.nodes, &f1, &solver.epsilon);
-        let c10 = assemble_block(&f1.nodes, &f0, &solver.epsilon);
-        let operator = PairOperator {
-            n3: 3 * n,
-            rotation: [phase_rotation(1.0, phase[0]), phase_rotation(1.0, phase[1])],
-            c01: c01.as_ref(),
-            c10: c10.as_ref(),
-        };
-        // The rotated self block equals the directly assembled diagonal block.
-        let x = Mat::from_fn(3 * n, 1, |i, _| ((i * 37 % 11) as f64 - 5.0) / 7.0);
-        for (j, f) in [&f0, &f1].into_iter().enumerate() {
-            let mut local = x.clone();
-            rotate_nodes(local.as_mut(), &operator.rotation[j].transpose());
-            let mut y = Mat::<f64>::zeros(3 * n, 1);
-            let self_block = assemble_block(&solver.base.nodes, &solver.base, &solver.epsilon);
-            matmul(
-                y.as_mut(),
-                Accum::Replace,
-                self_block.as_ref(),
-                local.as_ref(),
-                1.0,
-                Par::Seq,
-            );
-            rotate_nodes(y.as_mut(), &operator.rotation[j]);
-            let direct = assemble_block(&f.nodes, f, &eps[j]);
-            let mut want = Mat::<f64>::zeros(3 * n, 1);
-            matmul(
-                want.as_mut(),
-                Accum::Replace,
-                direct.as_ref(),
-                x.as_ref(),
-                1.0,
-                Par::Seq,
-            );
-            let err = (0..3 * n)
-                .map(|i| (y[(i, 0)] - want[(i, 0)]).abs())
-                .fold(0.0, f64::max);
-            let scale = (0..3 * n).map(|i| want[(i, 0)].abs()).fold(0.0, f64::max);
-            assert!(
-                err < 1e-12 * scale,
-                "rotated self block differs by {:e}",
-                err / scale
-            );
-        }
-        // The cross blocks are the off-diagonal blocks of the full matrix.
-        for i in 0..3 * n {
-            for k in 0..3 * n {
-                assert_eq!(c01[(i, k)], full[(i, 3 * n + k)], "c01 ({i}, {k}) of {n}");
-                assert_eq!(c10[(i, k)], full[(3 * n + i, k)], "c10 ({i}, {k}) of {n}");
-            }
-        }
     }
 }

@@ -11,11 +11,15 @@ use faer::{Accum, Mat, MatRef, Par};
 
 /// The full pair matrix applied without forming it.
 #[derive(Debug)]
-pub(super) struct PairOperator<'a> {
-    pub(super) n3: usize,
-    pub(super) rotation: [Mat3; 2],
-    pub(super) c01: MatRef<'a, f64>,
-    pub(super) c10: MatRef<'a, f64>,
+pub struct PairOperator<'a> {
+    /// Rows of one flagellum's block (3 per node).
+    pub n3: usize,
+    /// The rotation of each flagellum's frame from the base helix's.
+    pub rotation: [Mat3; 2],
+    /// The cross block: velocities on flagellum 0 from forces on flagellum 1.
+    pub c01: MatRef<'a, f64>,
+    /// The cross block: velocities on flagellum 1 from forces on flagellum 0.
+    pub c10: MatRef<'a, f64>,
 }
 
 impl PairOperator<'_> {

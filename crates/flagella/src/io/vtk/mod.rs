@@ -78,7 +78,7 @@ impl PolyLineSet {
     }
 
     /// Checks indices and point-data lengths.
-    fn validate(&self) -> io::Result<()> {
+    pub fn validate(&self) -> io::Result<()> {
         let n = self.points.len();
         for (kind, cells) in [("line", &self.lines), ("polygon", &self.polys)] {
             for (l, cell) in cells.iter().enumerate() {
@@ -374,6 +374,3 @@ impl PvdCollection {
 
 mod surfaces;
 pub use surfaces::{cylinder_surface, spheroid_surface};
-
-#[cfg(test)]
-mod tests;

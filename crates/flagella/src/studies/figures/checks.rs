@@ -152,11 +152,12 @@ impl Check {
 
 /// The paper's words in quotation marks (a claim that is not a quotation is given in words of
 /// ours, without them).
-pub(crate) fn quote(words: &str) -> String {
+pub fn quote(words: &str) -> String {
     format!("\"{words}\"")
 }
 
-pub(crate) fn check(figure: &str, claim: String, ours: String, verdict: Verdict, why: String) -> Check {
+/// The check of `figure`: the paper's `claim`, our value `ours`, the `verdict` and `why`.
+pub fn check(figure: &str, claim: String, ours: String, verdict: Verdict, why: String) -> Check {
     Check {
         figure: figure.to_string(),
         claim,
@@ -171,178 +172,6 @@ pub(crate) fn check(figure: &str, claim: String, ours: String, verdict: Verdict,
 }
 
 /// Relative difference `|a / b - 1|`.
-pub(crate) fn relative(a: f64, b: f64) -> f64 {
+pub fn relative(a: f64, b: f64) -> f64 {
     (a / b - 1.0).abs()
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-    use crate::studies::figures::fig5_maps::{MapKind, MapSummary};
-
-    fn verdicts(checks: &[Check]) -> Vec<Verdict> {
-        checks.iter().map(|c| c.verdict).collect()
-    }
-
-    #[test]
-    fn labels_are_consistent() {
-        assert_eq!(
-            [Verdict::Agrees, Verdict::Partly, Verdict::Disagrees].map(Verdict::label),
-            ["agrees", "partly", "disagrees"]
-        );
-        assert_eq!(serde_json::to_string(&Verdict::Partly).unwrap(), "\"partly\"");
-    }
-
-    #[test]
-    fn modes_flip_with_the_classification() {
-        let paper: Vec<String> = ["LeftTurn", "RightTurn", "Up", "Down"].map(String::from).to_vec();
-        assert_eq!(modes_check(&paper, &paper).verdict, Verdict::Agrees);
-        let mut ours = paper.clone();
-        ours[2] = "Down".into();
-        assert_eq!(modes_check(&ours, &paper).verdict, Verdict::Partly);
-        let none: Vec<String> = vec!["AtRest".into(); 4];
-        assert_eq!(modes_check(&none, &paper).verdict, Verdict::Disagrees);
-        let senses = [true; 8];
-        assert_eq!(resultants_check(&senses, 5.5, 90.0, 1.0).verdict, Verdict::Agrees);
-        assert_eq!(resultants_check(&senses, 4.5, 90.0, 1.0).verdict, Verdict::Partly);
-        assert_eq!(resultants_check(&senses, 40.0, 4.9, 1.0).verdict, Verdict::Partly);
-        let mut wrong = senses;
-        wrong[3] = false;
-        assert_eq!(
-            resultants_check(&wrong, 40.0, 90.0, 1.0).verdict,
-            Verdict::Disagrees
-        );
-    }
-
-    fn summary(max_at: (usize, usize)) -> MapSummary {
-        MapSummary {
-            grid_points: [4, 4],
-            max_abs: 1.0,
-            max_at_lambda_over_l: 0.025,
-            max_at_r_over_lambda: 0.1,
-            min_abs: 0.1,
-            increasing_fraction_lambda_over_l: 0.0,
-            increasing_fraction_r_over_lambda: 0.5,
-            robot_value: -1.0,
-            max_nodes_per_flagellum: 10,
-            optimum_r_over_lambda_left_edge: 0.1,
-            max_at,
-            min_at: (3, 0),
-            robot_at: (3, 3),
-        }
-    }
-
-    #[test]
-    fn map_checks_flip_at_their_thresholds() {
-        let k = MapKind::Torque;
-        assert_eq!(map_maximum_check(k, &summary((0, 0))).verdict, Verdict::Agrees);
-        assert_eq!(map_maximum_check(k, &summary((0, 2))).verdict, Verdict::Partly);
-        assert_eq!(map_maximum_check(k, &summary((1, 0))).verdict, Verdict::Disagrees);
-        let trend = |f: f64| map_trend_check(k, "R/lambda", f).verdict;
-        assert_eq!(
-            [0.0, TREND_DISAGREES, 0.11, 0.89, TREND_AGREES, 1.0].map(trend),
-            [
-                Verdict::Disagrees,
-                Verdict::Disagrees,
-                Verdict::Partly,
-                Verdict::Partly,
-                Verdict::Agrees,
-                Verdict::Agrees
-            ]
-        );
-    }
-
-    #[test]
-    fn spacing_checks_flip_at_their_thresholds() {
-        let up = [1.0, 2.0, 3.0];
-        let down = [3.0, 2.0, 1.0];
-        let bumpy = [1.0, 3.0, 2.0];
-        let c =
-            |v: &[f64]| spacing_increase_check("f", "x", v, crate::studies::figures::increasing(v)).verdict;
-        assert_eq!(
-            [c(&up), c(&bumpy), c(&down)],
-            [Verdict::Agrees, Verdict::Partly, Verdict::Disagrees]
-        );
-        assert_eq!(nonlinearity_check(0.1, 0.01).verdict, Verdict::Agrees);
-        assert_eq!(nonlinearity_check(0.029, 0.01).verdict, Verdict::Partly);
-        assert_eq!(nonlinearity_check(0.019, 0.001).verdict, Verdict::Partly);
-        assert_eq!(nonlinearity_check(0.01, 0.02).verdict, Verdict::Disagrees);
-        assert_eq!(inset_check(true, true, 1.7, 0.7).verdict, Verdict::Agrees);
-        assert_eq!(inset_check(true, false, 1.7, 0.7).verdict, Verdict::Partly);
-        assert_eq!(inset_check(false, true, 0.9, 0.7).verdict, Verdict::Disagrees);
-        assert_eq!(
-            [(true, true), (true, false), (false, false)].map(|(a, b)| infinite_distance_check(a, b).verdict),
-            [Verdict::Agrees, Verdict::Partly, Verdict::Disagrees]
-        );
-        assert_eq!(
-            approximate_torque_check("f", 1.04, Some(1.0)).verdict,
-            Verdict::Agrees
-        );
-        assert_eq!(
-            approximate_torque_check("f", 1.33, Some(1.01)).verdict,
-            Verdict::Partly
-        );
-        assert_eq!(
-            approximate_torque_check("f", 1.33, Some(1.06)).verdict,
-            Verdict::Disagrees
-        );
-        assert_eq!(
-            approximate_torque_check("f", 1.33, None).verdict,
-            Verdict::Disagrees
-        );
-        assert_eq!(approximate_torque_check("f", 0.96, None).verdict, Verdict::Agrees);
-        assert_eq!(
-            [(0.1, 0.3), (0.3, 0.1), (0.3, 0.3)].map(|(e, a)| torque_flat_check(2.25, e, a).verdict),
-            [Verdict::Agrees, Verdict::Partly, Verdict::Disagrees]
-        );
-    }
-
-    #[test]
-    fn pitch_checks_flip_at_their_thresholds() {
-        assert_eq!(plateau_check(0.001, 0.0, 0.2).verdict, Verdict::Agrees);
-        assert_eq!(plateau_check(0.001, 0.03, 0.2).verdict, Verdict::Partly);
-        assert_eq!(plateau_check(0.021, 0.0, 0.2).verdict, Verdict::Disagrees);
-        assert_eq!(
-            [0.0099, 0.011, 0.3].map(|s| proportional_check(s, 0.0).verdict),
-            [Verdict::Agrees, Verdict::Partly, Verdict::Disagrees]
-        );
-        assert_eq!(
-            [1e-7, 1e-3, 0.1].map(|s| linear_torque_check(s).verdict),
-            [Verdict::Agrees, Verdict::Partly, Verdict::Disagrees]
-        );
-        assert_eq!(length_trend_check(-5.0, true, 7.0, 4.0).verdict, Verdict::Agrees);
-        assert_eq!(length_trend_check(-5.0, false, 7.0, 4.0).verdict, Verdict::Partly);
-        assert_eq!(
-            length_trend_check(0.5, false, 4.0, 7.0).verdict,
-            Verdict::Disagrees
-        );
-    }
-
-    #[test]
-    fn force_and_control_checks_flip_at_their_thresholds() {
-        assert_eq!(opposite_thrust_check(-1.8, 1.79).verdict, Verdict::Agrees);
-        assert_eq!(opposite_thrust_check(-1.8, 1.7).verdict, Verdict::Partly);
-        assert_eq!(opposite_thrust_check(-1.8, -1.8).verdict, Verdict::Disagrees);
-        assert_eq!(wave_check(0.2, 0.3).verdict, Verdict::Agrees);
-        assert_eq!(wave_check(0.2, 0.9).verdict, Verdict::Partly);
-        assert_eq!(wave_check(0.05, 0.3).verdict, Verdict::Disagrees);
-        let slopes = |k: f64| slope_check(-k, -k).verdict;
-        assert_eq!(
-            [5.8e-4, 5.6e-4, 4.0e-4].map(slopes),
-            [Verdict::Agrees, Verdict::Partly, Verdict::Disagrees]
-        );
-        assert_eq!(slope_check(-6e-4, -5e-4).verdict, Verdict::Partly);
-        assert_eq!(
-            [205.0, 230.0, 1088.0].map(|r| rpm_check(r, 6.0, 866.0).verdict),
-            [Verdict::Agrees, Verdict::Partly, Verdict::Disagrees]
-        );
-        assert_eq!(
-            [34.6, 33.0, 30.0].map(|p| reference_check(p, 35.0, 20.0).verdict),
-            [Verdict::Agrees, Verdict::Partly, Verdict::Disagrees]
-        );
-        assert_eq!(
-            verdicts(&[motor_range_check(29.0, 8.0), motor_range_check(114.0, 8.7)]),
-            [Verdict::Agrees, Verdict::Disagrees]
-        );
-    }
 }

@@ -246,39 +246,3 @@ impl FigRssForces {
         }
     }
 }
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    /// A tiled series of `periods` periods of `one`, ending on the next period's first sample.
-    fn tiled(one: &[f64], periods: usize) -> Vec<f64> {
-        (0..=periods * one.len()).map(|k| one[k % one.len()]).collect()
-    }
-
-    #[test]
-    fn means_are_over_whole_periods() {
-        let one = [1.0, 0.0, 0.0, 0.0];
-        let series = tiled(&one, 3);
-        let f = FigRssForces {
-            omega: [1.0, -1.0],
-            period: 1.0,
-            samples_per_period: 4,
-            time: (0..series.len()).map(|k| k as f64 / 4.0).collect(),
-            force_bar: std::array::from_fn(|_| std::array::from_fn(|_| series.clone())),
-            force: Default::default(),
-            isolated_lateral_bar: 0.0,
-        };
-        assert_eq!(f.whole_period_samples(), 12);
-        let s = f.summary();
-        // The mean of one period (0.25), not 4/13 with the closing sample counted.
-        assert!((s.f1_bar_x_mean - 0.25).abs() < 1e-15, "{}", s.f1_bar_x_mean);
-        assert!((s.f1_bar_x_amplitude - 0.5).abs() < 1e-15);
-        // A shifted copy (another phase of the same loads) has the same mean.
-        let shifted = FigRssForces {
-            force_bar: std::array::from_fn(|_| std::array::from_fn(|_| tiled(&[0.0, 1.0, 0.0, 0.0], 3))),
-            ..f.clone()
-        };
-        assert_eq!(shifted.summary().f1_bar_x_mean, s.f1_bar_x_mean);
-    }
-}

@@ -166,49 +166,6 @@ pub fn column(results: &[PointResult], name: &str) -> Result<Vec<f64>> {
 }
 
 /// Named outputs from pairs of static names and values.
-pub(crate) fn outputs<const N: usize>(values: [(&str, f64); N]) -> Vec<(String, f64)> {
+pub fn outputs<const N: usize>(values: [(&str, f64); N]) -> Vec<(String, f64)> {
     values.iter().map(|(n, v)| (n.to_string(), *v)).collect()
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-    use crate::studies::figures::{logspace, pair_of, FigureContext};
-
-    #[test]
-    fn grids_keep_their_coordinates_bit_for_bit() {
-        let values = logspace(0.025, 0.4, 16);
-        let grid = Grid {
-            group: "test",
-            name: "axes",
-            base: FigureContext::default().base_config(),
-            phase_samples: 8,
-            axes: vec![("R_over_lambda", values.clone()), ("lambda_over_l", vec![0.5])],
-            order: EvaluationOrder::Index,
-        };
-        let plan = grid.plan().unwrap();
-        assert_eq!(plan.len(), 16);
-        for (i, p) in plan.points().enumerate() {
-            assert_eq!(p.coordinates[0].to_bits(), values[i].to_bits());
-        }
-        let results = grid
-            .run(&GridRunner::IN_MEMORY, &|c, samples| {
-                let (d, _) = pair_of(c)?;
-                Ok(outputs([("pitch", d.pitch), ("samples", samples as f64)]))
-            })
-            .unwrap();
-        let pitch = column(&results, "pitch").unwrap();
-        for (p, v) in pitch.iter().zip(&values) {
-            assert_eq!(p.to_bits(), (6.36e-3 / v).to_bits());
-        }
-        assert_eq!(column(&results, "samples").unwrap(), vec![8.0; 16]);
-        assert!(column(&results, "missing").is_err());
-        let failing = grid.run(&GridRunner::IN_MEMORY, &|_, _| {
-            Err(FlagellaError::non_finite("x"))
-        });
-        assert!(failing
-            .unwrap_err()
-            .to_string()
-            .contains("grid test/axes, point 0"));
-    }
 }

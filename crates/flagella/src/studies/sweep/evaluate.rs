@@ -71,7 +71,7 @@ impl LoadProvider for Recording {
 ///   `rise_time_s` (NaN if never reached), `pitch_oscillation_amplitude_rad`.
 ///
 /// Rates are the constant `spin.omega` (a table's final rates).
-pub(crate) fn evaluate_config(
+pub fn evaluate_config(
     config: &RunConfig,
     quantity: Quantity,
     phase_samples: usize,
@@ -192,56 +192,4 @@ pub fn evaluate_point(plan: &SweepPlan, point: &Point) -> PointResult {
         .config_at(point)
         .and_then(|c| evaluate_config(&c, plan.config.quantity, plan.config.phase_samples));
     PointResult::of(point, result)
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn outputs_are_found_by_name() {
-        let r = PointResult {
-            index: 3,
-            coordinates: vec![1.0],
-            outputs: vec![("a".into(), 1.0), ("b".into(), f64::NAN), ("a".into(), 2.0)],
-            error: None,
-        };
-        assert_eq!(r.output("a"), Some(1.0));
-        assert!(r.output("b").unwrap().is_nan());
-        assert_eq!(r.output("c"), None);
-        assert_eq!(r.output("A"), None);
-    }
-
-    #[test]
-    fn only_the_pivot_set_up_is_evaluated() {
-        let free: RunConfig = crate::config::from_toml_str("setup = \"free\"\n").unwrap();
-        assert_eq!(
-            evaluate_config(&free, Quantity::Loads, 4).unwrap_err(),
-            FlagellaError::invalid("setup", "free", "sweeps evaluate the pivot set-up")
-        );
-    }
-
-    #[test]
-    fn an_invalid_point_records_its_error_and_no_outputs() {
-        let plan = SweepPlan::from_toml(
-            "name = \"x\"\nquantity = \"steady\"\n[[axis]]\nkey = \"head.mass\"\nvalues = [0.1, -1.0]\n",
-        )
-        .unwrap();
-        let point = plan.point(1);
-        let expected = plan
-            .config_at(&point)
-            .and_then(|c| c.build().map(|_| ()))
-            .unwrap_err()
-            .to_string();
-        assert!(expected.contains("head.mass"), "{expected}");
-        assert_eq!(
-            evaluate_point(&plan, &point),
-            PointResult {
-                index: 1,
-                coordinates: vec![-1.0],
-                outputs: Vec::new(),
-                error: Some(expected),
-            }
-        );
-    }
 }

@@ -51,14 +51,16 @@ impl NormalisedKey {
 
 /// What a plain (non-normalised) key addresses.
 #[derive(Debug, Clone, PartialEq)]
-pub(crate) enum Step {
+pub enum Step {
+    /// A table key (`head.mass`).
     Key(String),
+    /// An array index (`[2]`).
     Index(usize),
 }
 
 /// Splits a dotted key (`spin.omega[0]`) into its table keys and array indices; refuses empty
 /// or non-identifier names, unclosed `[`, non-integer indices and text after an index.
-pub(crate) fn parse_path(key: &str) -> Result<Vec<Step>> {
+pub fn parse_path(key: &str) -> Result<Vec<Step>> {
     let bad = |why: &str| FlagellaError::invalid("axis.key", format!("\"{key}\""), why.to_string());
     let mut steps = Vec::new();
     for part in key.split('.') {
@@ -111,7 +113,7 @@ fn set_number(slot: &mut toml::Value, x: f64, key: &str) -> Result<()> {
 
 /// Sets the number `x` at the dotted `key` of `config` (generic: through the TOML value
 /// tree, so every numeric key works and unknown keys are rejected by name).
-pub(crate) fn set_plain_key(config: &RunConfig, key: &str, x: f64) -> Result<RunConfig> {
+pub fn set_plain_key(config: &RunConfig, key: &str, x: f64) -> Result<RunConfig> {
     let steps = parse_path(key)?;
     let mut root = toml::Value::try_from(config.with_explicit_flagella())
         .map_err(|e| FlagellaError::parse(format!("cannot serialise the base configuration: {e}")))?;
@@ -296,7 +298,7 @@ pub fn apply_normalised(config: &mut RunConfig, values: &[(NormalisedKey, f64)])
 /// Plain keys that the given normalised keys overwrite.
 /// `flagellum[*]` stands for any index of the `[[flagellum]]` tables (see
 /// [`index_pattern`]).
-pub(crate) fn overwritten(normalised: &[NormalisedKey]) -> Vec<&'static str> {
+pub fn overwritten(normalised: &[NormalisedKey]) -> Vec<&'static str> {
     let has = |k| normalised.contains(&k);
     let mut out = Vec::new();
     if has(NormalisedKey::ROverLambda) || (has(NormalisedKey::LambdaOverL) && has(NormalisedKey::LOverR)) {
@@ -316,208 +318,12 @@ pub(crate) fn overwritten(normalised: &[NormalisedKey]) -> Vec<&'static str> {
 
 /// `key` with the index of a `[[flagellum]]` table replaced by `*`
 /// (`flagellum[3].pitch` -> `flagellum[*].pitch`), to compare with [`overwritten`].
-pub(crate) fn index_pattern(key: &str) -> String {
+pub fn index_pattern(key: &str) -> String {
     match key
         .strip_prefix("flagellum[")
         .and_then(|rest| rest.split_once(']'))
     {
         Some((index, rest)) if index.chars().all(|c| c.is_ascii_digit()) => format!("flagellum[*]{rest}"),
         _ => key.to_string(),
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    fn key(k: &str) -> Step {
-        Step::Key(k.to_string())
-    }
-
-    #[test]
-    fn parse_path_splits_keys_and_indices() {
-        assert_eq!(
-            parse_path("flagella.pitch").unwrap(),
-            vec![key("flagella"), key("pitch")]
-        );
-        assert_eq!(
-            parse_path("spin.omega[1]").unwrap(),
-            vec![key("spin"), key("omega"), Step::Index(1)]
-        );
-        assert_eq!(
-            parse_path("flagellum[2].position[0]").unwrap(),
-            vec![key("flagellum"), Step::Index(2), key("position"), Step::Index(0)]
-        );
-        assert_eq!(
-            parse_path("a_1[0][12]").unwrap(),
-            vec![key("a_1"), Step::Index(0), Step::Index(12)]
-        );
-        assert_eq!(parse_path("head").unwrap(), vec![key("head")]);
-    }
-
-    #[test]
-    fn parse_path_refuses_malformed_keys_saying_why() {
-        let bad = |k: &str, why: &str| FlagellaError::invalid("axis.key", format!("\"{k}\""), why);
-        let name = "a dotted key of the run configuration, e.g. `flagella.pitch` or `spin.omega[0]`";
-        let index = "array indices are non-negative integers, e.g. `spin.omega[1]`";
-        let cases = [
-            ("", name),
-            ("flagella.", name),
-            (".pitch", name),
-            ("flagella..pitch", name),
-            ("[0]", name),
-            ("spin.[0]", name),
-            ("head-mass", name),
-            ("head.mass]", name),
-            ("head mass", name),
-            ("spin.omega[1", "unclosed `[` in an array index"),
-            ("spin.omega[0][", "unclosed `[` in an array index"),
-            ("spin.omega[]", index),
-            ("spin.omega[-1]", index),
-            ("spin.omega[x]", index),
-            ("spin.omega[ 1]", index),
-            // The key is split at every `.` first, also inside brackets.
-            ("spin.omega[1.5]", "unclosed `[` in an array index"),
-            ("spin.omega[0]x", "unexpected text after an array index"),
-            ("spin.omega[0]]", "unexpected text after an array index"),
-        ];
-        for (k, why) in cases {
-            assert_eq!(parse_path(k).unwrap_err(), bad(k, why), "{k:?}");
-        }
-    }
-
-    #[test]
-    fn set_plain_key_names_the_failing_part_of_the_key() {
-        let base = RunConfig::default();
-        let c = set_plain_key(&base, "spin.omega[1]", -3.0).unwrap();
-        assert_eq!(c.spin.as_ref().unwrap().omega, Some([20.94, -3.0]));
-        let cases = [
-            ("spin.omega[2]", "index out of range (the array has 2 entries)"),
-            // The message names the key up to the step that failed, that step included.
-            ("spin.omega[0].x", "`spin.omega[0].x` is not a table"),
-            ("head.mass[0]", "`head.mass[0]` is not an array"),
-            ("bogus.x", "unknown section `bogus` of the run configuration"),
-        ];
-        for (k, why) in cases {
-            assert_eq!(
-                set_plain_key(&base, k, 1.0).unwrap_err(),
-                FlagellaError::invalid(k, 1.0, why),
-                "{k}"
-            );
-        }
-    }
-
-    #[test]
-    fn normalised_keys_parse_their_names_and_the_omega_alias_only() {
-        let all = [
-            NormalisedKey::LambdaOverL,
-            NormalisedKey::ROverLambda,
-            NormalisedKey::DOverR,
-            NormalisedKey::LOverR,
-            NormalisedKey::Omega,
-        ];
-        let names: Vec<&str> = all.iter().map(|k| k.name()).collect();
-        assert_eq!(
-            names,
-            ["lambda_over_l", "R_over_lambda", "d_over_R", "l_over_R", "omega"]
-        );
-        for k in all {
-            assert_eq!(NormalisedKey::parse(k.name()), Some(k));
-        }
-        assert_eq!(
-            NormalisedKey::parse("spin.omega_magnitude"),
-            Some(NormalisedKey::Omega)
-        );
-        for other in [
-            "r_over_lambda",
-            "Omega",
-            "d_over_r",
-            "spin.omega",
-            "lambda_over_l ",
-        ] {
-            assert_eq!(NormalisedKey::parse(other), None, "{other}");
-        }
-    }
-
-    #[test]
-    fn overwritten_lists_the_plain_keys_each_combination_sets() {
-        use NormalisedKey::*;
-        let cases: [(&[NormalisedKey], &[&str]); 8] = [
-            (&[], &[]),
-            (&[ROverLambda], &["flagella.pitch", "flagellum[*].pitch"]),
-            (
-                &[LambdaOverL],
-                &["flagella.axial_length", "flagellum[*].axial_length"],
-            ),
-            (&[LOverR], &["flagella.axial_length", "flagellum[*].axial_length"]),
-            (
-                &[LambdaOverL, LOverR],
-                &[
-                    "flagella.pitch",
-                    "flagellum[*].pitch",
-                    "flagella.axial_length",
-                    "flagellum[*].axial_length",
-                ],
-            ),
-            (
-                &[ROverLambda, LambdaOverL],
-                &[
-                    "flagella.pitch",
-                    "flagellum[*].pitch",
-                    "flagella.axial_length",
-                    "flagellum[*].axial_length",
-                ],
-            ),
-            (&[DOverR], &["flagella.spacing"]),
-            (
-                &[Omega, DOverR],
-                &["flagella.spacing", "spin.omega", "flagellum[*].omega"],
-            ),
-        ];
-        for (keys, expected) in cases {
-            assert_eq!(overwritten(keys), expected, "{keys:?}");
-        }
-        assert_eq!(index_pattern("flagellum[12].pitch"), "flagellum[*].pitch");
-        assert_eq!(index_pattern("flagellum[x].pitch"), "flagellum[x].pitch");
-        assert_eq!(index_pattern("head.mass"), "head.mass");
-    }
-
-    #[test]
-    fn apply_normalised_refuses_out_of_range_values_and_three_ratios() {
-        let mut c = RunConfig::default();
-        let positive = "must be a finite number > 0";
-        let cases = [
-            (NormalisedKey::ROverLambda, 0.0, positive),
-            (NormalisedKey::LOverR, -2.0, positive),
-            (NormalisedKey::DOverR, f64::NAN, positive),
-            (NormalisedKey::LambdaOverL, f64::INFINITY, positive),
-            (NormalisedKey::Omega, -1.0, "must be a finite number >= 0"),
-        ];
-        for (k, v, why) in cases {
-            assert_eq!(
-                apply_normalised(&mut c, &[(k, v)]).unwrap_err(),
-                FlagellaError::invalid(k.name(), v, why),
-                "{k:?} = {v}"
-            );
-        }
-        assert_eq!(c, RunConfig::default(), "a refused value leaves the config alone");
-        let three = [
-            (NormalisedKey::LambdaOverL, 0.5),
-            (NormalisedKey::ROverLambda, 0.2),
-            (NormalisedKey::LOverR, 10.0),
-        ];
-        assert_eq!(
-            apply_normalised(&mut c, &three).unwrap_err(),
-            FlagellaError::invalid(
-                "lambda_over_l",
-                "with R_over_lambda and l_over_R",
-                "at most two of lambda_over_l, R_over_lambda, l_over_R (R is fixed)",
-            )
-        );
-        // A zero rate is allowed and keeps the sign pattern of the base (counter-rotation).
-        apply_normalised(&mut c, &[(NormalisedKey::Omega, 0.0)]).unwrap();
-        let omega = c.spin.as_ref().unwrap().omega.unwrap();
-        assert_eq!(omega, [0.0, 0.0]);
-        assert!(omega[0].is_sign_positive() && omega[1].is_sign_negative());
     }
 }

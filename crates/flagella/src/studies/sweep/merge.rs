@@ -77,7 +77,9 @@ struct Failed<'a> {
     error: &'a str,
 }
 
-fn csv_field(s: &str) -> String {
+/// `s` as one CSV field (RFC 4180): quoted, with doubled quotes, only if it holds a comma,
+/// a quote or a line break.
+pub fn csv_field(s: &str) -> String {
     if s.contains([',', '"', '\n', '\r']) {
         format!("\"{}\"", s.replace('"', "\"\""))
     } else {
@@ -179,138 +181,4 @@ pub fn merge(dir: &Path, out: Option<&Path>) -> Result<MergeReport> {
         csv: csv_path,
         json: json_path,
     })
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-    use crate::studies::sweep::plan::SweepPlan;
-    use crate::studies::sweep::store::{point_path, prepare_directory, write_point};
-
-    #[test]
-    fn csv_fields_are_quoted_only_when_needed() {
-        assert_eq!(csv_field("thrust_1_N"), "thrust_1_N");
-        assert_eq!(csv_field(""), "");
-        assert_eq!(csv_field("a,b"), "\"a,b\"");
-        assert_eq!(csv_field("say \"hi\""), "\"say \"\"hi\"\"\"");
-        assert_eq!(csv_field("two\nlines"), "\"two\nlines\"");
-        assert_eq!(csv_field("cr\r"), "\"cr\r\"");
-        assert_eq!(csv_field("it's; fine"), "it's; fine");
-    }
-
-    #[test]
-    fn merge_writes_sorted_rows_and_a_summary_with_fixed_bytes() {
-        let dir = std::env::temp_dir().join(format!("flagella-sweep-merge-{}", std::process::id()));
-        let _ = std::fs::remove_dir_all(&dir);
-        let plan = SweepPlan::from_toml(
-            "name = \"golden\"\n[[axis]]\nkey = \"head.mass\"\nvalues = [0.25, 1.0, 3.0]\n",
-        )
-        .unwrap();
-        prepare_directory(&dir, &plan).unwrap();
-        let result = |index: usize, outputs: &[(&str, f64)], error: Option<&str>| PointResult {
-            index,
-            coordinates: plan.point(index).coordinates,
-            outputs: outputs.iter().map(|(n, v)| (n.to_string(), *v)).collect(),
-            error: error.map(str::to_string),
-        };
-        // Written out of order; an output first seen at point 2 comes last.
-        write_point(
-            &dir,
-            &plan,
-            &result(2, &[("b", 0.5), ("a_N", -2.0), ("late", 7.0)], None),
-        )
-        .unwrap();
-        write_point(&dir, &plan, &result(1, &[], Some("bad, \"very\" bad"))).unwrap();
-        let e = merge(&dir, None).unwrap_err().to_string();
-        assert!(
-            e.ends_with(
-                "1 of 3 points are missing, unreadable or corrupt (checksum) (first: 0); run the missing shards \
-                 (`flagella sweep` resumes) before merging"
-            ),
-            "{e}"
-        );
-        write_point(&dir, &plan, &result(0, &[("a_N", 1.0), ("b", f64::NAN)], None)).unwrap();
-
-        let report = merge(&dir, None).unwrap();
-        assert_eq!(
-            report,
-            MergeReport {
-                points: 3,
-                errors: 1,
-                csv: dir.join("results.csv"),
-                json: dir.join("results.json"),
-            }
-        );
-        let csv = std::fs::read_to_string(&report.csv).unwrap();
-        assert_eq!(
-            csv,
-            "index,head.mass,a_N,b,late,error\n\
-             0,2.5e-1,1e0,NaN,,\n\
-             1,1e0,,,,\"bad, \"\"very\"\" bad\"\n\
-             2,3e0,-2e0,5e-1,7e0,\n"
-        );
-        let json = std::fs::read_to_string(&report.json).unwrap();
-        let expected = r#"{
-  "format": 1,
-  "name": "golden",
-  "quantity": "loads",
-  "hash": "HASH",
-  "points": 3,
-  "errors": 1,
-  "axes": [
-    {
-      "key": "head.mass",
-      "values": [
-        0.25,
-        1.0,
-        3.0
-      ]
-    }
-  ],
-  "columns": [
-    "index",
-    "head.mass",
-    "a_N",
-    "b",
-    "late",
-    "error"
-  ],
-  "failed": [
-    {
-      "index": 1,
-      "error": "bad, \"very\" bad"
-    }
-  ]
-}
-"#
-        .replace("HASH", plan.hash());
-        assert_eq!(json, expected);
-
-        // Elsewhere: the directory is created, same bytes; never into the points.
-        let out = dir.join("elsewhere/deeper");
-        let moved = merge(&dir, Some(&out)).unwrap();
-        assert_eq!(moved.json, out.join("results.json"));
-        assert_eq!(std::fs::read_to_string(out.join("results.csv")).unwrap(), csv);
-        let e = merge(&dir, Some(&dir.join("points"))).unwrap_err().to_string();
-        assert!(e.contains("points directory"), "{e}");
-        assert_eq!(std::fs::read_to_string(&moved.json).unwrap(), json);
-
-        // read_results: in index order, as written.
-        let (manifest, results) = read_results(&dir).unwrap();
-        assert_eq!(manifest.points, 3);
-        let indices: Vec<usize> = results.iter().map(|r| r.index).collect();
-        assert_eq!(indices, [0, 1, 2]);
-        assert_eq!(
-            results[2],
-            result(2, &[("b", 0.5), ("a_N", -2.0), ("late", 7.0)], None)
-        );
-        std::fs::remove_file(point_path(&dir, 2)).unwrap();
-        std::fs::write(point_path(&dir, 0), "{").unwrap();
-        let e = read_results(&dir).unwrap_err().to_string();
-        assert!(
-            e.contains("2 of 3 points are missing, unreadable or corrupt (checksum) (first: 0, 2);"),
-            "{e}"
-        );
-        std::fs::remove_dir_all(&dir).unwrap();
-    }
 }

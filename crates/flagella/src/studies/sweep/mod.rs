@@ -26,15 +26,15 @@
 //! layout: manifest and point files), `driver` (the parallel driver) and `merge`
 //! (`results.csv`, `results.json`).
 
-mod axes;
-mod config;
-mod driver;
-mod evaluate;
-mod keys;
-mod merge;
-mod plan;
-mod shard;
-mod store;
+pub mod axes;
+pub mod config;
+pub mod driver;
+pub mod evaluate;
+pub mod keys;
+pub mod merge;
+pub mod plan;
+pub mod shard;
+pub mod store;
 
 pub use axes::Axis;
 pub use config::{AxisConfig, Quantity, Spacing, SweepConfig};

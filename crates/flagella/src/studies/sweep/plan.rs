@@ -12,7 +12,7 @@ use crate::{FlagellaError, Result};
 use serde::Serialize;
 
 /// Largest number of points of one sweep.
-pub(crate) const MAX_POINTS: usize = 10_000_000;
+pub const MAX_POINTS: usize = 10_000_000;
 
 /// One grid point: its index in row-major order and its value on every axis.
 #[derive(Debug, Clone, PartialEq)]
@@ -35,7 +35,7 @@ struct Canonical<'a> {
 }
 
 /// 64-bit FNV-1a of `bytes`, as 16 hex digits.
-pub(crate) fn fnv1a_hex(bytes: &[u8]) -> String {
+pub fn fnv1a_hex(bytes: &[u8]) -> String {
     let mut h: u64 = 0xcbf2_9ce4_8422_2325;
     for b in bytes {
         h ^= *b as u64;
@@ -333,107 +333,5 @@ fn first_non_finite(value: &toml::Value, path: &str) -> Option<String> {
             .enumerate()
             .find_map(|(i, v)| first_non_finite(v, &format!("{path}[{i}]"))),
         _ => None,
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn fnv1a_matches_the_reference_vectors() {
-        assert_eq!(fnv1a_hex(b""), "cbf29ce484222325");
-        assert_eq!(fnv1a_hex(b"a"), "af63dc4c8601ec8c");
-        assert_eq!(fnv1a_hex(b"foobar"), "85944171f73967e8");
-    }
-
-    #[test]
-    fn equivalent_axes_give_the_same_canonical_description_and_hash() {
-        let explicit = SweepPlan::from_toml(
-            "name = \"same\"\n[[axis]]\nkey = \"head.mass\"\nvalues = [0.25, 0.5, 0.75]\n",
-        )
-        .unwrap();
-        let generated = SweepPlan::from_toml(
-            "name = \"same\"\n[[axis]]\nkey = \"head.mass\"\nstart = 0.25\nstop = 0.75\ncount = 3\n",
-        )
-        .unwrap();
-        assert_eq!(explicit.canonical(), generated.canonical());
-        assert_eq!(explicit.hash(), generated.hash());
-        assert_eq!(explicit.hash(), fnv1a_hex(explicit.canonical().as_bytes()));
-        assert!(
-            explicit
-                .canonical()
-                .starts_with("format = 1\nname = \"same\"\nquantity = \"loads\"\nphase_samples = 16\n"),
-            "{}",
-            explicit.canonical()
-        );
-        let renamed = SweepPlan::from_toml(
-            "name = \"other\"\n[[axis]]\nkey = \"head.mass\"\nvalues = [0.25, 0.5, 0.75]\n",
-        )
-        .unwrap();
-        assert_ne!(renamed.hash(), explicit.hash());
-    }
-
-    #[test]
-    fn names_sizes_and_duplicate_keys_are_checked() {
-        let name = "letters, digits, `_`, `-` and `.` (not first) only: it names the output directory";
-        for bad in ["", ".hidden", "a/b", "a b", "dé"] {
-            assert_eq!(
-                SweepPlan::from_toml(&format!("name = \"{bad}\"\n")).unwrap_err(),
-                FlagellaError::invalid("name", format!("\"{bad}\""), name),
-                "{bad:?}"
-            );
-        }
-        let plan = SweepPlan::from_toml("name = \"run-1.v2_x\"\n").unwrap();
-        assert_eq!((plan.len(), plan.is_empty()), (1, false));
-        assert_eq!(
-            plan.point(0),
-            Point {
-                index: 0,
-                coordinates: vec![]
-            }
-        );
-        assert_eq!(
-            plan.config_at(&plan.point(0)).unwrap(),
-            RunConfig::default().with_explicit_flagella()
-        );
-
-        let twice = "name = \"x\"\n[[axis]]\nkey = \"omega\"\nvalues = [1.0]\n\
-                     [[axis]]\nkey = \"spin.omega_magnitude\"\nvalues = [2.0]\n";
-        assert_eq!(
-            SweepPlan::from_toml(twice).unwrap_err(),
-            FlagellaError::invalid(
-                "axis[1].key",
-                "\"spin.omega_magnitude\"",
-                "each key may be swept by one axis only"
-            )
-        );
-        for samples in [0, 4097] {
-            assert_eq!(
-                SweepPlan::from_toml(&format!("name = \"x\"\nphase_samples = {samples}\n")).unwrap_err(),
-                FlagellaError::invalid("phase_samples", samples, "must be in 1..=4096")
-            );
-        }
-        // 4000 x 2600 = 10 400 000 points > MAX_POINTS.
-        let big = "name = \"x\"\n[[axis]]\nkey = \"omega\"\nstart = 1.0\nstop = 2.0\ncount = 4000\n\
-                   [[axis]]\nkey = \"d_over_R\"\nstart = 3.0\nstop = 4.0\ncount = 2600\n";
-        assert_eq!(
-            SweepPlan::from_toml(big).unwrap_err(),
-            FlagellaError::invalid("axis", "grid", format!("more than {MAX_POINTS} points"))
-        );
-        let fits = big.replace("2600", "2500");
-        assert_eq!(SweepPlan::from_toml(&fits).unwrap().len(), MAX_POINTS);
-    }
-
-    #[test]
-    #[should_panic(expected = "point index 6 out of range 0..6")]
-    fn points_past_the_end_panic() {
-        let plan = SweepPlan::from_toml(
-            "name = \"x\"\n[[axis]]\nkey = \"head.mass\"\nvalues = [0.1, 0.2]\n\
-             [[axis]]\nkey = \"flagella.pitch\"\nvalues = [0.02, 0.03, 0.04]\n",
-        )
-        .unwrap();
-        assert_eq!(plan.point(5).coordinates, [0.2, 0.04]);
-        plan.point(6);
     }
 }

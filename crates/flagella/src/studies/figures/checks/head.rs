@@ -71,19 +71,3 @@ pub fn head_checks(f: &HeadWallDrag) -> Vec<Check> {
         ),
     ]
 }
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn the_fitted_factor_verdict_flips_at_the_thresholds() {
-        let v = |ours: f64| fitted_factor_check("C_t", 4.0, ours, 1.0, [1.0, 2.0]).verdict;
-        assert_eq!(v(4.1), Verdict::Agrees);
-        assert_eq!(v(3.5), Verdict::Partly);
-        assert_eq!(v(0.58), Verdict::Disagrees);
-        let c = fitted_factor_check("C_r", 2.3, 0.27, 0.31, [0.2, 0.25]);
-        assert_eq!((c.paper_value.as_str(), c.ours_value.as_str()), ("2.3", "0.270"));
-        assert!((c.difference.unwrap() - (1.0 - 0.27 / 2.3)).abs() < 1e-12);
-    }
-}
