@@ -30,8 +30,6 @@ pub mod scene;
 pub mod solver;
 pub mod stretch;
 pub mod system;
-#[cfg(test)]
-mod test_support;
 pub mod totals;
 pub mod wall;
 
