@@ -187,8 +187,7 @@ mod output {
 
     #[test]
     fn a_directory_holds_one_complete_run() {
-        let base = std::env::temp_dir().join(format!("flagella-output-{}", std::process::id()));
-        let _ = std::fs::remove_dir_all(&base);
+        let base = crate::common::fresh_temp_dir("output");
         let dest = base.join("run");
         // First run: two files.
         let out = OutputDir::create(&dest).unwrap();

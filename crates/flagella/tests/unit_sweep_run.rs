@@ -66,10 +66,7 @@ mod driver {
 
     #[test]
     fn ordered_evaluation_starts_the_costliest_first_and_returns_index_order() {
-        let plan = SweepPlan::from_toml(
-            "name = \"x\"\n[[axis]]\nkey = \"head.mass\"\nvalues = [0.1, 0.2, 0.3, 0.4]\n",
-        )
-        .unwrap();
+        let plan = four_masses();
         let started = std::sync::Mutex::new(Vec::new());
         let record = |_: &SweepPlan, p: &Point| {
             started.lock().unwrap().push(p.index);
@@ -103,12 +100,8 @@ mod driver {
 
     #[test]
     fn stale_temporaries_of_the_shard_are_removed_and_nothing_else() {
-        let dir = std::env::temp_dir().join(format!("flagella-sweep-driver-{}", std::process::id()));
-        let _ = std::fs::remove_dir_all(&dir);
-        let plan = SweepPlan::from_toml(
-            "name = \"x\"\n[[axis]]\nkey = \"head.mass\"\nvalues = [0.1, 0.2, 0.3, 0.4]\n",
-        )
-        .unwrap();
+        let dir = crate::common::fresh_temp_dir("sweep-driver");
+        let plan = four_masses();
         let me = std::process::id();
         let files = [
             ".point_000000.json.tmp.1".to_string(),  // shard 0/2: removed
@@ -169,12 +162,8 @@ mod driver {
 
     #[test]
     fn an_interrupted_sweep_keeps_its_finished_points_and_writes_no_stopped_one() {
-        let dir = std::env::temp_dir().join(format!("flagella-sweep-interrupt-{}", std::process::id()));
-        let _ = std::fs::remove_dir_all(&dir);
-        let plan = SweepPlan::from_toml(
-            "name = \"x\"\n[[axis]]\nkey = \"head.mass\"\nvalues = [0.1, 0.2, 0.3, 0.4]\n",
-        )
-        .unwrap();
+        let dir = crate::common::fresh_temp_dir("sweep-interrupt");
+        let plan = four_masses();
         // Point 1 is stopped by the interruption it requests; point 0 finished before it.
         let evaluate = |_: &SweepPlan, p: &Point| {
             if p.index == 1 {
@@ -215,6 +204,12 @@ mod driver {
         .unwrap();
         assert_eq!((report.skipped, report.computed), (1, 3));
         std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    /// A sweep of the head mass over four values (point `i` has mass `0.1 (i + 1)` kg).
+    fn four_masses() -> SweepPlan {
+        SweepPlan::from_toml("name = \"x\"\n[[axis]]\nkey = \"head.mass\"\nvalues = [0.1, 0.2, 0.3, 0.4]\n")
+            .unwrap()
     }
 
     fn evaluate_plain(p: &Point) -> PointResult {

@@ -23,8 +23,7 @@ mod merge {
 
     #[test]
     fn merge_writes_sorted_rows_and_a_summary_with_fixed_bytes() {
-        let dir = std::env::temp_dir().join(format!("flagella-sweep-merge-{}", std::process::id()));
-        let _ = std::fs::remove_dir_all(&dir);
+        let dir = crate::common::fresh_temp_dir("sweep-merge");
         let plan = SweepPlan::from_toml(
             "name = \"golden\"\n[[axis]]\nkey = \"head.mass\"\nvalues = [0.25, 1.0, 3.0]\n",
         )
@@ -306,9 +305,7 @@ mod store {
     use std::path::{Path, PathBuf};
 
     fn fresh(name: &str) -> PathBuf {
-        let dir = std::env::temp_dir().join(format!("flagella-sweep-store-{name}-{}", std::process::id()));
-        let _ = std::fs::remove_dir_all(&dir);
-        dir
+        crate::common::fresh_temp_dir(&format!("sweep-store-{name}"))
     }
 
     fn plan(values: &str) -> SweepPlan {

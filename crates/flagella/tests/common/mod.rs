@@ -6,6 +6,14 @@ pub mod control;
 pub mod elastic;
 pub mod hydro;
 
+/// A scratch directory `flagella-TAG-PID` under the system's temporary directory, removed if
+/// an earlier run left it (not created: the code under test creates it).
+pub fn fresh_temp_dir(tag: &str) -> std::path::PathBuf {
+    let dir = std::env::temp_dir().join(format!("flagella-{tag}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    dir
+}
+
 /// Gauss-Kronrod G7-K15 nodes (positive half) and weights on [-1, 1].
 const XGK: [f64; 8] = [
     0.991_455_371_120_812_6,
