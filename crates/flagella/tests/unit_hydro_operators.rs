@@ -79,6 +79,67 @@ mod pair {
         assert_eq!(solver.pair_loads([1.0, -1.0], 16, 1e-10).unwrap().solves, 9);
     }
 
+    /// The Schur-complement GMRES converges the whole block-preconditioned system
+    /// `P^-1 (A f - 8 pi mu u)` to the tolerance relative to `|P^-1 8 pi mu u|` (the first
+    /// block row holds exactly after the elimination), and stops there.
+    #[test]
+    fn the_schur_solve_meets_the_whole_systems_tolerance() {
+        let solver = PairSolver::in_glycerin(&Helix::paper_table1(), 0.022).unwrap();
+        let (phase, omega) = ([0.4, -0.9], [1.0, -1.0]);
+        let n3 = 3 * solver.nodes();
+        let mut previous_iterations = usize::MAX;
+        for tolerance in [1e-4, 1e-7, 1e-10] {
+            let (density, filaments, iterations) = solver.solve(phase, omega, tolerance).unwrap();
+            let eps = segment_epsilons(&filaments, &Regularization::paper()).unwrap();
+            let full = assemble(&filaments, &eps);
+            let f = Mat::from_fn(2 * n3, 1, |i, _| density[i / n3][(i % n3) / 3][i % 3]);
+            let mut residual = Mat::<f64>::zeros(2 * n3, 1);
+            matmul(
+                residual.as_mut(),
+                Accum::Replace,
+                full.as_ref(),
+                f.as_ref(),
+                1.0,
+                Par::Seq,
+            );
+            let mut isolated = Mat::<f64>::zeros(2 * n3, 1);
+            for j in 0..2 {
+                let axis = solver.flagellum(j, phase[j]).1;
+                let spin = omega[j] * -Vec3::z();
+                for (k, x) in filaments[j].nodes.iter().enumerate() {
+                    let u = 8.0 * std::f64::consts::PI * spin.cross(&(x - axis));
+                    for c in 0..3 {
+                        residual[(j * n3 + 3 * k + c, 0)] -= u[c];
+                        isolated[(j * n3 + 3 * k + c, 0)] = u[c];
+                    }
+                }
+            }
+            // Both through the exact block diagonal P.
+            let mut first_row = 0.0;
+            for j in 0..2 {
+                let block = full.as_ref().submatrix(j * n3, j * n3, n3, n3).to_owned();
+                let lu = flagella::hydro::linear::LuFactor::new(block, Par::Seq).unwrap();
+                lu.solve_in_place(residual.as_mut().subrows_mut(j * n3, n3));
+                lu.solve_in_place(isolated.as_mut().subrows_mut(j * n3, n3));
+                if j == 0 {
+                    first_row = residual.as_ref().subrows(0, n3).norm_l2();
+                }
+            }
+            let relative = residual.norm_l2() / isolated.norm_l2();
+            assert!(relative <= tolerance, "{relative:e} above {tolerance:e}");
+            // Met, not overshot by orders: one GMRES iteration gains about a decade here.
+            assert!(relative > 1e-3 * tolerance, "{relative:e} at {tolerance:e}");
+            assert!(
+                first_row <= 1e-12 * isolated.norm_l2(),
+                "first block row {first_row:e}"
+            );
+            assert!(
+                iterations > 0 && (previous_iterations == usize::MAX || iterations > previous_iterations)
+            );
+            previous_iterations = iterations;
+        }
+    }
+
     #[test]
     fn operator_matches_the_assembled_matrix() {
         let helix = Helix {

@@ -23,6 +23,14 @@ pub trait LinearOperator: Sync {
     fn dim(&self) -> usize;
     /// Overwrites `y` (`n x k`) with `A x` (`x` is `n x k`).
     fn apply(&self, x: MatRef<'_, f64>, y: MatMut<'_, f64>);
+    /// [`apply`](Self::apply) to the right-hand sides `columns` of the solve (column `c` of
+    /// `x` belongs to right-hand side `columns[c]`): an operator that is a different matrix
+    /// for each right-hand side (a batch of independent systems solved in lockstep) reads
+    /// which one here. By default the same operator for all.
+    fn apply_to(&self, columns: &[usize], x: MatRef<'_, f64>, y: MatMut<'_, f64>) {
+        let _ = columns;
+        self.apply(x, y);
+    }
 }
 
 /// A preconditioner: applies `M^-1` in place to a block of column vectors.
@@ -171,7 +179,8 @@ pub fn gmres(
             }
             preconditioner.apply_inverse(z.as_mut());
             let mut w = Mat::<f64>::zeros(n, running.len());
-            operator.apply(z.as_ref(), w.as_mut());
+            let columns: Vec<usize> = running.iter().map(|&c| active[c]).collect();
+            operator.apply_to(&columns, z.as_ref(), w.as_mut());
             stats.applications += 1;
             for (slot, &c) in running.iter().enumerate() {
                 iterations[active[c]] += 1;
@@ -224,7 +233,8 @@ fn residuals(
     stats: &mut GmresStats,
 ) -> Mat<f64> {
     let mut ax = Mat::<f64>::zeros(b.nrows(), b.ncols());
-    operator.apply(x, ax.as_mut());
+    let columns: Vec<usize> = (0..b.ncols()).collect();
+    operator.apply_to(&columns, x, ax.as_mut());
     stats.applications += 1;
     let mut r = b.to_owned();
     r -= &ax;

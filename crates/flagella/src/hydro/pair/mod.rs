@@ -13,9 +13,11 @@
 //! [ C21         Q2 S Q2^T] [f2] = 8 pi mu  [u2]
 //! ```
 //!
-//! is solved by GMRES on the system preconditioned by the exact (rotated, factorised)
-//! block diagonal: `O(N^2)` per iteration instead of the `O(N^3)` of a fresh LU. The
-//! isolated helix's thrust is a single solve with `S`.
+//! is solved by GMRES on the Schur complement of the system preconditioned by the exact
+//! (rotated, factorised) block diagonal ([`operator`]): `O(N^2)` per iteration instead of
+//! the `O(N^3)` of a fresh LU, and the phases of a period average solved in lockstep so that
+//! one pass over the factor serves all of them. The isolated helix's thrust is a single
+//! solve with `S`.
 //!
 //! From [`PAIR_HIERARCHICAL_MIN_NODES`] nodes per flagellum on (or with `solver = "fast"`)
 //! the dense blocks cost more than the whole problem in compressed form: the `O(N^3)` LU and
@@ -46,7 +48,7 @@ pub const MAP_TOLERANCE: f64 = 1e-8;
 /// Nodes per flagellum from which `solver = "auto"` solves the pair hierarchically (each
 /// phase by the `fast` solver) instead of through the dense self block: the measured
 /// crossover of the two on the Fig. 5 map cells (`docs/benchmarks.md`).
-pub const PAIR_HIERARCHICAL_MIN_NODES: usize = 1000;
+pub const PAIR_HIERARCHICAL_MIN_NODES: usize = 1600;
 
 /// How a [`PairSolver`] solves.
 enum PairMethod {
@@ -250,52 +252,83 @@ impl PairSolver {
         tolerance: f64,
         buffers: &mut [Vec<f64>; 2],
     ) -> Result<([Vec<Vec3>; 2], [Filament; 2], usize)> {
+        let lu = match &self.method {
+            PairMethod::SelfBlock(lu) => lu,
+            PairMethod::Hierarchical => return self.solve_hierarchical(phase, omega, tolerance),
+        };
+        let (rhs, filaments, rotation) = self.phase_system(phase, omega, buffers);
+        let operator = self.operator(rotation, buffers);
+        let (mut density, iterations) = operator::solve_phases(lu, &[operator], &[rhs], tolerance)?;
+        let [f0, f1] = density
+            .pop()
+            .unwrap_or_else(|| [Mat::zeros(0, 1), Mat::zeros(0, 1)]);
+        Ok(([split_nodes(&f0), split_nodes(&f1)], filaments, iterations))
+    }
+
+    /// One configuration solved as one hierarchical system.
+    fn solve_hierarchical(
+        &self,
+        phase: [f64; 2],
+        omega: [f64; 2],
+        tolerance: f64,
+    ) -> Result<([Vec<Vec3>; 2], [Filament; 2], usize)> {
+        let (f0, a0) = self.flagellum(0, phase[0]);
+        let (f1, a1) = self.flagellum(1, phase[1]);
+        let spin = [omega[0] * self.spin_axis, omega[1] * self.spin_axis];
+        let pair = [f0, f1];
+        let system = self.hierarchical_system(&pair, tolerance)?;
+        let velocities: Vec<Vec<Vec3>> = pair
+            .iter()
+            .zip([(a0, spin[0]), (a1, spin[1])])
+            .map(|(f, (axis, w))| f.nodes.iter().map(|x| w.cross(&(x - axis))).collect())
+            .collect();
+        let mut density = system.force_densities(&velocities)?;
+        let second = density.pop().unwrap_or_default();
+        let first = density.pop().unwrap_or_default();
+        Ok(([first, second], pair, system.iterations()))
+    }
+
+    /// The cross blocks of the pair at `phase` (assembled into `buffers`), the right-hand
+    /// sides `8 pi mu u_j` of both flagella spinning at `omega`, the two flagella and the
+    /// rotations of their frames from the base helix's.
+    fn phase_system(
+        &self,
+        phase: [f64; 2],
+        omega: [f64; 2],
+        buffers: &mut [Vec<f64>; 2],
+    ) -> ([Mat<f64>; 2], [Filament; 2], [Mat3; 2]) {
         let (f0, a0) = self.flagellum(0, phase[0]);
         let (f1, a1) = self.flagellum(1, phase[1]);
         let n = self.base.node_count();
-        let spin = [omega[0] * self.spin_axis, omega[1] * self.spin_axis];
-        let lu = match &self.method {
-            PairMethod::SelfBlock(lu) => lu,
-            PairMethod::Hierarchical => {
-                let pair = [f0, f1];
-                let system = self.hierarchical_system(&pair, tolerance)?;
-                let velocities: Vec<Vec<Vec3>> = pair
-                    .iter()
-                    .zip([(a0, spin[0]), (a1, spin[1])])
-                    .map(|(f, (axis, w))| f.nodes.iter().map(|x| w.cross(&(x - axis))).collect())
-                    .collect();
-                let mut density = system.force_densities(&velocities)?;
-                let second = density.pop().unwrap_or_default();
-                let first = density.pop().unwrap_or_default();
-                return Ok(([first, second], pair, system.iterations()));
-            }
-        };
         let [b01, b10] = buffers;
         assemble_block_into(b01, &f0.nodes, &f1, &self.epsilon);
         assemble_block_into(b10, &f1.nodes, &f0, &self.epsilon);
-        let operator = PairOperator {
-            n3: 3 * n,
-            rotation: [
-                phase_rotation(self.chirality, phase[0]),
-                phase_rotation(self.chirality, phase[1]),
-            ],
-            c01: MatRef::from_column_major_slice(b01, 3 * n, 3 * n),
-            c10: MatRef::from_column_major_slice(b10, 3 * n, 3 * n),
-        };
         let scale = 8.0 * PI * self.viscosity;
         let rhs_of = |filament: &Filament, axis: Vec3, w: Vec3| {
             Mat::from_fn(3 * n, 1, |row, _| {
                 scale * w.cross(&(filament.nodes[row / 3] - axis))[row % 3]
             })
         };
-        let rhs = [rhs_of(&f0, a0, spin[0]), rhs_of(&f1, a1, spin[1])];
-        let (x, iterations) = operator.gmres(lu, &rhs, tolerance)?;
-        let split = |m: &Mat<f64>| {
-            (0..n)
-                .map(|k| Vec3::new(m[(3 * k, 0)], m[(3 * k + 1, 0)], m[(3 * k + 2, 0)]))
-                .collect::<Vec<_>>()
-        };
-        Ok(([split(&x[0]), split(&x[1])], [f0, f1], iterations))
+        let rhs = [
+            rhs_of(&f0, a0, omega[0] * self.spin_axis),
+            rhs_of(&f1, a1, omega[1] * self.spin_axis),
+        ];
+        let rotation = [
+            phase_rotation(self.chirality, phase[0]),
+            phase_rotation(self.chirality, phase[1]),
+        ];
+        (rhs, [f0, f1], rotation)
+    }
+
+    /// The pair operator of the cross blocks in `buffers` with frame rotations `rotation`.
+    fn operator<'a>(&self, rotation: [Mat3; 2], buffers: &'a [Vec<f64>; 2]) -> PairOperator<'a> {
+        let n3 = 3 * self.base.node_count();
+        PairOperator {
+            n3,
+            rotation,
+            c01: MatRef::from_column_major_slice(&buffers[0], n3, n3),
+            c10: MatRef::from_column_major_slice(&buffers[1], n3, n3),
+        }
     }
 
     /// Period-averaged pair loads per unit `|omega|` for spin signs `signs` (e.g. `[1, -1]`
@@ -306,23 +339,82 @@ impl PairSolver {
     /// configuration at `s` onto the one at `-s - pi` with both spins reversed, so
     /// `T_y(s) = T_y(-s - pi)` and the thrusts swap with a sign, `F_1(s) = -F_2(-s - pi)`:
     /// only the samples of one half need a solve (5 of 8), the others follow exactly.
+    /// Through the factorised self block the phases are solved together
+    /// ([`operator::solve_phases`]: the cross blocks of every phase held at once).
     pub fn pair_loads(&self, signs: [f64; 2], samples: usize, tolerance: f64) -> Result<PairLoads> {
         let counter = signs[0] == -signs[1] && samples % 2 == 0;
-        let mut torque = vec![f64::NAN; samples];
-        let mut thrust = vec![[f64::NAN; 2]; samples];
-        let mut iterations = 0;
-        let mut solves = 0;
-        let mut buffers = [Vec::new(), Vec::new()];
+        // The samples solved, and the partner each one's loads also give.
+        let mut covered = vec![false; samples];
+        let mut solved: Vec<(usize, Option<usize>)> = Vec::new();
         for m in 0..samples {
-            if !torque[m].is_nan() {
+            if covered[m] {
                 continue;
             }
+            covered[m] = true;
+            // s_m -> -s_m - pi, i.e. index m -> -m - samples/2 (mod samples).
+            let partner = (2 * samples - m - samples / 2) % samples;
+            let partner = (counter && !covered[partner]).then_some(partner);
+            if let Some(p) = partner {
+                covered[p] = true;
+            }
+            solved.push((m, partner));
+        }
+        // The phase moves by -chi sigma per unit turned angle (docs/model.md section 1).
+        let phase_of = |m: usize| {
             let s = 2.0 * PI * m as f64 / samples as f64;
-            // The phase moves by -chi sigma per unit turned angle (docs/model.md section 1).
-            let phase = [-(self.chirality * signs[0]) * s, -(self.chirality * signs[1]) * s];
-            let (density, filaments, iters) = self.solve_with(phase, signs, tolerance, &mut buffers)?;
-            iterations = iterations.max(iters);
-            solves += 1;
+            [-(self.chirality * signs[0]) * s, -(self.chirality * signs[1]) * s]
+        };
+        let (densities, filaments, iterations) = match &self.method {
+            PairMethod::SelfBlock(lu) => {
+                let n3 = 3 * self.base.node_count();
+                crate::limits::require_memory(
+                    &format!(
+                        "the cross blocks of {} pair phases of {n3} unknowns each",
+                        solved.len()
+                    ),
+                    (2 * solved.len()) as f64 * 8.0 * (n3 as f64).powi(2),
+                    crate::limits::memory_limit(),
+                    "discretization.segment_length",
+                    "use longer segments",
+                )?;
+                let mut buffers = vec![[Vec::new(), Vec::new()]; solved.len()];
+                let mut rhs = Vec::with_capacity(solved.len());
+                let mut filaments = Vec::with_capacity(solved.len());
+                let mut rotations = Vec::with_capacity(solved.len());
+                for (&(m, _), buffer) in solved.iter().zip(buffers.iter_mut()) {
+                    let (b, f, r) = self.phase_system(phase_of(m), signs, buffer);
+                    rhs.push(b);
+                    filaments.push(f);
+                    rotations.push(r);
+                }
+                let operators: Vec<PairOperator> = rotations
+                    .into_iter()
+                    .zip(&buffers)
+                    .map(|(r, b)| self.operator(r, b))
+                    .collect();
+                let (solutions, iterations) = operator::solve_phases(lu, &operators, &rhs, tolerance)?;
+                let densities = solutions
+                    .iter()
+                    .map(|[f0, f1]| [split_nodes(f0), split_nodes(f1)])
+                    .collect::<Vec<_>>();
+                (densities, filaments, iterations)
+            }
+            PairMethod::Hierarchical => {
+                let mut densities = Vec::with_capacity(solved.len());
+                let mut filaments = Vec::with_capacity(solved.len());
+                let mut iterations = 0;
+                for &(m, _) in &solved {
+                    let (d, f, i) = self.solve_hierarchical(phase_of(m), signs, tolerance)?;
+                    densities.push(d);
+                    filaments.push(f);
+                    iterations = iterations.max(i);
+                }
+                (densities, filaments, iterations)
+            }
+        };
+        let mut torque = vec![f64::NAN; samples];
+        let mut thrust = vec![[f64::NAN; 2]; samples];
+        for ((&(m, partner), density), filaments) in solved.iter().zip(&densities).zip(&filaments) {
             let mut t = 0.0;
             let mut f = [0.0; 2];
             for j in 0..2 {
@@ -331,13 +423,9 @@ impl PairSolver {
             }
             torque[m] = t;
             thrust[m] = f;
-            if counter {
-                // s_m -> -s_m - pi, i.e. index m -> -m - samples/2 (mod samples).
-                let partner = (2 * samples - m - samples / 2) % samples;
-                if torque[partner].is_nan() {
-                    torque[partner] = t;
-                    thrust[partner] = [-f[1], -f[0]];
-                }
+            if let Some(p) = partner {
+                torque[p] = t;
+                thrust[p] = [-f[1], -f[0]];
             }
         }
         let n = samples as f64;
@@ -351,7 +439,7 @@ impl PairSolver {
             torque_y: torque.iter().sum::<f64>() / n,
             torque_amplitude: 0.5 * (max - min),
             iterations,
-            solves,
+            solves: solved.len(),
         })
     }
 
@@ -359,4 +447,11 @@ impl PairSolver {
     pub fn regularization(&self) -> Regularization {
         self.regularization
     }
+}
+
+/// The node vectors of a `3N x 1` column.
+fn split_nodes(m: &Mat<f64>) -> Vec<Vec3> {
+    (0..m.nrows() / 3)
+        .map(|k| Vec3::new(m[(3 * k, 0)], m[(3 * k + 1, 0)], m[(3 * k + 2, 0)]))
+        .collect()
 }

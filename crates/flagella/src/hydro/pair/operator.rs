@@ -1,13 +1,29 @@
 //! The pair operator of [`super::PairSolver`]: the two-helix system applied without forming
 //! it (rotated self blocks through their one LU factorisation, two dense cross blocks), and
-//! GMRES on it preconditioned by the exact block diagonal.
+//! its solve by GMRES on the Schur complement of the block-preconditioned system.
+//!
+//! With the exact block diagonal `P = diag(A_00, A_11)` as left preconditioner the system
+//! is `[I K_01; K_10 I] [f_0; f_1] = [b_0; b_1]` with `K_01 = A_00^-1 C_01`,
+//! `K_10 = A_11^-1 C_10` and `b_j = A_jj^-1 u_j`. Eliminating `f_0 = b_0 - K_01 f_1` leaves
+//!
+//! ```text
+//! (I - K_10 K_01) f_1 = b_1 - K_10 b_0
+//! ```
+//!
+//! on one flagellum. The coupled operator's spectrum comes in pairs `1 +- sqrt(mu)` about
+//! the eigenvalues `mu` of `K_10 K_01`, the Schur complement's is `1 - mu`: GMRES needs
+//! about half the iterations on it (Saad, *Iterative Methods for Sparse Linear Systems*,
+//! 2nd ed. 2003, section 14.2), each of the same cost (both cross-block products and both
+//! triangular solves). With `f_0` from the elimination the first block row holds exactly,
+//! so the residual of the whole preconditioned system is that of the Schur complement: the
+//! tolerance keeps its meaning, relative to `|[b_0; b_1]|`.
 
 use super::rotate_nodes;
-use crate::error::SolveError;
+use crate::hydro::krylov::{gmres, GmresOptions, Identity, LinearOperator};
 use crate::hydro::linear::LuFactor;
 use crate::{Mat3, Result};
 use faer::linalg::matmul::matmul;
-use faer::{Accum, Mat, MatRef, Par};
+use faer::{Accum, Mat, MatMut, MatRef, Par};
 
 /// The full pair matrix applied without forming it.
 #[derive(Debug)]
@@ -22,143 +38,125 @@ pub struct PairOperator<'a> {
     pub c10: MatRef<'a, f64>,
 }
 
-impl PairOperator<'_> {
-    /// `y = x + P^-1 C x`: the pair operator left-preconditioned by its exact block diagonal
-    /// `P = diag(A11, A22)`, so only the coupling `C` (the cross blocks) remains.
-    fn preconditioned(&self, lu: &LuFactor, x: &[Mat<f64>; 2]) -> [Mat<f64>; 2] {
-        let mut out = [Mat::<f64>::zeros(self.n3, 1), Mat::<f64>::zeros(self.n3, 1)];
-        matmul(
-            out[0].as_mut(),
-            Accum::Replace,
-            self.c01,
-            x[1].as_ref(),
-            1.0,
-            Par::Seq,
-        );
-        matmul(
-            out[1].as_mut(),
-            Accum::Replace,
-            self.c10,
-            x[0].as_ref(),
-            1.0,
-            Par::Seq,
-        );
-        for j in 0..2 {
-            rotate_nodes(out[j].as_mut(), &self.rotation[j].transpose());
-            lu.solve_in_place(out[j].as_mut());
-            rotate_nodes(out[j].as_mut(), &self.rotation[j]);
-            out[j] += &x[j];
+/// The Schur complements `I - K_10 K_01` of the preconditioned pair systems of several
+/// phases (module docs), one per right-hand side: the batch is solved in lockstep so that
+/// the triangular solves with the one factorised self block serve every phase at once (one
+/// pass over the factor for all of them, where the cross blocks are one pass each).
+struct SchurComplements<'a, 'b> {
+    phases: &'a [PairOperator<'b>],
+    self_block: &'a LuFactor,
+}
+
+impl SchurComplements<'_, '_> {
+    /// `out[:, c] = K_j,1-j(phase columns[c]) x[:, c]` for every column.
+    fn coupling(&self, j: usize, columns: &[usize], x: MatRef<'_, f64>, mut out: MatMut<'_, f64>) {
+        for (slot, &phase) in columns.iter().enumerate() {
+            let pair = &self.phases[phase];
+            let cross = if j == 0 { pair.c01 } else { pair.c10 };
+            matmul(
+                out.as_mut().subcols_mut(slot, 1),
+                Accum::Replace,
+                cross,
+                x.subcols(slot, 1),
+                1.0,
+                Par::Seq,
+            );
         }
-        out
+        self.solve_self(j, columns, out);
     }
 
-    /// GMRES (restarted every 60 iterations, modified Gram-Schmidt Arnoldi, Givens
-    /// rotations; Saad & Schultz 1986) on the block-preconditioned system
-    /// `(I + P^-1 C) f = P^-1 b`, converged to relative residual `tolerance`. One iteration
-    /// costs two cross-block products and two triangular solves, like a Gauss-Seidel sweep,
-    /// but the Krylov space converges in far fewer iterations when the flagella interact
-    /// strongly (long flagella close together).
-    pub(super) fn gmres(
-        &self,
-        lu: &LuFactor,
-        rhs: &[Mat<f64>; 2],
-        tolerance: f64,
-    ) -> Result<([Mat<f64>; 2], usize)> {
-        let n = self.n3;
-        let solve_diagonal = |j: usize, mut v: Mat<f64>| {
-            rotate_nodes(v.as_mut(), &self.rotation[j].transpose());
-            lu.solve_in_place(v.as_mut());
-            rotate_nodes(v.as_mut(), &self.rotation[j]);
-            v
-        };
-        let flatten = |v: &[Mat<f64>; 2]| -> Vec<f64> { (0..2 * n).map(|i| v[i / n][(i % n, 0)]).collect() };
-        let unflatten = |v: &[f64]| -> [Mat<f64>; 2] {
-            [
-                Mat::from_fn(n, 1, |i, _| v[i]),
-                Mat::from_fn(n, 1, |i, _| v[n + i]),
-            ]
-        };
-        let dot = |a: &[f64], b: &[f64]| a.iter().zip(b).map(|(x, y)| x * y).sum::<f64>();
-        let b = flatten(&[
-            solve_diagonal(0, rhs[0].clone()),
-            solve_diagonal(1, rhs[1].clone()),
-        ]);
-        let b_norm = dot(&b, &b).sqrt();
-        // The block-diagonal solution is the initial guess (no interaction).
-        let mut x = b.clone();
-        let restart = 60;
-        let mut total = 0;
-        for _cycle in 0..10 {
-            let ax = flatten(&self.preconditioned(lu, &unflatten(&x)));
-            let r: Vec<f64> = b.iter().zip(&ax).map(|(bi, ai)| bi - ai).collect();
-            let beta = dot(&r, &r).sqrt();
-            if beta <= tolerance * b_norm {
-                return Ok((unflatten(&x), total));
-            }
-            let mut basis: Vec<Vec<f64>> = vec![r.iter().map(|v| v / beta).collect()];
-            let mut h = vec![vec![0.0; restart]; restart + 1];
-            let mut cs = vec![0.0; restart];
-            let mut sn = vec![0.0; restart];
-            let mut g = vec![0.0; restart + 1];
-            g[0] = beta;
-            let mut k_used = 0;
-            for k in 0..restart {
-                total += 1;
-                let mut w = flatten(&self.preconditioned(lu, &unflatten(&basis[k])));
-                for (i, v) in basis.iter().enumerate() {
-                    h[i][k] = dot(&w, v);
-                    w.iter_mut().zip(v).for_each(|(wi, vi)| *wi -= h[i][k] * vi);
-                }
-                h[k + 1][k] = dot(&w, &w).sqrt();
-                for i in 0..k {
-                    let t = cs[i] * h[i][k] + sn[i] * h[i + 1][k];
-                    h[i + 1][k] = -sn[i] * h[i][k] + cs[i] * h[i + 1][k];
-                    h[i][k] = t;
-                }
-                let denom = h[k][k].hypot(h[k + 1][k]);
-                cs[k] = h[k][k] / denom;
-                sn[k] = h[k + 1][k] / denom;
-                h[k][k] = denom;
-                h[k + 1][k] = 0.0;
-                g[k + 1] = -sn[k] * g[k];
-                g[k] *= cs[k];
-                k_used = k + 1;
-                let subdiagonal = dot(&w, &w).sqrt();
-                if g[k + 1].abs() <= tolerance * b_norm || subdiagonal == 0.0 {
-                    break;
-                }
-                basis.push(w.iter().map(|v| v / subdiagonal).collect());
-            }
-            // Back substitution for the Krylov coefficients, then update x.
-            let mut y = vec![0.0; k_used];
-            for i in (0..k_used).rev() {
-                let sum: f64 = (i + 1..k_used).map(|j| h[i][j] * y[j]).sum();
-                y[i] = (g[i] - sum) / h[i][i];
-            }
-            for (yi, v) in y.iter().zip(&basis) {
-                x.iter_mut().zip(v).for_each(|(xi, vi)| *xi += yi * vi);
-            }
-            if !x.iter().all(|v| v.is_finite()) {
-                break;
-            }
+    /// `v[:, c] <- A_jj(phase columns[c])^-1 v[:, c]`: the rotated self blocks
+    /// `Q_j S^-1 Q_j^T` through the one factorisation, all columns in one triangular solve.
+    fn solve_self(&self, j: usize, columns: &[usize], mut v: MatMut<'_, f64>) {
+        for (slot, &phase) in columns.iter().enumerate() {
+            rotate_nodes(
+                v.as_mut().subcols_mut(slot, 1),
+                &self.phases[phase].rotation[j].transpose(),
+            );
         }
-        let ax = flatten(&self.preconditioned(lu, &unflatten(&x)));
-        let residual = b
-            .iter()
-            .zip(&ax)
-            .map(|(bi, ai)| (bi - ai).powi(2))
-            .sum::<f64>()
-            .sqrt()
-            / b_norm;
-        if residual <= tolerance {
-            return Ok((unflatten(&x), total));
+        self.self_block.solve_in_place(v.as_mut());
+        for (slot, &phase) in columns.iter().enumerate() {
+            rotate_nodes(v.as_mut().subcols_mut(slot, 1), &self.phases[phase].rotation[j]);
         }
-        Err(SolveError::NotConverged {
-            method: "GMRES pair solve".into(),
-            iterations: total,
-            residual,
-            tolerance,
-        }
-        .into())
     }
+}
+
+impl LinearOperator for SchurComplements<'_, '_> {
+    fn dim(&self) -> usize {
+        self.phases.first().map_or(0, |p| p.n3)
+    }
+
+    fn apply(&self, x: MatRef<'_, f64>, y: MatMut<'_, f64>) {
+        let columns: Vec<usize> = (0..x.ncols()).collect();
+        self.apply_to(&columns, x, y);
+    }
+
+    fn apply_to(&self, columns: &[usize], x: MatRef<'_, f64>, mut y: MatMut<'_, f64>) {
+        let mut on_first = Mat::<f64>::zeros(x.nrows(), x.ncols());
+        self.coupling(0, columns, x, on_first.as_mut());
+        self.coupling(1, columns, on_first.as_ref(), y.as_mut());
+        for col in 0..x.ncols() {
+            for row in 0..x.nrows() {
+                y[(row, col)] = x[(row, col)] - y[(row, col)];
+            }
+        }
+    }
+}
+
+/// Solves the pair systems of `phases` (all of one geometry, so of one factorised
+/// `self_block`) for the force densities of both flagella: `rhs[p][j]` is `8 pi mu` times
+/// flagellum `j`'s node velocities in phase `p`. GMRES (restarted every 60 iterations;
+/// [`crate::hydro::krylov`]) on the Schur complements (module docs), every phase its own
+/// Krylov space but all in lockstep, from the non-interacting solution, each to relative
+/// residual `tolerance` of its whole block-preconditioned system. Returns the densities of
+/// each phase and the most GMRES iterations any phase needed.
+pub fn solve_phases(
+    self_block: &LuFactor,
+    phases: &[PairOperator<'_>],
+    rhs: &[[Mat<f64>; 2]],
+    tolerance: f64,
+) -> Result<(Vec<[Mat<f64>; 2]>, usize)> {
+    let count = phases.len();
+    let Some(n3) = phases.first().map(|p| p.n3) else {
+        return Ok((Vec::new(), 0));
+    };
+    let schur = SchurComplements { phases, self_block };
+    let all: Vec<usize> = (0..count).collect();
+    // b_j = A_jj^-1 u_j: the non-interacting solutions, one column per phase.
+    let isolated = |j: usize| {
+        let mut b = Mat::from_fn(n3, count, |row, p| rhs[p][j][(row, 0)]);
+        schur.solve_self(j, &all, b.as_mut());
+        b
+    };
+    let (b0, b1) = (isolated(0), isolated(1));
+    let mut schur_rhs = Mat::<f64>::zeros(n3, count);
+    schur.coupling(1, &all, b0.as_ref(), schur_rhs.as_mut());
+    schur_rhs = &b1 - &schur_rhs;
+    // Per-phase GMRES tolerance relative to the Schur right-hand side: the same residual
+    // relative to the whole system's `|[b_0; b_1]|`. One call per phase would allow this;
+    // in lockstep the tightest ratio serves all (a phase converged beyond its tolerance).
+    let mut scale = f64::INFINITY;
+    for p in 0..count {
+        let whole = b0.col(p).norm_l2().hypot(b1.col(p).norm_l2());
+        let schur_norm = schur_rhs.col(p).norm_l2();
+        if schur_norm > 0.0 {
+            scale = scale.min(whole / schur_norm);
+        }
+    }
+    let mut f1 = b1;
+    let mut iterations = 0;
+    if scale.is_finite() {
+        let options = GmresOptions {
+            tolerance: tolerance * scale,
+            ..GmresOptions::default()
+        };
+        iterations = gmres(&schur, &Identity, schur_rhs.as_ref(), f1.as_mut(), &options)?.iterations;
+    }
+    let mut coupled = Mat::<f64>::zeros(n3, count);
+    schur.coupling(0, &all, f1.as_ref(), coupled.as_mut());
+    let f0 = &b0 - &coupled;
+    let densities = (0..count)
+        .map(|p| [f0.subcols(p, 1).to_owned(), f1.subcols(p, 1).to_owned()])
+        .collect();
+    Ok((densities, iterations))
 }
