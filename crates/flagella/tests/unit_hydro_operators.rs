@@ -140,6 +140,54 @@ mod pair {
         }
     }
 
+    /// The phases solved in lockstep each converge to their own tolerance: a system whose
+    /// Schur right-hand side is mostly coupling (its second flagellum's drive 1000 times
+    /// weaker) solved beside the opposite one gives what it gives alone, to rounding, at a
+    /// loose 1e-6 where a stopping rule shared by the batch would move it by far more.
+    #[test]
+    fn a_phase_solved_in_a_batch_equals_it_solved_alone() {
+        let solver = PairSolver::in_glycerin(&Helix::paper_table1(), 0.022).unwrap();
+        let base = solver.base();
+        let lu = flagella::hydro::linear::LuFactor::new(
+            assemble_block(&base.nodes, base, solver.epsilon()),
+            Par::Seq,
+        )
+        .unwrap();
+        let phase = [0.4, -0.9];
+        let (f0, _) = solver.flagellum(0, phase[0]);
+        let (f1, _) = solver.flagellum(1, phase[1]);
+        let c01 = assemble_block(&f0.nodes, &f1, solver.epsilon());
+        let c10 = assemble_block(&f1.nodes, &f0, solver.epsilon());
+        let n3 = 3 * solver.nodes();
+        let operator = || operator::PairOperator {
+            n3,
+            rotation: [phase_rotation(1.0, phase[0]), phase_rotation(1.0, phase[1])],
+            c01: c01.as_ref(),
+            c10: c10.as_ref(),
+        };
+        let drive = |scale: f64, seed: usize| {
+            Mat::from_fn(n3, 1, |i, _| scale * (((i * 37 + seed) % 11) as f64 - 5.0))
+        };
+        // Mostly coupling on the Schur side (`|b| / |b_1 - K_10 b_0|` large) beside the
+        // opposite (the ratio near 1): a rule shared by the batch would tighten the first.
+        let even = [drive(1.0, 0), drive(1e-3, 3)];
+        let lopsided = [drive(1e-3, 5), drive(1.0, 7)];
+        let tolerance = 1e-6;
+        let (alone, _) =
+            operator::solve_phases(&lu, &[operator()], std::slice::from_ref(&even), tolerance).unwrap();
+        let (together, _) = operator::solve_phases(
+            &lu,
+            &[operator(), operator()],
+            &[even.clone(), lopsided],
+            tolerance,
+        )
+        .unwrap();
+        for j in 0..2 {
+            let difference = (&alone[0][j] - &together[0][j]).norm_l2() / alone[0][j].norm_l2();
+            assert!(difference <= 1e-13, "flagellum {j}: {difference:e}");
+        }
+    }
+
     #[test]
     fn operator_matches_the_assembled_matrix() {
         let helix = Helix {

@@ -106,13 +106,39 @@ pub fn gmres(
     operator: &dyn LinearOperator,
     preconditioner: &dyn Preconditioner,
     b: MatRef<'_, f64>,
+    x: MatMut<'_, f64>,
+    options: &GmresOptions,
+) -> Result<GmresStats> {
+    gmres_relative_to(operator, preconditioner, b, x, options, None)
+}
+
+/// [`gmres`] with the tolerance of column `j` relative to `reference[j]` instead of
+/// `|b_j|` (a system reduced from a larger one, whose residual is measured against the
+/// larger right-hand side; the residuals in the stats are relative to it too). `None`:
+/// relative to `|b_j|`.
+pub fn gmres_relative_to(
+    operator: &dyn LinearOperator,
+    preconditioner: &dyn Preconditioner,
+    b: MatRef<'_, f64>,
     mut x: MatMut<'_, f64>,
     options: &GmresOptions,
+    reference: Option<&[f64]>,
 ) -> Result<GmresStats> {
     let n = operator.dim();
     let columns = b.ncols();
     let restart = options.restart.clamp(1, n.max(1));
-    let b_norm: Vec<f64> = (0..columns).map(|j| norm(b.subcols(j, 1))).collect();
+    let rhs_norm: Vec<f64> = (0..columns).map(|j| norm(b.subcols(j, 1))).collect();
+    // Zero right-hand sides have the zero solution; the others converge relative to `scale`.
+    let b_norm: Vec<f64> = match reference {
+        Some(r) => (0..columns)
+            .map(|j| match (rhs_norm[j] > 0.0, r[j] > 0.0) {
+                (true, true) => r[j],
+                (true, false) => rhs_norm[j],
+                (false, _) => 0.0,
+            })
+            .collect(),
+        None => rhs_norm,
+    };
     let mut stats = GmresStats::default();
     let mut iterations = vec![0usize; columns];
     // From a zero guess the residual is `b` itself: no product needed.

@@ -340,7 +340,8 @@ impl PairSolver {
     /// `T_y(s) = T_y(-s - pi)` and the thrusts swap with a sign, `F_1(s) = -F_2(-s - pi)`:
     /// only the samples of one half need a solve (5 of 8), the others follow exactly.
     /// Through the factorised self block the phases are solved together
-    /// ([`operator::solve_phases`]: the cross blocks of every phase held at once).
+    /// ([`operator::solve_phases`]: the cross blocks of every phase held at once, or of as
+    /// many as the memory limit allows).
     pub fn pair_loads(&self, signs: [f64; 2], samples: usize, tolerance: f64) -> Result<PairLoads> {
         let counter = signs[0] == -signs[1] && samples % 2 == 0;
         // The samples solved, and the partner each one's loads also give.
@@ -366,37 +367,45 @@ impl PairSolver {
         };
         let (densities, filaments, iterations) = match &self.method {
             PairMethod::SelfBlock(lu) => {
+                // As many phases at once as their cross blocks fit in memory (each phase
+                // converges to its own tolerance, so the batches do not change the result).
                 let n3 = 3 * self.base.node_count();
+                let per_phase = 2.0 * 8.0 * (n3 as f64).powi(2);
+                let limit = crate::limits::memory_limit();
                 crate::limits::require_memory(
-                    &format!(
-                        "the cross blocks of {} pair phases of {n3} unknowns each",
-                        solved.len()
-                    ),
-                    (2 * solved.len()) as f64 * 8.0 * (n3 as f64).powi(2),
-                    crate::limits::memory_limit(),
+                    &format!("the cross blocks of a pair phase of {n3} unknowns per flagellum"),
+                    per_phase,
+                    limit,
                     "discretization.segment_length",
                     "use longer segments",
                 )?;
-                let mut buffers = vec![[Vec::new(), Vec::new()]; solved.len()];
-                let mut rhs = Vec::with_capacity(solved.len());
+                let batch = ((limit / per_phase).floor() as usize).clamp(1, solved.len().max(1));
+                let mut densities = Vec::with_capacity(solved.len());
                 let mut filaments = Vec::with_capacity(solved.len());
-                let mut rotations = Vec::with_capacity(solved.len());
-                for (&(m, _), buffer) in solved.iter().zip(buffers.iter_mut()) {
-                    let (b, f, r) = self.phase_system(phase_of(m), signs, buffer);
-                    rhs.push(b);
-                    filaments.push(f);
-                    rotations.push(r);
+                let mut iterations = 0;
+                let mut buffers = vec![[Vec::new(), Vec::new()]; batch];
+                for chunk in solved.chunks(batch) {
+                    let mut rhs = Vec::with_capacity(chunk.len());
+                    let mut rotations = Vec::with_capacity(chunk.len());
+                    for (&(m, _), buffer) in chunk.iter().zip(buffers.iter_mut()) {
+                        let (b, f, r) = self.phase_system(phase_of(m), signs, buffer);
+                        rhs.push(b);
+                        filaments.push(f);
+                        rotations.push(r);
+                    }
+                    let operators: Vec<PairOperator> = rotations
+                        .into_iter()
+                        .zip(&buffers)
+                        .map(|(r, b)| self.operator(r, b))
+                        .collect();
+                    let (solutions, used) = operator::solve_phases(lu, &operators, &rhs, tolerance)?;
+                    iterations = iterations.max(used);
+                    densities.extend(
+                        solutions
+                            .iter()
+                            .map(|[f0, f1]| [split_nodes(f0), split_nodes(f1)]),
+                    );
                 }
-                let operators: Vec<PairOperator> = rotations
-                    .into_iter()
-                    .zip(&buffers)
-                    .map(|(r, b)| self.operator(r, b))
-                    .collect();
-                let (solutions, iterations) = operator::solve_phases(lu, &operators, &rhs, tolerance)?;
-                let densities = solutions
-                    .iter()
-                    .map(|[f0, f1]| [split_nodes(f0), split_nodes(f1)])
-                    .collect::<Vec<_>>();
                 (densities, filaments, iterations)
             }
             PairMethod::Hierarchical => {

@@ -19,7 +19,7 @@
 //! tolerance keeps its meaning, relative to `|[b_0; b_1]|`.
 
 use super::rotate_nodes;
-use crate::hydro::krylov::{gmres, GmresOptions, Identity, LinearOperator};
+use crate::hydro::krylov::{gmres_relative_to, GmresOptions, Identity, LinearOperator};
 use crate::hydro::linear::LuFactor;
 use crate::{Mat3, Result};
 use faer::linalg::matmul::matmul;
@@ -108,7 +108,8 @@ impl LinearOperator for SchurComplements<'_, '_> {
 /// flagellum `j`'s node velocities in phase `p`. GMRES (restarted every 60 iterations;
 /// [`crate::hydro::krylov`]) on the Schur complements (module docs), every phase its own
 /// Krylov space but all in lockstep, from the non-interacting solution, each to relative
-/// residual `tolerance` of its whole block-preconditioned system. Returns the densities of
+/// residual `tolerance` of its whole block-preconditioned system (so a phase's result does
+/// not depend on the others in the batch). Returns the densities of
 /// each phase and the most GMRES iterations any phase needed.
 pub fn solve_phases(
     self_block: &LuFactor,
@@ -132,26 +133,24 @@ pub fn solve_phases(
     let mut schur_rhs = Mat::<f64>::zeros(n3, count);
     schur.coupling(1, &all, b0.as_ref(), schur_rhs.as_mut());
     schur_rhs = &b1 - &schur_rhs;
-    // Per-phase GMRES tolerance relative to the Schur right-hand side: the same residual
-    // relative to the whole system's `|[b_0; b_1]|`. One call per phase would allow this;
-    // in lockstep the tightest ratio serves all (a phase converged beyond its tolerance).
-    let mut scale = f64::INFINITY;
-    for p in 0..count {
-        let whole = b0.col(p).norm_l2().hypot(b1.col(p).norm_l2());
-        let schur_norm = schur_rhs.col(p).norm_l2();
-        if schur_norm > 0.0 {
-            scale = scale.min(whole / schur_norm);
-        }
-    }
+    // Each phase's residual relative to its whole system's `|[b_0; b_1]|`.
+    let whole: Vec<f64> = (0..count)
+        .map(|p| b0.col(p).norm_l2().hypot(b1.col(p).norm_l2()))
+        .collect();
+    let options = GmresOptions {
+        tolerance,
+        ..GmresOptions::default()
+    };
     let mut f1 = b1;
-    let mut iterations = 0;
-    if scale.is_finite() {
-        let options = GmresOptions {
-            tolerance: tolerance * scale,
-            ..GmresOptions::default()
-        };
-        iterations = gmres(&schur, &Identity, schur_rhs.as_ref(), f1.as_mut(), &options)?.iterations;
-    }
+    let iterations = gmres_relative_to(
+        &schur,
+        &Identity,
+        schur_rhs.as_ref(),
+        f1.as_mut(),
+        &options,
+        Some(&whole),
+    )?
+    .iterations;
     let mut coupled = Mat::<f64>::zeros(n3, count);
     schur.coupling(0, &all, f1.as_ref(), coupled.as_mut());
     let f0 = &b0 - &coupled;
