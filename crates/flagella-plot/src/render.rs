@@ -1,5 +1,10 @@
 //! The rendering driver: checks the figure size, creates the output directory and draws a
 //! figure once per backend, into `<stem>.png` (bitmap) and `<stem>.svg`.
+//!
+//! The bitmap is drawn into an RGB buffer and encoded here with the `png` crate, with the
+//! settings plotters' own encoder (through `image`) used: fast compression, adaptive
+//! filtering starting from `Sub`. The files are byte for byte the ones `image` wrote, without
+//! compiling `image` and its JPEG and BMP codecs.
 
 use std::path::Path;
 
@@ -40,11 +45,15 @@ pub(crate) fn render(stem: &Path, size: (u32, u32), figure: &impl Figure) -> Res
     }
     let (png, svg) = output_paths(stem);
     {
-        let root = BitMapBackend::new(&png, size).into_drawing_area();
-        figure.draw(&root).map_err(|e| e.at(&png))?;
-        root.present().map_err(|e| PlotError::Write {
+        let mut pixels = vec![0u8; 3 * size.0 as usize * size.1 as usize];
+        {
+            let root = BitMapBackend::with_buffer(&mut pixels, size).into_drawing_area();
+            figure.draw(&root).map_err(|e| e.at(&png))?;
+            root.present().map_err(|e| DrawError::from(e).at(&png))?;
+        }
+        write_png(&png, size, &pixels).map_err(|message| PlotError::Write {
             path: png.clone(),
-            message: e.to_string(),
+            message,
         })?;
     }
     {
@@ -56,6 +65,20 @@ pub(crate) fn render(stem: &Path, size: (u32, u32), figure: &impl Figure) -> Res
         })?;
     }
     Ok(())
+}
+
+/// Writes the RGB `pixels` of a `size` image to `path` as an 8-bit RGB PNG.
+fn write_png(path: &Path, size: (u32, u32), pixels: &[u8]) -> Result<(), String> {
+    let file = std::fs::File::create(path).map_err(|e| e.to_string())?;
+    let mut encoder = png::Encoder::new(std::io::BufWriter::new(file), size.0, size.1);
+    encoder.set_color(png::ColorType::Rgb);
+    encoder.set_depth(png::BitDepth::Eight);
+    encoder.set_compression(png::Compression::Fast);
+    encoder.set_filter(png::FilterType::Sub);
+    encoder.set_adaptive_filter(png::AdaptiveFilterType::Adaptive);
+    let mut writer = encoder.write_header().map_err(|e| e.to_string())?;
+    writer.write_image_data(pixels).map_err(|e| e.to_string())?;
+    writer.finish().map_err(|e| e.to_string())
 }
 
 #[cfg(test)]
