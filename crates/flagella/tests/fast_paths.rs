@@ -1,7 +1,7 @@
 //! The fast paths equal the direct dense solve: the pair solver (self block a rotated
-//! constant, factorised once; cross blocks per phase; block-preconditioned BiCGSTAB) gives
-//! the same force densities as assembling and LU-factorising the whole system, to 1e-8
-//! relative (the Krylov tolerance is 1e-12; the rotation of the self block is exact up to
+//! constant, factorised once; cross blocks per phase; GMRES on the Schur complement of the
+//! block-preconditioned pair) gives the same force densities as assembling and
+//! LU-factorising the whole system, to 1e-8 relative (the Krylov tolerance is 1e-12; the rotation of the self block is exact up to
 //! rounding).
 
 use flagella::body::FlagellumDesign;
@@ -70,7 +70,7 @@ fn pair_solver_equals_the_direct_solve() {
             let f_direct = totals::total_force(&direct_filaments[j], &direct[j]);
             assert!((f_fast - f_direct).norm() < 1e-8 * f_direct.norm());
         }
-        eprintln!("phase {phase:?}: {iterations} Gauss-Seidel sweeps");
+        eprintln!("phase {phase:?}: {iterations} GMRES iterations");
     }
     // The isolated flagellum's thrust equals the single-helix direct solve.
     let f = Shape::Helix(design.helix(Vec3::zeros(), 0.0))
