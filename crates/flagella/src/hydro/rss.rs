@@ -29,14 +29,21 @@ pub fn node_offsets(filaments: &[Filament]) -> Vec<usize> {
 /// velocities at `targets` (`3 targets x 3 source nodes`), `epsilon[k]` the regularization
 /// of segment `k` of `source`.
 pub fn assemble_block(targets: &[Vec3], source: &Filament, epsilon: &[f64]) -> Mat<f64> {
-    let mut data = Vec::new();
-    let (rows, cols) = assemble_block_into(&mut data, targets, source, epsilon);
-    Mat::from_fn(rows, cols, |i, j| data[j * rows + i])
+    let mut block = Mat::zeros(3 * targets.len(), 3 * source.node_count());
+    write_node_columns(
+        block.as_mut(),
+        0..source.node_count(),
+        source,
+        epsilon,
+        &Targets::new(targets),
+    );
+    block
 }
 
-/// [`assemble_block`] into a reusable column-major buffer (resized and zeroed). Returns
-/// `(rows, cols)`; view the result with `faer::MatRef::from_column_major_slice(data, rows,
-/// cols)`. The segment blocks come from the batched SIMD kernel ([`batch::segment_blocks`]).
+/// [`assemble_block`] into a reusable column-major buffer (resized when its size differs;
+/// every entry is overwritten). Returns `(rows, cols)`; view the result with
+/// `faer::MatRef::from_column_major_slice(data, rows, cols)`. The segment blocks come from the
+/// batched SIMD kernel ([`batch::segment_blocks`]).
 pub fn assemble_block_into(
     data: &mut Vec<f64>,
     targets: &[Vec3],
@@ -45,24 +52,86 @@ pub fn assemble_block_into(
 ) -> (usize, usize) {
     let rows = 3 * targets.len();
     let cols = 3 * source.node_count();
-    data.clear();
-    data.resize(rows * cols, 0.0);
-    let batch = Targets::new(targets);
-    let mut entries = BlockEntries::default();
-    for k in 0..source.segment_count() {
-        batch::segment_blocks(
-            &batch,
-            &source.nodes[k],
-            &source.nodes[k + 1],
-            epsilon[k],
-            &mut entries,
-        );
-        for j in 0..3 {
-            add_block_column(&mut data[(3 * k + j) * rows..][..rows], j, &entries.a1);
-            add_block_column(&mut data[(3 * k + 3 + j) * rows..][..rows], j, &entries.a2);
-        }
+    if data.len() != rows * cols {
+        // A fresh allocation comes zeroed from the allocator (no pass over the memory); the
+        // columns below overwrite every entry either way.
+        *data = vec![0.0; rows * cols];
     }
+    let block = MatMut::from_column_major_slice_mut(data.as_mut_slice(), rows, cols);
+    write_node_columns(
+        block,
+        0..source.node_count(),
+        source,
+        epsilon,
+        &Targets::new(targets),
+    );
     (rows, cols)
+}
+
+/// Writes the columns of the nodes `nodes` of `source` (local node indices; `block` holds
+/// their `3 |nodes|` columns, one column-major slice each) for the velocities at `targets`:
+/// node `k`'s columns are `A1` of segment `k` plus `A2` of segment `k - 1` (the ends have
+/// one of the two). Each column is written once, from the kernel's buffers, with no pass to
+/// zero or accumulate into the matrix; a segment whose two nodes lie in different calls is
+/// evaluated by both, with identical results.
+fn write_node_columns(
+    mut block: MatMut<'_, f64>,
+    nodes: Range<usize>,
+    source: &Filament,
+    epsilon: &[f64],
+    targets: &Targets,
+) {
+    let segments = source.segment_count();
+    let evaluate = |k: usize, out: &mut BlockEntries| {
+        batch::segment_blocks(targets, &source.nodes[k], &source.nodes[k + 1], epsilon[k], out);
+    };
+    // `previous` holds segment `k - 1` when node `k` is written, `current` segment `k`.
+    let mut previous = BlockEntries::default();
+    let mut current = BlockEntries::default();
+    if nodes.start > 0 {
+        evaluate(nodes.start - 1, &mut previous);
+    }
+    for k in nodes.clone() {
+        let after = k < segments;
+        if after {
+            evaluate(k, &mut current);
+        }
+        for j in 0..3 {
+            let column = block.as_mut().col_mut(3 * (k - nodes.start) + j);
+            let Some(column) = column.try_as_col_major_mut() else {
+                unreachable!("a column of a column-major block is contiguous");
+            };
+            let column = column.as_slice_mut();
+            match (k > 0, after) {
+                (true, true) => write_block_column_sum(column, j, &current.a1, &previous.a2),
+                (false, true) => write_block_column(column, j, &current.a1),
+                (true, false) => write_block_column(column, j, &previous.a2),
+                (false, false) => column.fill(0.0),
+            }
+        }
+        std::mem::swap(&mut previous, &mut current);
+    }
+}
+
+/// Writes column `j` of the symmetric 3x3 blocks `entries` (one block per target, entries by
+/// [`batch::entry`]) into `column` (three rows per target).
+fn write_block_column(column: &mut [f64], j: usize, entries: &[Vec<f64>; 6]) {
+    let [e0, e1, e2] = [batch::entry(0, j), batch::entry(1, j), batch::entry(2, j)];
+    for (m, node_rows) in column.chunks_exact_mut(3).enumerate() {
+        node_rows[0] = entries[e0][m];
+        node_rows[1] = entries[e1][m];
+        node_rows[2] = entries[e2][m];
+    }
+}
+
+/// Writes column `j` of the sum of the blocks `first` and `second` into `column`.
+fn write_block_column_sum(column: &mut [f64], j: usize, first: &[Vec<f64>; 6], second: &[Vec<f64>; 6]) {
+    let [e0, e1, e2] = [batch::entry(0, j), batch::entry(1, j), batch::entry(2, j)];
+    for (m, node_rows) in column.chunks_exact_mut(3).enumerate() {
+        node_rows[0] = first[e0][m] + second[e0][m];
+        node_rows[1] = first[e1][m] + second[e1][m];
+        node_rows[2] = first[e2][m] + second[e2][m];
+    }
 }
 
 /// Adds column `j` of the symmetric 3x3 blocks `entries` (one block per target, entries by
@@ -118,36 +187,30 @@ pub fn assemble(filaments: &[Filament], epsilon: &[Vec<f64>]) -> Mat<f64> {
 
 /// The columns of the nodes `range` (global node indices) of `A` into `block`.
 fn assemble_columns(
-    block: MatMut<'_, f64>,
+    mut block: MatMut<'_, f64>,
     range: Range<usize>,
     filaments: &[Filament],
     offsets: &[usize],
     epsilon: &[Vec<f64>],
     targets: &Targets,
 ) {
-    let Some(mut block) = block.try_as_col_major_mut() else {
-        unreachable!("a column block of an owned matrix is contiguous in its columns");
-    };
-    let mut entries = BlockEntries::default();
     for (fi, filament) in filaments.iter().enumerate() {
         let offset = offsets[fi];
-        // Segments `k` whose first node `offset + k` or second node lies in the range.
-        let first = range.start.saturating_sub(1).max(offset) - offset;
-        let last = range
-            .end
-            .min(offset + filament.segment_count())
-            .saturating_sub(offset);
-        for k in first..last {
-            let (start, end) = (&filament.nodes[k], &filament.nodes[k + 1]);
-            batch::segment_blocks(targets, start, end, epsilon[fi][k], &mut entries);
-            for (node, blocks) in [(offset + k, &entries.a1), (offset + k + 1, &entries.a2)] {
-                if range.contains(&node) {
-                    for j in 0..3 {
-                        let column = block.as_mut().col_mut(3 * (node - range.start) + j);
-                        add_block_column(column.as_slice_mut(), j, blocks);
-                    }
-                }
-            }
+        // This filament's nodes within the range, as local indices.
+        let first = range.start.max(offset);
+        let last = range.end.min(offsets[fi + 1]);
+        if first >= last {
+            continue;
         }
+        let columns = block
+            .as_mut()
+            .subcols_mut(3 * (first - range.start), 3 * (last - first));
+        write_node_columns(
+            columns,
+            first - offset..last - offset,
+            filament,
+            &epsilon[fi],
+            targets,
+        );
     }
 }
