@@ -91,6 +91,13 @@ fn parse_args() -> Result<(Vec<usize>, SolverChoice, usize, usize), String> {
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let (sizes, solver, threads, repeats) = parse_args()?;
     let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build()?;
+    // The factorisations use the threads asked for (faer's parallel LU, bit-identical to the
+    // sequential one).
+    let par = if threads > 1 {
+        faer::Par::rayon(threads)
+    } else {
+        faer::Par::Seq
+    };
     for total in sizes {
         let per_helix = total / 2;
         let centers = [-SPACING / 2.0, SPACING / 2.0];
@@ -127,7 +134,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         for _ in 0..repeats {
             let (elapsed, record) = pool.install(|| -> flagella::Result<(f64, serde_json::Value)> {
                 let start = Instant::now();
-                let system = HydroSystem::new(&model, &filaments, 1.0, faer::Par::Seq)?;
+                let system = HydroSystem::new(&model, &filaments, 1.0, par)?;
                 let density = system.force_densities(&velocities)?;
                 let elapsed = start.elapsed().as_secs_f64();
                 let axis_point = Vec3::new(centers[0], 0.0, 0.0);

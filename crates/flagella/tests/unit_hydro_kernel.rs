@@ -358,6 +358,65 @@ mod linear {
         assert!((c - n as f64).abs() < 1e-9 * n as f64, "{c}");
     }
 
+    /// faer's LU on two threads (its parallel row swaps from `128 x 128` trailing entries,
+    /// its matrix products split over output tiles from `4096` multiply-adds) gives the
+    /// factors of the sequential LU bit for bit: `Par::rayon` may serve the factorisations
+    /// without making results depend on the thread count. `n = 1000`: the recursive LU splits
+    /// down to 16 columns, so every level of it runs in parallel. The solves are sequential
+    /// either way (with faer's parallel solves the single-column solve differs in the last
+    /// bits: its matrix-vector product splits the inner sum over the threads).
+    #[test]
+    fn parallel_lu_is_bit_identical_to_sequential() {
+        let n = 1000;
+        // Uniform pseudo-random entries in [-1, 1] (a 64-bit LCG): nonsymmetric, pivoting on
+        // every column, condition about n.
+        let mut state = 0x9e37_79b9_7f4a_7c15_u64;
+        let mut entries = (0..n * n).map(|_| {
+            state = state
+                .wrapping_mul(6_364_136_223_846_793_005)
+                .wrapping_add(1_442_695_040_888_963_407);
+            (state >> 11) as f64 / (1u64 << 52) as f64 - 1.0
+        });
+        let mut a = Mat::<f64>::zeros(n, n);
+        for j in 0..n {
+            for i in 0..n {
+                a[(i, j)] = entries.next().unwrap();
+            }
+        }
+        let b = Mat::from_fn(n, 3, |i, j| ((i * (j + 2)) as f64 * 0.013).cos());
+        let pool = rayon::ThreadPoolBuilder::new().num_threads(2).build().unwrap();
+        let solve = |par: Par| {
+            pool.install(|| {
+                let lu = LuFactor::new(a.clone(), par).unwrap();
+                let mut x = b.clone();
+                lu.solve_in_place(x.as_mut());
+                let mut xt = b.clone();
+                lu.solve_transpose_in_place(xt.as_mut());
+                let single = lu.solve_vec(&(0..n).map(|i| b[(i, 0)]).collect::<Vec<_>>());
+                (x, xt, single, lu.condition_estimate())
+            })
+        };
+        let (x1, xt1, s1, c1) = solve(Par::Seq);
+        let (x2, xt2, s2, c2) = solve(Par::rayon(2));
+        let bits = |m: &Mat<f64>| -> Vec<u64> {
+            (0..m.ncols())
+                .flat_map(|j| (0..m.nrows()).map(move |i| (i, j)))
+                .map(|(i, j)| m[(i, j)].to_bits())
+                .collect()
+        };
+        assert!(bits(&x1) == bits(&x2), "A x = b differs on two threads");
+        assert!(bits(&xt1) == bits(&xt2), "A^T x = b differs on two threads");
+        assert!(
+            s1.iter().zip(&s2).all(|(p, q)| p.to_bits() == q.to_bits()),
+            "one column differs"
+        );
+        assert_eq!(c1.to_bits(), c2.to_bits());
+        // And it solved the system: backward stable, the residual of order `n eps |A| |x|`
+        // (`|x|` about 17 here; measured 7e-12 of `|b|`).
+        let residual = (&(&a * &x1) - &b).norm_max() / b.norm_max();
+        assert!(residual < 100.0 * n as f64 * f64::EPSILON, "{residual:e}");
+    }
+
     #[test]
     fn singular_matrix_is_an_error() {
         let a = Mat::<f64>::zeros(3, 3);

@@ -175,7 +175,7 @@ mod precondition {
 
     use flagella::hydro::krylov::Preconditioner;
 
-    use faer::Mat;
+    use faer::{Mat, Par};
 
     use flagella::hydro::precondition::*;
 
@@ -229,7 +229,7 @@ mod precondition {
         let ranges = vec![0..n / 2, n / 2..n];
         let separate = BlockJacobi::from_dense(&a, &ranges).unwrap();
         let own = a.as_ref().submatrix(0, 0, n / 2, n / 2).to_owned();
-        let shared = BlockJacobi::shared(ranges, vec![own], found.clone()).unwrap();
+        let shared = BlockJacobi::shared(ranges, vec![own], found.clone(), Par::Seq).unwrap();
         assert_eq!((shared.blocks(), shared.factorisations()), (2, 1));
         let b = Mat::from_fn(n, 2, |i, j| ((i * (j + 1)) as f64 * 0.31).cos());
         let (mut x1, mut x2) = (b.clone(), b.clone());

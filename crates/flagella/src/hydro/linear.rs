@@ -1,8 +1,11 @@
 //! Dense LU with partial pivoting (faer) and a 1-norm condition estimate.
 //!
 //! The RSS matrix is not symmetric, so LU with partial pivoting is the right factorisation
-//! (never LDLT or Cholesky, docs/model.md section 2). The parallelism is passed in explicitly
-//! (`faer::Par::Seq` inside parallel sweeps) so results never depend on the thread count.
+//! (never LDLT or Cholesky, docs/model.md section 2). The factorisation's parallelism is
+//! passed in explicitly (`faer::Par::Seq` inside parallel sweeps); faer's parallel LU splits
+//! only its matrix products' output tiles and its row swaps, so its factors are bit-identical
+//! on any number of threads. The triangular solves are always sequential: faer's parallel
+//! matrix-vector product splits the inner sum, and its result would depend on the thread count.
 //! The condition number is estimated with Hager's method as refined by Higham (1988,
 //! LAPACK `dlacon`): a few solves with `A` and `A^T`, `O(n^2)` each.
 
@@ -19,12 +22,12 @@ pub struct LuFactor {
     lu: Mat<f64>,
     perm: Vec<usize>,
     perm_inv: Vec<usize>,
-    par: Par,
     norm_1: f64,
 }
 
 impl LuFactor {
-    /// Factorises the square matrix `a` (consumed) with the given parallelism.
+    /// Factorises the square matrix `a` (consumed) with the given parallelism (the factors do
+    /// not depend on it).
     pub fn new(mut a: Mat<f64>, par: Par) -> Result<Self> {
         let n = a.nrows();
         assert_eq!(n, a.ncols(), "LU needs a square matrix");
@@ -57,7 +60,6 @@ impl LuFactor {
             lu: a,
             perm,
             perm_inv,
-            par,
             norm_1,
         })
     }
@@ -81,9 +83,10 @@ impl LuFactor {
         self.solve_with(rhs, true);
     }
 
-    /// The triangular solves with `P A = L U` (or its transpose) in faer's scratch space.
+    /// The triangular solves with `P A = L U` (or its transpose) in faer's scratch space,
+    /// sequentially (module documentation).
     fn solve_with(&self, rhs: MatMut<'_, f64>, transpose: bool) {
-        let (n, k, par) = (self.dim(), rhs.ncols(), self.par);
+        let (n, k, par) = (self.dim(), rhs.ncols(), Par::Seq);
         let scratch = if transpose {
             solve::solve_transpose_in_place_scratch::<usize, f64>(n, k, par)
         } else {

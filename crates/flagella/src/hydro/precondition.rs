@@ -9,7 +9,9 @@
 //! solution is kept (restricted additive Schwarz, Cai & Sarkis 1999; `stretch`). Congruent filaments (`congruence`) share one factorisation: a block
 //! `A_jj = Q_blk A_ii Q_blk^T` is solved as `Q_blk A_ii^-1 Q_blk^T b`, all the blocks of one
 //! factor in one multi-column solve. The factors are solved in parallel, each sequentially,
-//! so the result does not depend on the thread count.
+//! and factorised in parallel, block by block or (fewer blocks than threads) each by faer's
+//! parallel LU, whose factors are bit-identical to the sequential ones: the result does not
+//! depend on the thread count.
 
 use super::congruence::rotate_nodes;
 use super::krylov::Preconditioner;
@@ -43,36 +45,25 @@ pub struct BlockJacobi {
 
 impl BlockJacobi {
     /// Factorises `blocks` (one square matrix per consecutive range of unknowns, in order), in
-    /// parallel.
-    pub fn new(blocks: Vec<(Range<usize>, Mat<f64>)>) -> Result<Self> {
-        let factored: Vec<Result<(Range<usize>, LuFactor)>> = blocks
-            .into_par_iter()
-            .map(|(range, block)| Ok((range, LuFactor::new(block, Par::Seq)?)))
-            .collect();
-        let mut ranges = Vec::with_capacity(factored.len());
-        let mut factors = Vec::with_capacity(factored.len());
-        for item in factored {
-            let (range, factor) = item?;
-            ranges.push(range);
-            factors.push(factor);
-        }
+    /// parallel ([`factorise`]).
+    pub fn new(blocks: Vec<(Range<usize>, Mat<f64>)>, par: Par) -> Result<Self> {
+        let (ranges, blocks): (Vec<_>, Vec<_>) = blocks.into_iter().unzip();
+        let factors = factorise(blocks, par)?;
         let uses = (0..factors.len()).map(|f| (f, None)).collect();
         Ok(Self::assembled(ranges, factors, uses))
     }
 
     /// Blocks that share factorisations: `blocks` are the distinct blocks (factorised in
-    /// parallel), and range `k` of `ranges` has the block `Q_blk blocks[f] Q_blk^T` for
-    /// `uses[k] = (f, Some(Q))` (`None`: `blocks[f]` itself).
+    /// parallel, [`factorise`]), and range `k` of `ranges` has the block
+    /// `Q_blk blocks[f] Q_blk^T` for `uses[k] = (f, Some(Q))` (`None`: `blocks[f]` itself).
     pub fn shared(
         ranges: Vec<Range<usize>>,
         blocks: Vec<Mat<f64>>,
         uses: Vec<(usize, Option<Mat3>)>,
+        par: Par,
     ) -> Result<Self> {
         assert_eq!(ranges.len(), uses.len(), "one use per range");
-        let factors = blocks
-            .into_par_iter()
-            .map(|block| LuFactor::new(block, Par::Seq))
-            .collect::<Result<Vec<_>>>()?;
+        let factors = factorise(blocks, par)?;
         Ok(Self::assembled(ranges, factors, uses))
     }
 
@@ -114,7 +105,8 @@ impl BlockJacobi {
         self
     }
 
-    /// The diagonal blocks of a dense matrix `a` over the given consecutive ranges.
+    /// The diagonal blocks of a dense matrix `a` over the given consecutive ranges, factorised
+    /// block by block in parallel.
     pub fn from_dense(a: &Mat<f64>, ranges: &[Range<usize>]) -> Result<Self> {
         let blocks = ranges
             .iter()
@@ -127,7 +119,7 @@ impl BlockJacobi {
                 )
             })
             .collect();
-        Self::new(blocks)
+        Self::new(blocks, Par::Seq)
     }
 
     /// Number of blocks.
@@ -195,6 +187,25 @@ impl BlockJacobi {
                     ));
             }
         }
+    }
+}
+
+/// LU factors of `blocks`, in order. As many blocks as the threads of `par` or more: one
+/// block per task of rayon's pool, each factorised sequentially. Fewer (one self block of two
+/// congruent helices): one after the other, each with faer's parallel LU over the threads of
+/// `par`, whose factors do not depend on the thread count (test
+/// `unit_hydro_kernel::linear::parallel_lu_is_bit_identical_to_sequential`).
+fn factorise(blocks: Vec<Mat<f64>>, par: Par) -> Result<Vec<LuFactor>> {
+    if blocks.len() < par.degree() {
+        blocks
+            .into_iter()
+            .map(|block| LuFactor::new(block, par))
+            .collect()
+    } else {
+        blocks
+            .into_par_iter()
+            .map(|block| LuFactor::new(block, Par::Seq))
+            .collect()
     }
 }
 

@@ -139,6 +139,7 @@ pub(super) fn iterative_solver(
     epsilon: &[Vec<f64>],
     offsets: &[usize],
     options: &RssOptions,
+    par: Par,
     timing: &mut HydroTiming,
 ) -> Result<Solver> {
     let start = Instant::now();
@@ -183,7 +184,7 @@ pub(super) fn iterative_solver(
             kept.push(3 * (offsets[fi] + s.kept.start)..3 * (offsets[fi] + s.kept.end));
         }
     }
-    let preconditioner = BlockJacobi::shared(ranges, distinct, uses)?.restricted_to(kept);
+    let preconditioner = BlockJacobi::shared(ranges, distinct, uses, par)?.restricted_to(kept);
     let condition = block_condition(&preconditioner, filaments, epsilon, options)?;
     timing.factor = solver::seconds_since(start);
     Ok(Solver::Krylov {
@@ -213,6 +214,7 @@ pub(super) fn fast_solver(
     filaments: &[Filament],
     epsilon: &[Vec<f64>],
     options: &RssOptions,
+    par: Par,
     timing: &mut HydroTiming,
 ) -> Result<Solver> {
     let start = Instant::now();
@@ -273,8 +275,8 @@ pub(super) fn fast_solver(
     timing.assemble = solver::seconds_since(start);
     let start = Instant::now();
     let preconditioner = match order {
-        Some(order) => BlockJacobi::new(blocks)?.with_permutation(order),
-        None => BlockJacobi::new(blocks)?,
+        Some(order) => BlockJacobi::new(blocks, par)?.with_permutation(order),
+        None => BlockJacobi::new(blocks, par)?,
     };
     let condition = block_condition(&preconditioner, filaments, epsilon, options)?;
     timing.factor = solver::seconds_since(start);

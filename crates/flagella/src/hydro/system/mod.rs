@@ -151,7 +151,9 @@ pub struct HydroSystem {
 
 impl HydroSystem {
     /// Prepares `model` for `filaments` in a fluid of the given viscosity (Pa s). `par` is the
-    /// parallelism of the dense factorisation (`Par::Seq` inside parallel sweeps).
+    /// parallelism of the LU factorisations (the dense matrix, or the preconditioner's blocks
+    /// when there are fewer of them than threads; `Par::Seq` inside parallel sweeps). The
+    /// result does not depend on it.
     pub fn new(model: &HydroModel, filaments: &[Filament], viscosity: f64, par: Par) -> Result<Self> {
         crate::error::require_positive("fluid.viscosity", viscosity)?;
         let offsets = rss::node_offsets(filaments);
@@ -168,9 +170,9 @@ impl HydroSystem {
                 match kind {
                     SolverKind::Dense => dense_solver(filaments, &epsilon, options, par, &mut timing)?,
                     SolverKind::Iterative => {
-                        iterative_solver(filaments, &epsilon, &offsets, options, &mut timing)?
+                        iterative_solver(filaments, &epsilon, &offsets, options, par, &mut timing)?
                     }
-                    SolverKind::Fast => fast_solver(filaments, &epsilon, options, &mut timing)?,
+                    SolverKind::Fast => fast_solver(filaments, &epsilon, options, par, &mut timing)?,
                 }
             }
             HydroModel::Rft(coefficients) => {
