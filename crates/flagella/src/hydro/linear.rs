@@ -2,10 +2,12 @@
 //!
 //! The RSS matrix is not symmetric, so LU with partial pivoting is the right factorisation
 //! (never LDLT or Cholesky, docs/model.md section 2). The factorisation's parallelism is
-//! passed in explicitly (`faer::Par::Seq` inside parallel sweeps); faer's parallel LU splits
-//! only its matrix products' output tiles and its row swaps, so its factors are bit-identical
-//! on any number of threads. The triangular solves are always sequential: faer's parallel
-//! matrix-vector product splits the inner sum, and its result would depend on the thread count.
+//! passed in explicitly (`faer::Par::Seq` inside parallel sweeps); faer's parallel LU (0.24)
+//! splits its matrix products by output tiles and its row swaps by columns, never an inner
+//! sum, so its factors are bit-identical on any number of threads (test
+//! `unit_hydro_kernel::linear::parallel_lu_is_bit_identical_to_sequential`). The triangular
+//! solves are always sequential: faer's parallel matrix-vector product splits the inner sum,
+//! and its result would depend on the thread count.
 //! The condition number is estimated with Hager's method as refined by Higham (1988,
 //! LAPACK `dlacon`): a few solves with `A` and `A^T`, `O(n^2)` each.
 
