@@ -70,6 +70,37 @@ mod pair {
         assert!(!solve(SolverChoice::Auto, 1e-8).0);
     }
 
+    /// One workspace carried from cell to cell (a longer helix, a shorter one, the longer
+    /// again) gives every cell's loads bit for bit as fresh buffers do, and keeps the memory
+    /// of the largest cell instead of allocating anew.
+    #[test]
+    fn a_reused_workspace_gives_the_loads_of_fresh_buffers() {
+        let paper = Helix::paper_table1();
+        let long = PairSolver::in_glycerin(
+            &Helix {
+                axial_length: 2.0 * paper.axial_length,
+                ..paper.clone()
+            },
+            0.022,
+        )
+        .unwrap();
+        let short = PairSolver::in_glycerin(&paper, 0.022).unwrap();
+        let mut workspace = PairWorkspace::default();
+        let mut held = Vec::new();
+        for solver in [&long, &short, &long] {
+            let fresh = solver.pair_loads([1.0, -1.0], 8, 1e-10).unwrap();
+            let reused = solver
+                .pair_loads_in([1.0, -1.0], 8, 1e-10, &mut workspace)
+                .unwrap();
+            assert_eq!(fresh, reused, "{} nodes", solver.nodes());
+            held.push(workspace.capacity_bytes());
+        }
+        // Five phases of two blocks of (3N)^2 numbers for the longer helix, kept throughout.
+        let n3 = 3 * long.nodes();
+        assert!(held[0] >= 5 * 2 * 8 * n3 * n3, "{held:?}");
+        assert!(held.iter().all(|&h| h == held[0]), "{held:?}");
+    }
+
     #[test]
     fn counter_rotation_solves_five_of_eight_phases() {
         let solver = PairSolver::in_glycerin(&Helix::paper_table1(), 0.022).unwrap();

@@ -5,7 +5,7 @@
 
 use crate::body::FlagellumDesign;
 use crate::geometry::Shape;
-use crate::hydro::pair::{PairLoads, PairSolver, MAP_TOLERANCE};
+use crate::hydro::pair::{PairLoads, PairSolver, PairWorkspace, MAP_TOLERANCE};
 use crate::hydro::{totals, HydroModel, HydroSystem};
 use crate::{FlagellaError, Result, Vec3};
 use faer::Par;
@@ -108,6 +108,30 @@ pub fn design_point(
     signs: [f64; 2],
     phase_samples: usize,
 ) -> Result<DesignPoint> {
+    design_point_in(
+        design,
+        spacing,
+        model,
+        viscosity,
+        segment_length,
+        signs,
+        phase_samples,
+        &mut PairWorkspace::default(),
+    )
+}
+
+/// [`design_point`] with the pair's cross blocks in `workspace` (reused from point to point
+/// of a map: [`PairWorkspace`]); the same results, bit for bit.
+pub fn design_point_in(
+    design: &FlagellumDesign,
+    spacing: f64,
+    model: &HydroModel,
+    viscosity: f64,
+    segment_length: f64,
+    signs: [f64; 2],
+    phase_samples: usize,
+    workspace: &mut PairWorkspace,
+) -> Result<DesignPoint> {
     let min_spacing = 2.0 * design.helix_radius + design.filament_radius;
     if spacing <= min_spacing {
         return Err(FlagellaError::invalid(
@@ -121,7 +145,7 @@ pub fn design_point(
             let solver = pair_solver(design, spacing, options, viscosity, segment_length)?;
             Ok(DesignPoint {
                 isolated_thrust: solver.isolated_thrust()?,
-                pair: solver.pair_loads(signs, phase_samples, MAP_TOLERANCE)?,
+                pair: solver.pair_loads_in(signs, phase_samples, MAP_TOLERANCE, workspace)?,
                 nodes: solver.nodes(),
             })
         }

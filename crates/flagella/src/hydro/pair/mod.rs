@@ -75,6 +75,28 @@ pub struct PairLoads {
     pub solves: usize,
 }
 
+/// Reusable memory for the cross blocks of [`PairSolver::pair_loads_in`]: a map evaluates
+/// many cells one after another on each worker, and buffers of `O(N^2)` allocated fresh for
+/// every cell are returned to the system and first-touched again (page faults) each time.
+/// One workspace per worker thread keeps them; it holds the capacity of the largest cell
+/// solved with it until it is dropped. The results never depend on the workspace.
+#[derive(Debug, Default)]
+pub struct PairWorkspace {
+    /// The two cross blocks (`C_01`, `C_10`, column-major) of each phase of a batch.
+    cross: Vec<[Vec<f64>; 2]>,
+}
+
+impl PairWorkspace {
+    /// Bytes held by the buffers (their capacity).
+    pub fn capacity_bytes(&self) -> usize {
+        self.cross
+            .iter()
+            .flatten()
+            .map(|b| b.capacity() * std::mem::size_of::<f64>())
+            .sum()
+    }
+}
+
 /// A factorised self block shared by both flagella of a pair.
 pub struct PairSolver {
     chirality: f64,
@@ -343,6 +365,18 @@ impl PairSolver {
     /// ([`operator::solve_phases`]: the cross blocks of every phase held at once, or of as
     /// many as the memory limit allows).
     pub fn pair_loads(&self, signs: [f64; 2], samples: usize, tolerance: f64) -> Result<PairLoads> {
+        self.pair_loads_in(signs, samples, tolerance, &mut PairWorkspace::default())
+    }
+
+    /// [`pair_loads`](Self::pair_loads) with the cross blocks assembled into `workspace`
+    /// (grown as needed, kept for the next call): the same results, bit for bit.
+    pub fn pair_loads_in(
+        &self,
+        signs: [f64; 2],
+        samples: usize,
+        tolerance: f64,
+        workspace: &mut PairWorkspace,
+    ) -> Result<PairLoads> {
         let counter = signs[0] == -signs[1] && samples % 2 == 0;
         // The samples solved, and the partner each one's loads also give.
         let mut covered = vec![false; samples];
@@ -383,7 +417,10 @@ impl PairSolver {
                 let mut densities = Vec::with_capacity(solved.len());
                 let mut filaments = Vec::with_capacity(solved.len());
                 let mut iterations = 0;
-                let mut buffers = vec![[Vec::new(), Vec::new()]; batch];
+                if workspace.cross.len() < batch {
+                    workspace.cross.resize_with(batch, Default::default);
+                }
+                let buffers = &mut workspace.cross[..batch];
                 for chunk in solved.chunks(batch) {
                     let mut rhs = Vec::with_capacity(chunk.len());
                     let mut rotations = Vec::with_capacity(chunk.len());
@@ -395,7 +432,7 @@ impl PairSolver {
                     }
                     let operators: Vec<PairOperator> = rotations
                         .into_iter()
-                        .zip(&buffers)
+                        .zip(buffers.iter())
                         .map(|(r, b)| self.operator(r, b))
                         .collect();
                     let (solutions, used) = operator::solve_phases(lu, &operators, &rhs, tolerance)?;

@@ -25,13 +25,14 @@
 use super::{column, logspace, normalised_design, outputs, pair_of, pair_section};
 use super::{thrust_scale, torque_scale, FigureContext, Grid, GridRunner};
 use crate::geometry::Shape;
-use crate::hydro::pair::MAP_TOLERANCE;
+use crate::hydro::pair::{PairWorkspace, MAP_TOLERANCE};
 use crate::io::table::{serialize_cell, serialize_count_cell};
 use crate::studies::design;
 use crate::studies::sweep::EvaluationOrder;
 use crate::{Result, Vec3};
 use serde::Serialize;
 use std::f64::consts::PI;
+use std::sync::{Mutex, PoisonError};
 
 mod summary;
 
@@ -146,10 +147,15 @@ pub fn fig5_maps(ctx: &FigureContext, grid: &MapGrid, torque: bool, runner: &Gri
             })
         })
         .collect();
+    // The pair's cross-block buffers, reused from cell to cell: one workspace per worker
+    // at a time (taken for a cell, given back after it), all freed with the maps.
+    let workspaces: Mutex<Vec<PairWorkspace>> = Mutex::new(Vec::new());
     let evaluate_torque = |config: &crate::config::RunConfig, samples: usize| {
         let (d, spacing) = pair_of(config)?;
+        let take = || workspaces.lock().unwrap_or_else(PoisonError::into_inner).pop();
+        let mut workspace = take().unwrap_or_default();
         // One factorisation serves the isolated thrust and the pair.
-        let point = design::design_point(
+        let point = design::design_point_in(
             &d,
             spacing,
             &ctx.model,
@@ -157,7 +163,13 @@ pub fn fig5_maps(ctx: &FigureContext, grid: &MapGrid, torque: bool, runner: &Gri
             ctx.segment_length,
             [1.0, -1.0],
             samples,
-        )?;
+            &mut workspace,
+        );
+        workspaces
+            .lock()
+            .unwrap_or_else(PoisonError::into_inner)
+            .push(workspace);
+        let point = point?;
         let s = torque_scale(&d, ctx.viscosity);
         Ok(outputs([
             ("F_bar", point.isolated_thrust / thrust_scale(&d, ctx.viscosity)),
