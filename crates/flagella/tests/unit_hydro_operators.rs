@@ -95,10 +95,106 @@ mod pair {
             assert_eq!(fresh, reused, "{} nodes", solver.nodes());
             held.push(workspace.capacity_bytes());
         }
-        // Five phases of two blocks of (3N)^2 numbers for the longer helix, kept throughout.
+        // Eight blocks of (3N)^2 numbers (5 phases, 2 of them with one cross block) for the
+        // longer helix, kept throughout.
         let n3 = 3 * long.nodes();
-        assert!(held[0] >= 5 * 2 * 8 * n3 * n3, "{held:?}");
+        assert!(held[0] >= 8 * 8 * n3 * n3, "{held:?}");
         assert!(held.iter().all(|&h| h == held[0]), "{held:?}");
+    }
+
+    /// The half turn about the central axis: node block by node block, `C_10` at sample `m`
+    /// of a counter-rotating pair is `R_pi C_01 R_pi^T` at its `half_turn_partner`, for both
+    /// chiralities, to rounding (module docs of `hydro::pair`); at any other sample it is
+    /// not (the test can tell).
+    #[test]
+    fn the_half_turn_maps_the_cross_blocks_onto_each_other() {
+        use flagella::geometry::Handedness;
+        for handedness in [Handedness::Right, Handedness::Left] {
+            let helix = Helix {
+                handedness,
+                ..Helix::paper_table1()
+            };
+            let solver = PairSolver::in_glycerin(&helix, 0.022).unwrap();
+            let n3 = 3 * solver.nodes();
+            let signs = [1.0, -1.0];
+            let cross = |samples: usize, m: usize, target: usize| {
+                let phase = solver.sample_phases(signs, samples, m);
+                let (f0, _) = solver.flagellum(0, phase[0]);
+                let (f1, _) = solver.flagellum(1, phase[1]);
+                if target == 0 {
+                    assemble_block(&f0.nodes, &f1, solver.epsilon())
+                } else {
+                    assemble_block(&f1.nodes, &f0, solver.epsilon())
+                }
+            };
+            // max |C_10 - R_pi C_01 R_pi^T| / max |C_10|, R_pi = diag(-1, -1, 1). Only
+            // rounding separates the two: the nodes of the half-turned phase `s + pi` come
+            // from rotations by angles up to 4 pi, a few ulp of the helix's extent apart
+            // (1.5e-14 measured at sample 0); 1e-13 leaves a factor of about 7.
+            let mismatch = |c10: &Mat<f64>, c01: &Mat<f64>| {
+                let sign = |i: usize| if i % 3 == 2 { 1.0 } else { -1.0 };
+                let mut err = 0.0f64;
+                let mut scale = 0.0f64;
+                for k in 0..n3 {
+                    for i in 0..n3 {
+                        let turned = sign(i) * sign(k) * c01[(i, k)];
+                        err = err.max((c10[(i, k)] - turned).abs());
+                        scale = scale.max(c10[(i, k)].abs());
+                    }
+                }
+                err / scale
+            };
+            for samples in [8, 16] {
+                let mut own = 0;
+                for m in 0..samples {
+                    let partner = half_turn_partner(samples, m);
+                    own += usize::from(partner == m);
+                    let c10 = cross(samples, m, 1);
+                    let relative = mismatch(&c10, &cross(samples, partner, 0));
+                    assert!(
+                        relative <= 1e-13,
+                        "{handedness:?} sample {m} of {samples} (partner {partner}): {relative:e}"
+                    );
+                    if partner != m {
+                        let other = mismatch(&c10, &cross(samples, m, 0));
+                        assert!(other > 1e-3, "sample {m} of {samples}: {other:e}");
+                    }
+                }
+                assert_eq!(own, 2, "{samples} samples");
+            }
+        }
+    }
+
+    /// The period average of the counter-rotating pair through the symmetries (5 of 8 phases
+    /// solved, 2 of them with the half-turned `C_01` as `C_10`) equals the average of all 8
+    /// phases each solved with both cross blocks assembled, both to 1e-12: the torque, a
+    /// difference of larger terms about 1000 times as sensitive to the residual, to 1e-8.
+    #[test]
+    fn the_half_turned_cross_blocks_give_the_directly_solved_loads() {
+        use flagella::hydro::totals;
+        let solver = PairSolver::in_glycerin(&Helix::paper_table1(), 0.022).unwrap();
+        let (signs, samples, tolerance) = ([1.0, -1.0], 8, 1e-12);
+        let loads = solver.pair_loads(signs, samples, tolerance).unwrap();
+        let mut torque = 0.0;
+        let mut thrust = [0.0; 2];
+        for m in 0..samples {
+            let phase = solver.sample_phases(signs, samples, m);
+            let (density, filaments, _) = solver.solve(phase, signs, tolerance).unwrap();
+            for j in 0..2 {
+                thrust[j] -= totals::total_force(&filaments[j], &density[j]).z / samples as f64;
+                torque -= totals::total_torque(&filaments[j], &density[j], &Vec3::zeros()).y / samples as f64;
+            }
+        }
+        assert!(
+            (loads.torque_y - torque).abs() <= 1e-8 * torque.abs(),
+            "{loads:?} against {torque:e}"
+        );
+        for j in 0..2 {
+            assert!(
+                (loads.thrust[j] - thrust[j]).abs() <= 1e-10 * thrust[j].abs(),
+                "{loads:?} against {thrust:?}"
+            );
+        }
     }
 
     #[test]
@@ -194,7 +290,7 @@ mod pair {
             n3,
             rotation: [phase_rotation(1.0, phase[0]), phase_rotation(1.0, phase[1])],
             c01: c01.as_ref(),
-            c10: c10.as_ref(),
+            c10: operator::CrossBlock::Assembled(c10.as_ref()),
         };
         let drive = |scale: f64, seed: usize| {
             Mat::from_fn(n3, 1, |i, _| scale * (((i * 37 + seed) % 11) as f64 - 5.0))
@@ -238,7 +334,7 @@ mod pair {
             n3: 3 * n,
             rotation: [phase_rotation(1.0, phase[0]), phase_rotation(1.0, phase[1])],
             c01: c01.as_ref(),
-            c10: c10.as_ref(),
+            c10: operator::CrossBlock::Assembled(c10.as_ref()),
         };
         // The rotated self block equals the directly assembled diagonal block.
         let x = Mat::from_fn(3 * n, 1, |i, _| ((i * 37 % 11) as f64 - 5.0) / 7.0);

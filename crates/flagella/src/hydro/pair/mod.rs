@@ -19,6 +19,21 @@
 //! one pass over the factor serves all of them. The isolated helix's thrust is a single
 //! solve with `S`.
 //!
+//! **The half turn.** `R_pi = diag(-1, -1, 1)`, the half turn about the central axis `z`,
+//! maps the axis point `(+d/2, 0)` onto `(-d/2, 0)` and commutes with the rotations about
+//! `z`: it carries node `k` of flagellum 0 at phase `phi_0` onto node `k` of flagellum 1 at
+//! the phase with `chi phi = chi phi_0 + pi`, and flagellum 1 onto flagellum 0 the same way,
+//! whatever the chirality `chi` (both helices are the base helix rotated and translated, so
+//! the node order and the segments' regularisations are the same). By the covariance of the
+//! kernel each `3 x 3` node block obeys `C_10(phi_0, phi_1) = R_pi C_01(phi_1 + pi/chi,
+//! phi_0 + pi/chi) R_pi^T`: on the counter-rotation samples (`phi_j = -chi sigma_j s`,
+//! `sigma_1 = -sigma_0`) the half-turned configuration of sample `s` is sample `-s - pi`,
+//! the [`half_turn_partner`]. Two of the 8 samples (`s = -pi/2` and `pi/2`) are their own
+//! partner; their `C_10` is applied as `R_pi C_01 R_pi^T` from their own `C_01` (exact sign
+//! flips, [`operator::CrossBlock::HalfTurnOf`]), so a cell assembles 8 cross blocks
+//! instead of 10. For the other samples the partner's `C_01` is never assembled (its loads
+//! follow from the sample's, [`PairSolver::pair_loads`]), so there is nothing to share.
+//!
 //! From [`PAIR_HIERARCHICAL_MIN_NODES`] nodes per flagellum on (or with `solver = "fast"`)
 //! the dense blocks cost more than the whole problem in compressed form: the `O(N^3)` LU and
 //! the `O(N^2)` memory traffic of every GMRES iteration over `3N x 3N` blocks. There each
@@ -38,7 +53,7 @@ use super::{totals, Regularization};
 use crate::geometry::{Filament, Helix, Shape};
 use crate::{Mat3, Result, Vec3};
 use faer::{Mat, MatRef, Par};
-use operator::PairOperator;
+use operator::{CrossBlock, PairOperator};
 use std::f64::consts::PI;
 
 /// Relative residual to which the design-space pair solves are converged: far below the
@@ -116,7 +131,24 @@ pub fn phase_rotation(chirality: f64, phase: f64) -> Mat3 {
     *nalgebra::Rotation3::from_axis_angle(&Vec3::z_axis(), angle).matrix()
 }
 
+/// The sample of `samples` equally spaced times of a period onto which the half turn about
+/// the central axis maps sample `m` of a counter-rotating pair: `s_m -> -s_m - pi`, i.e.
+/// index `m -> -m - samples/2 (mod samples)` (module docs; `samples` even). The loads of
+/// the two are related exactly (`T_y` equal, thrusts swapped), and `C_10` of one is the
+/// half-turned `C_01` of the other.
+pub fn half_turn_partner(samples: usize, m: usize) -> usize {
+    (2 * samples - m % samples - samples / 2) % samples
+}
+
 impl PairSolver {
+    /// The phases of both flagella at sample `m` of `samples` equally spaced times of one
+    /// period, spinning with signs `signs` from phase 0: the phase moves by `-chi sigma` per
+    /// unit turned angle (docs/model.md section 1).
+    pub fn sample_phases(&self, signs: [f64; 2], samples: usize, m: usize) -> [f64; 2] {
+        let s = 2.0 * PI * m as f64 / samples as f64;
+        [-(self.chirality * signs[0]) * s, -(self.chirality * signs[1]) * s]
+    }
+
     /// The discretised helix of the first filament (at the origin, phase 0); the second is
     /// this one rotated about the spin axis and translated by the spacing.
     pub fn base(&self) -> &Filament {
@@ -278,8 +310,8 @@ impl PairSolver {
             PairMethod::SelfBlock(lu) => lu,
             PairMethod::Hierarchical => return self.solve_hierarchical(phase, omega, tolerance),
         };
-        let (rhs, filaments, rotation) = self.phase_system(phase, omega, buffers);
-        let operator = self.operator(rotation, buffers);
+        let (rhs, filaments, rotation) = self.phase_system(phase, omega, false, buffers);
+        let operator = self.operator(rotation, false, buffers);
         let (mut density, iterations) = operator::solve_phases(lu, &[operator], &[rhs], tolerance)?;
         let [f0, f1] = density
             .pop()
@@ -310,13 +342,15 @@ impl PairSolver {
         Ok(([first, second], pair, system.iterations()))
     }
 
-    /// The cross blocks of the pair at `phase` (assembled into `buffers`), the right-hand
-    /// sides `8 pi mu u_j` of both flagella spinning at `omega`, the two flagella and the
-    /// rotations of their frames from the base helix's.
+    /// The cross blocks of the pair at `phase` (assembled into `buffers`; `C_10` only unless
+    /// `self_half_turn`, a phase that the half turn maps onto itself, module docs), the
+    /// right-hand sides `8 pi mu u_j` of both flagella spinning at `omega`, the two flagella
+    /// and the rotations of their frames from the base helix's.
     fn phase_system(
         &self,
         phase: [f64; 2],
         omega: [f64; 2],
+        self_half_turn: bool,
         buffers: &mut [Vec<f64>; 2],
     ) -> ([Mat<f64>; 2], [Filament; 2], [Mat3; 2]) {
         let (f0, a0) = self.flagellum(0, phase[0]);
@@ -324,7 +358,9 @@ impl PairSolver {
         let n = self.base.node_count();
         let [b01, b10] = buffers;
         assemble_block_into(b01, &f0.nodes, &f1, &self.epsilon);
-        assemble_block_into(b10, &f1.nodes, &f0, &self.epsilon);
+        if !self_half_turn {
+            assemble_block_into(b10, &f1.nodes, &f0, &self.epsilon);
+        }
         let scale = 8.0 * PI * self.viscosity;
         let rhs_of = |filament: &Filament, axis: Vec3, w: Vec3| {
             Mat::from_fn(3 * n, 1, |row, _| {
@@ -342,14 +378,25 @@ impl PairSolver {
         (rhs, [f0, f1], rotation)
     }
 
-    /// The pair operator of the cross blocks in `buffers` with frame rotations `rotation`.
-    fn operator<'a>(&self, rotation: [Mat3; 2], buffers: &'a [Vec<f64>; 2]) -> PairOperator<'a> {
+    /// The pair operator of the cross blocks in `buffers` with frame rotations `rotation`
+    /// (`C_10` the half-turned `C_01` if `self_half_turn`, module docs).
+    fn operator<'a>(
+        &self,
+        rotation: [Mat3; 2],
+        self_half_turn: bool,
+        buffers: &'a [Vec<f64>; 2],
+    ) -> PairOperator<'a> {
         let n3 = 3 * self.base.node_count();
+        let c01 = MatRef::from_column_major_slice(&buffers[0], n3, n3);
         PairOperator {
             n3,
             rotation,
-            c01: MatRef::from_column_major_slice(&buffers[0], n3, n3),
-            c10: MatRef::from_column_major_slice(&buffers[1], n3, n3),
+            c01,
+            c10: if self_half_turn {
+                CrossBlock::HalfTurnOf(c01)
+            } else {
+                CrossBlock::Assembled(MatRef::from_column_major_slice(&buffers[1], n3, n3))
+            },
         }
     }
 
@@ -360,7 +407,9 @@ impl PairSolver {
     /// For counter-rotation the half turn `R_pi` about the central axis `z` maps the
     /// configuration at `s` onto the one at `-s - pi` with both spins reversed, so
     /// `T_y(s) = T_y(-s - pi)` and the thrusts swap with a sign, `F_1(s) = -F_2(-s - pi)`:
-    /// only the samples of one half need a solve (5 of 8), the others follow exactly.
+    /// only the samples of one half need a solve (5 of 8), the others follow exactly; the
+    /// two samples that are their own partner assemble one cross block, not two (module
+    /// docs: 8 blocks for the 5 phases).
     /// Through the factorised self block the phases are solved together
     /// ([`operator::solve_phases`]: the cross blocks of every phase held at once, or of as
     /// many as the memory limit allows).
@@ -386,19 +435,16 @@ impl PairSolver {
                 continue;
             }
             covered[m] = true;
-            // s_m -> -s_m - pi, i.e. index m -> -m - samples/2 (mod samples).
-            let partner = (2 * samples - m - samples / 2) % samples;
+            let partner = half_turn_partner(samples, m);
             let partner = (counter && !covered[partner]).then_some(partner);
             if let Some(p) = partner {
                 covered[p] = true;
             }
             solved.push((m, partner));
         }
-        // The phase moves by -chi sigma per unit turned angle (docs/model.md section 1).
-        let phase_of = |m: usize| {
-            let s = 2.0 * PI * m as f64 / samples as f64;
-            [-(self.chirality * signs[0]) * s, -(self.chirality * signs[1]) * s]
-        };
+        // A sample the half turn maps onto itself: C_10 = R_pi C_01 R_pi^T.
+        let self_half_turn = |m: usize| counter && half_turn_partner(samples, m) == m;
+        let phase_of = |m: usize| self.sample_phases(signs, samples, m);
         let (densities, filaments, iterations) = match &self.method {
             PairMethod::SelfBlock(lu) => {
                 // As many phases at once as their cross blocks fit in memory (each phase
@@ -425,15 +471,16 @@ impl PairSolver {
                     let mut rhs = Vec::with_capacity(chunk.len());
                     let mut rotations = Vec::with_capacity(chunk.len());
                     for (&(m, _), buffer) in chunk.iter().zip(buffers.iter_mut()) {
-                        let (b, f, r) = self.phase_system(phase_of(m), signs, buffer);
+                        let (b, f, r) = self.phase_system(phase_of(m), signs, self_half_turn(m), buffer);
                         rhs.push(b);
                         filaments.push(f);
                         rotations.push(r);
                     }
                     let operators: Vec<PairOperator> = rotations
                         .into_iter()
+                        .zip(chunk)
                         .zip(buffers.iter())
-                        .map(|(r, b)| self.operator(r, b))
+                        .map(|((r, &(m, _)), b)| self.operator(r, self_half_turn(m), b))
                         .collect();
                     let (solutions, used) = operator::solve_phases(lu, &operators, &rhs, tolerance)?;
                     iterations = iterations.max(used);

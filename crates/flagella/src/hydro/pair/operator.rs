@@ -1,6 +1,7 @@
 //! The pair operator of [`super::PairSolver`]: the two-helix system applied without forming
-//! it (rotated self blocks through their one LU factorisation, two dense cross blocks), and
-//! its solve by GMRES on the Schur complement of the block-preconditioned system.
+//! it (rotated self blocks through their one LU factorisation, two dense cross blocks, or one
+//! and its half turn: [`CrossBlock`]), and its solve by GMRES on the Schur complement of the
+//! block-preconditioned system.
 //!
 //! With the exact block diagonal `P = diag(A_00, A_11)` as left preconditioner the system
 //! is `[I K_01; K_10 I] [f_0; f_1] = [b_0; b_1]` with `K_01 = A_00^-1 C_01`,
@@ -35,7 +36,53 @@ pub struct PairOperator<'a> {
     /// The cross block: velocities on flagellum 0 from forces on flagellum 1.
     pub c01: MatRef<'a, f64>,
     /// The cross block: velocities on flagellum 1 from forces on flagellum 0.
-    pub c10: MatRef<'a, f64>,
+    pub c10: CrossBlock<'a>,
+}
+
+/// How a cross block is held.
+#[derive(Debug, Clone, Copy)]
+pub enum CrossBlock<'a> {
+    /// The assembled block.
+    Assembled(MatRef<'a, f64>),
+    /// `R_pi C R_pi^T` node block by node block, of the assembled block `C` of the half-turned
+    /// configuration: `R_pi = diag(-1, -1, 1)`, the half turn about the central axis `z`
+    /// that swaps the two helices (`super`'s module docs). Applied as `R_pi (C (R_pi x))`,
+    /// with no block of its own.
+    HalfTurnOf(MatRef<'a, f64>),
+}
+
+impl CrossBlock<'_> {
+    /// `out = block x` (one or more columns).
+    pub fn apply(&self, x: MatRef<'_, f64>, mut out: MatMut<'_, f64>) {
+        match *self {
+            CrossBlock::Assembled(block) => {
+                matmul(out, Accum::Replace, block, x, 1.0, Par::Seq);
+            }
+            CrossBlock::HalfTurnOf(block) => {
+                let mut turned = x.to_owned();
+                half_turn_nodes(turned.as_mut());
+                matmul(
+                    out.as_mut(),
+                    Accum::Replace,
+                    block,
+                    turned.as_ref(),
+                    1.0,
+                    Par::Seq,
+                );
+                half_turn_nodes(out);
+            }
+        }
+    }
+}
+
+/// `v <- R_pi v` node by node, `R_pi = diag(-1, -1, 1)` (exact: two sign flips per node).
+pub fn half_turn_nodes(mut v: MatMut<'_, f64>) {
+    for col in 0..v.ncols() {
+        for row in (0..v.nrows()).step_by(3) {
+            v[(row, col)] = -v[(row, col)];
+            v[(row + 1, col)] = -v[(row + 1, col)];
+        }
+    }
 }
 
 /// The Schur complements `I - K_10 K_01` of the preconditioned pair systems of several
@@ -52,15 +99,12 @@ impl SchurComplements<'_, '_> {
     fn coupling(&self, j: usize, columns: &[usize], x: MatRef<'_, f64>, mut out: MatMut<'_, f64>) {
         for (slot, &phase) in columns.iter().enumerate() {
             let pair = &self.phases[phase];
-            let cross = if j == 0 { pair.c01 } else { pair.c10 };
-            matmul(
-                out.as_mut().subcols_mut(slot, 1),
-                Accum::Replace,
-                cross,
-                x.subcols(slot, 1),
-                1.0,
-                Par::Seq,
-            );
+            let cross = if j == 0 {
+                CrossBlock::Assembled(pair.c01)
+            } else {
+                pair.c10
+            };
+            cross.apply(x.subcols(slot, 1), out.as_mut().subcols_mut(slot, 1));
         }
         self.solve_self(j, columns, out);
     }
