@@ -40,8 +40,8 @@ pub fn assemble_block(targets: &[Vec3], source: &Filament, epsilon: &[f64]) -> M
     block
 }
 
-/// [`assemble_block`] into a reusable column-major buffer (resized when its size differs;
-/// every entry is overwritten). Returns `(rows, cols)`; view the result with
+/// [`assemble_block`] into a reusable column-major buffer (resized, its memory kept when it is
+/// large enough; every entry is overwritten). Returns `(rows, cols)`; view the result with
 /// `faer::MatRef::from_column_major_slice(data, rows, cols)`. The segment blocks come from the
 /// batched SIMD kernel ([`batch::segment_blocks`]).
 pub fn assemble_block_into(
@@ -52,11 +52,15 @@ pub fn assemble_block_into(
 ) -> (usize, usize) {
     let rows = 3 * targets.len();
     let cols = 3 * source.node_count();
-    if data.len() != rows * cols {
-        // A fresh allocation comes zeroed from the allocator (no pass over the memory); the
-        // columns below overwrite every entry either way.
-        *data = vec![0.0; rows * cols];
+    let len = rows * cols;
+    if data.capacity() >= len {
+        // Within the buffer's memory: truncated, or grown by zeroed entries.
+        data.resize(len, 0.0);
+    } else {
+        // A fresh allocation comes zeroed from the allocator (no pass over the memory).
+        *data = vec![0.0; len];
     }
+    // The columns below overwrite every entry either way.
     let block = MatMut::from_column_major_slice_mut(data.as_mut_slice(), rows, cols);
     write_node_columns(
         block,
