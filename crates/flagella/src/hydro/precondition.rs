@@ -45,7 +45,8 @@ pub struct BlockJacobi {
 
 impl BlockJacobi {
     /// Factorises `blocks` (one square matrix per consecutive range of unknowns, in order), in
-    /// parallel ([`factorise`]).
+    /// parallel: one block per thread of `par`, or, with fewer blocks than threads, each by
+    /// faer's parallel LU (the factors do not depend on the thread count).
     pub fn new(blocks: Vec<(Range<usize>, Mat<f64>)>, par: Par) -> Result<Self> {
         let (ranges, blocks): (Vec<_>, Vec<_>) = blocks.into_iter().unzip();
         let factors = factorise(blocks, par)?;
@@ -54,7 +55,7 @@ impl BlockJacobi {
     }
 
     /// Blocks that share factorisations: `blocks` are the distinct blocks (factorised in
-    /// parallel, [`factorise`]), and range `k` of `ranges` has the block
+    /// parallel as by [`new`](Self::new)), and range `k` of `ranges` has the block
     /// `Q_blk blocks[f] Q_blk^T` for `uses[k] = (f, Some(Q))` (`None`: `blocks[f]` itself).
     pub fn shared(
         ranges: Vec<Range<usize>>,
