@@ -342,7 +342,7 @@ impl PairSolver {
         Ok(([first, second], pair, system.iterations()))
     }
 
-    /// The cross blocks of the pair at `phase` (assembled into `buffers`; `C_10` only unless
+    /// The cross blocks of the pair at `phase` (assembled into `buffers`; only `C_01` if
     /// `self_half_turn`, a phase that the half turn maps onto itself, module docs), the
     /// right-hand sides `8 pi mu u_j` of both flagella spinning at `omega`, the two flagella
     /// and the rotations of their frames from the base helix's.
