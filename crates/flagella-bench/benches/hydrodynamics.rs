@@ -4,7 +4,8 @@
 //!   field: 6-point Gauss-Legendre at ~12 segment lengths, 3-point beyond 40), beside the
 //!   baseline of one point regularized Stokeslet.
 //! * `kernel/batch_*`: the batched SIMD kernel (`hydro::kernel::batch`) on the same targets.
-//! * `assemble` and `lu`: assembly (on 1 and 2 threads) and LU factorisation (sequential) of
+//! * `assemble` and `lu`: assembly (on 1 and 2 threads; into a fresh matrix and, `reused_*`,
+//!   into the matrix of the previous assembly) and LU factorisation (sequential) of
 //!   the dense RSS system for 64, 256, 1024 and 4096 nodes. The `lu` throughput is reported in elements/s where
 //!   one element is one floating-point operation (`2/3 n^3` for `n = 3N`), i.e. FLOP/s.
 //! * `gemm_ceiling`: a dense matrix product (`2 n^3` flop) in the same run: the practical
@@ -18,7 +19,7 @@ use flagella::geometry::{Helix, Shape};
 use flagella::hydro::kernel::batch::{segment_blocks, BlockEntries, Targets};
 use flagella::hydro::kernel::{regularized_stokeslet, segment_kernel};
 use flagella::hydro::linear::LuFactor;
-use flagella::hydro::rss::assemble;
+use flagella::hydro::rss::{assemble, assemble_into};
 use flagella::hydro::system::segment_epsilons;
 use flagella::hydro::Regularization;
 use flagella::Vec3;
@@ -135,6 +136,13 @@ fn assembly_and_lu(c: &mut Criterion) {
             let id = BenchmarkId::new(format!("{threads}_threads"), nodes);
             assemble_group.bench_with_input(id, &n, |b, _| {
                 b.iter(|| pool.install(|| assemble(black_box(&filaments), &eps)))
+            });
+            // Into a matrix kept from the previous assembly (time stepping, sweeps): the
+            // kernel and the writes without the operating system's first touch of fresh pages.
+            let mut reused = assemble(&filaments, &eps);
+            let id = BenchmarkId::new(format!("reused_{threads}_threads"), nodes);
+            assemble_group.bench_with_input(id, &n, |b, _| {
+                b.iter(|| pool.install(|| assemble_into(black_box(&mut reused), &filaments, &eps)))
             });
         }
     }

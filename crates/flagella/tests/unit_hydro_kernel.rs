@@ -67,6 +67,38 @@ mod rss {
     }
 
     #[test]
+    fn assembly_into_a_used_matrix_overwrites_every_entry() {
+        let (filaments, epsilon) = helices(2, 3e-3);
+        let fresh = assemble(&filaments, &epsilon);
+        // A matrix of the right shape full of other numbers (NaN included), then one of
+        // another shape: both end as the fresh assembly, bit for bit.
+        let mut used = faer::Mat::from_fn(fresh.nrows(), fresh.ncols(), |i, j| {
+            if (i + j) % 7 == 0 {
+                f64::NAN
+            } else {
+                (i * j) as f64
+            }
+        });
+        assemble_into(&mut used, &filaments, &epsilon);
+        let mut other = faer::Mat::<f64>::ones(5, 3);
+        assemble_into(&mut other, &filaments, &epsilon);
+        for j in 0..fresh.ncols() {
+            for i in 0..fresh.nrows() {
+                assert_eq!(used[(i, j)].to_bits(), fresh[(i, j)].to_bits(), "({i}, {j})");
+                assert_eq!(other[(i, j)].to_bits(), fresh[(i, j)].to_bits(), "({i}, {j})");
+            }
+        }
+    }
+
+    #[test]
+    fn a_large_matrix_advised_for_huge_pages_is_zeroed_with_its_shape() {
+        // 1100 x 1100 doubles = 9.7 MB, above the huge-page threshold.
+        let a = flagella::hydro::dense::zeroed_matrix(1100, 1000);
+        assert_eq!((a.nrows(), a.ncols()), (1100, 1000));
+        assert!((0..a.ncols()).all(|j| a.col(j).iter().all(|&x| x == 0.0)));
+    }
+
+    #[test]
     fn assembly_is_bit_identical_on_any_number_of_threads() {
         let (filaments, epsilon) = helices(2, 3e-3);
         let on = |threads: usize| on_threads(threads, || assemble(&filaments, &epsilon));
@@ -275,6 +307,53 @@ mod batch {
             }
             if let Some(v4) = pulp::x86::V4::try_new() {
                 check_rows(v4, "AVX-512");
+            }
+        }
+    }
+
+    /// Batches whose lanes all lie in one distance tier (the kernel then evaluates that rule
+    /// alone, without selects): near (closed form), 6-, 4- and 3-point Gauss, in segment
+    /// lengths from the midpoint, 37 targets (whole vectors and a partial tail).
+    fn check_uniform_tiers<S: Simd>(simd: S, name: &str) {
+        let (start, end, eps) = (Vec3::new(0.0, 0.0, -0.005), Vec3::new(0.0, 0.0, 0.005), 1.6e-3);
+        let length = (end - start).norm();
+        for distance in [0.2, 3.0, 8.0, 25.0, 100.0] {
+            let points: Vec<Vec3> = (0..37)
+                .map(|i| {
+                    let angle = 0.37 * i as f64;
+                    let direction = Vec3::new(angle.cos(), angle.sin(), (1.3 * angle).sin()).normalize();
+                    direction * distance * length
+                })
+                .collect();
+            let mut out = BlockEntries::default();
+            segment_blocks_with(simd, &Targets::new(&points), &start, &end, eps, &mut out);
+            for (m, p) in points.iter().enumerate() {
+                let reference = segment_kernel(p, &start, &end, eps);
+                let scale = reference.a1.abs().max().max(reference.a2.abs().max());
+                for i in 0..3 {
+                    for j in 0..3 {
+                        let (a1, a2) = (out.a1[entry(i, j)][m], out.a2[entry(i, j)][m]);
+                        assert!(
+                            (a1 - reference.a1[(i, j)]).abs() <= 1e-14 * scale
+                                && (a2 - reference.a2[(i, j)]).abs() <= 1e-14 * scale,
+                            "{name}: {distance} segment lengths, target {m}, entry ({i}, {j})"
+                        );
+                    }
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn batches_in_one_distance_tier_equal_the_scalar_kernel_on_every_dispatch_level() {
+        check_uniform_tiers(pulp::Scalar::new(), "scalar");
+        #[cfg(target_arch = "x86_64")]
+        {
+            if let Some(v3) = pulp::x86::V3::try_new() {
+                check_uniform_tiers(v3, "AVX2");
+            }
+            if let Some(v4) = pulp::x86::V4::try_new() {
+                check_uniform_tiers(v4, "AVX-512");
             }
         }
     }

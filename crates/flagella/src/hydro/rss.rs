@@ -158,7 +158,17 @@ fn column_block_nodes(nodes: usize) -> usize {
 }
 
 /// Assembles `A` (without the factor `8 pi mu`) for all `filaments`, where
-/// `epsilon[i][k]` is the regularization of segment `k` of filament `i`.
+/// `epsilon[i][k]` is the regularization of segment `k` of filament `i`: a fresh matrix
+/// ([`super::dense::zeroed_matrix`]) filled by [`assemble_into`].
+pub fn assemble(filaments: &[Filament], epsilon: &[Vec<f64>]) -> Mat<f64> {
+    let mut a = Mat::new();
+    assemble_into(&mut a, filaments, epsilon);
+    a
+}
+
+/// [`assemble`] into `a`, reusing its memory when it already has the shape `3N x 3N`
+/// (every entry is overwritten; a matrix of another shape is replaced by a fresh one).
+/// Repeated assemblies of the same size (time stepping, sweeps) then touch no new memory.
 ///
 /// The columns are split into blocks of consecutive nodes assembled in parallel (rayon's
 /// current pool). Column `k` of a filament receives `A1` of segment `k` and `A2` of segment
@@ -166,12 +176,14 @@ fn column_block_nodes(nodes: usize) -> usize {
 /// boundary is evaluated by both blocks, with identical results. Every entry is the same
 /// sum of the same two terms however the columns are split: the matrix is bit-identical on
 /// any number of threads.
-pub fn assemble(filaments: &[Filament], epsilon: &[Vec<f64>]) -> Mat<f64> {
+pub fn assemble_into(a: &mut Mat<f64>, filaments: &[Filament], epsilon: &[Vec<f64>]) {
     let offsets = node_offsets(filaments);
     let n = *offsets.last().unwrap_or(&0);
     let nodes: Vec<Vec3> = filaments.iter().flat_map(|f| f.nodes.iter().copied()).collect();
     let targets = Targets::new(&nodes);
-    let mut a = Mat::<f64>::zeros(3 * n, 3 * n);
+    if a.nrows() != 3 * n || a.ncols() != 3 * n {
+        *a = super::dense::zeroed_matrix(3 * n, 3 * n);
+    }
     let block_nodes = column_block_nodes(n);
     let mut blocks = Vec::with_capacity(n.div_ceil(block_nodes.max(1)));
     let mut rest = a.as_mut();
@@ -186,7 +198,6 @@ pub fn assemble(filaments: &[Filament], epsilon: &[Vec<f64>]) -> Mat<f64> {
     blocks.into_par_iter().for_each(|(range, block)| {
         assemble_columns(block, range, filaments, &offsets, epsilon, &targets);
     });
-    a
 }
 
 /// The columns of the nodes `range` (global node indices) of `A` into `block`.

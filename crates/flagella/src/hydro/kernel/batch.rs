@@ -139,7 +139,25 @@ impl WithSimd for Batch<'_> {
         let mid = 0.5 * (start + end);
         let lanes = lanes::<S>();
         let segment = Segment::splat(simd, start, &mid, &v, epsilon);
-        let mut i = 0;
+        // Whole vectors first (plain loads and stores), then the partial last one.
+        let (x_head, _) = S::as_simd_f64s(&targets.x);
+        let (y_head, _) = S::as_simd_f64s(&targets.y);
+        let (z_head, _) = S::as_simd_f64s(&targets.z);
+        let whole = x_head.len();
+        {
+            let [a0, a1, a2, a3, a4, a5] = &mut out.a1;
+            let [b0, b1, b2, b3, b4, b5] = &mut out.a2;
+            let slots = [a0, a1, a2, a3, a4, a5, b0, b1, b2, b3, b4, b5]
+                .map(|v| S::as_mut_simd_f64s(v.as_mut_slice()).0);
+            for w in 0..whole {
+                let t = [x_head[w], y_head[w], z_head[w]];
+                let acc = lane_blocks(simd, &segment, &t, lanes);
+                for e in 0..12 {
+                    slots[e][w] = acc[e];
+                }
+            }
+        }
+        let mut i = whole * lanes;
         while i < n {
             let len = (n - i).min(lanes);
             let t = [

@@ -39,10 +39,27 @@ pub(crate) fn lane_blocks<S: Simd>(
     let far4 = simd.greater_than_f64s(d2, ratio(FAR_FIELD_RATIO_4));
     let far6 = simd.greater_than_f64s(d2, ratio(FAR_FIELD_RATIO));
     let any = |mask: S::m64s| any_lane(simd, mask, len, lanes);
+    // The common case: every lane in one tier, that rule alone and no selects.
+    if !any(simd.not_m64s(far3)) {
+        return gauss(simd, segment, t, &GAUSS_3);
+    }
     let tier4 = simd.and_m64s(far4, simd.not_m64s(far3));
     let tier6 = simd.and_m64s(far6, simd.not_m64s(far4));
+    let near_any = any(simd.not_m64s(far6));
+    let far3_any = any(far3);
+    if !far3_any && !near_any {
+        if !any(tier6) {
+            return gauss(simd, segment, t, &GAUSS_4);
+        }
+        if !any(tier4) {
+            return gauss(simd, segment, t, &GAUSS_6);
+        }
+    }
+    if !far3_any && !any(far6) {
+        return closed_form(simd, segment, t, lanes);
+    }
     let zero: Acc<S> = [simd.splat_f64s(0.0); 12];
-    let g3 = if any(far3) {
+    let g3 = if far3_any {
         gauss(simd, segment, t, &GAUSS_3)
     } else {
         zero
@@ -57,7 +74,7 @@ pub(crate) fn lane_blocks<S: Simd>(
     } else {
         zero
     };
-    let near = if any(simd.not_m64s(far6)) {
+    let near = if near_any {
         closed_form(simd, segment, t, lanes)
     } else {
         zero
