@@ -29,7 +29,7 @@ pub fn node_offsets(filaments: &[Filament]) -> Vec<usize> {
 /// velocities at `targets` (`3 targets x 3 source nodes`), `epsilon[k]` the regularization
 /// of segment `k` of `source`.
 pub fn assemble_block(targets: &[Vec3], source: &Filament, epsilon: &[f64]) -> Mat<f64> {
-    let mut block = Mat::zeros(3 * targets.len(), 3 * source.node_count());
+    let mut block = super::dense::zeroed_matrix(3 * targets.len(), 3 * source.node_count());
     write_node_columns(
         block.as_mut(),
         0..source.node_count(),
