@@ -198,25 +198,52 @@ fn dot<S: Simd>(simd: S, a: &[S::f64s; 3], b: &[S::f64s; 3]) -> S::f64s {
 }
 
 /// `L sum_q w_q ((1 - a_q), a_q) S(x0 + a_q v)` for the lanes' targets `t`.
+///
+/// The `1 / r_q^2` of the rule's points come from one division (Montgomery's batch
+/// inversion: the prefix products of `r_q^2`, one reciprocal, and back-substitution), so a
+/// rule of `n` points costs `n` square roots and one division instead of `n` of each; the
+/// divider is the kernel's bottleneck. Each `1 / r_q^2` is then within `3 n` rounding
+/// errors of the direct quotient (at most 18 ulp, 4e-15 relative, for the 6-point rule).
 #[inline(always)]
 fn gauss<S: Simd>(simd: S, c: &Segment<S::f64s>, t: &[S::f64s; 3], rule: &[(f64, f64)]) -> Acc<S> {
+    const MAX_POINTS: usize = 6;
+    debug_assert!(rule.len() <= MAX_POINTS);
     let x0 = [
         simd.sub_f64s(t[0], c.start[0]),
         simd.sub_f64s(t[1], c.start[1]),
         simd.sub_f64s(t[2], c.start[2]),
     ];
     let one = simd.splat_f64s(1.0);
-    let mut acc: Acc<S> = [simd.splat_f64s(0.0); 12];
-    for &(a, w) in rule {
+    let zero = simd.splat_f64s(0.0);
+    let mut points = [[zero; 3]; MAX_POINTS];
+    let mut r_sq = [one; MAX_POINTS];
+    // prefix[q] = r_0^2 ... r_(q-1)^2.
+    let mut prefix = [one; MAX_POINTS];
+    let mut running = one;
+    for (q, &(a, _)) in rule.iter().enumerate() {
         let av = simd.splat_f64s(a);
         let x = [
             simd.mul_add_f64s(av, c.v[0], x0[0]),
             simd.mul_add_f64s(av, c.v[1], x0[1]),
             simd.mul_add_f64s(av, c.v[2], x0[2]),
         ];
-        let r_sq = simd.add_f64s(dot(simd, &x, &x), c.eps_sq);
-        let inv_r = simd.div_f64s(one, simd.sqrt_f64s(r_sq));
-        let inv_r3 = simd.mul_f64s(inv_r, simd.mul_f64s(inv_r, inv_r));
+        r_sq[q] = simd.add_f64s(dot(simd, &x, &x), c.eps_sq);
+        points[q] = x;
+        prefix[q] = running;
+        running = simd.mul_f64s(running, r_sq[q]);
+    }
+    // inverse = 1 / (r_q^2 ... r_(n-1)^2) while q runs down.
+    let mut inverse = simd.div_f64s(one, running);
+    let mut inv_r_sq = [one; MAX_POINTS];
+    for q in (0..rule.len()).rev() {
+        inv_r_sq[q] = simd.mul_f64s(inverse, prefix[q]);
+        inverse = simd.mul_f64s(inverse, r_sq[q]);
+    }
+    let mut acc: Acc<S> = [zero; 12];
+    for (q, &(a, w)) in rule.iter().enumerate() {
+        let x = &points[q];
+        let inv_r = simd.sqrt_f64s(inv_r_sq[q]);
+        let inv_r3 = simd.mul_f64s(inv_r, inv_r_sq[q]);
         let diag = simd.mul_add_f64s(c.eps_sq, inv_r3, inv_r);
         let xr = [
             simd.mul_f64s(x[0], inv_r3),
