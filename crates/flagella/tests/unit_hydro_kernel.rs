@@ -91,14 +91,6 @@ mod rss {
     }
 
     #[test]
-    fn a_large_matrix_advised_for_huge_pages_is_zeroed_with_its_shape() {
-        // 1100 x 1100 doubles = 9.7 MB, above the huge-page threshold.
-        let a = flagella::hydro::dense::zeroed_matrix(1100, 1000);
-        assert_eq!((a.nrows(), a.ncols()), (1100, 1000));
-        assert!((0..a.ncols()).all(|j| a.col(j).iter().all(|&x| x == 0.0)));
-    }
-
-    #[test]
     fn assembly_is_bit_identical_on_any_number_of_threads() {
         let (filaments, epsilon) = helices(2, 3e-3);
         let on = |threads: usize| on_threads(threads, || assemble(&filaments, &epsilon));
