@@ -267,6 +267,125 @@ mod pair {
         }
     }
 
+    /// The lockstep solve of several phases (GMRES from zero, `f_0` from the product that the
+    /// last residual computed): every phase, one of them with its `C_10` the half-turned
+    /// `C_01`, meets its whole block-preconditioned system's tolerance, not overshot by
+    /// orders, and the first block row holds to rounding (a stale or misplaced `K_01 f_1`
+    /// would break it by the size of the coupling).
+    #[test]
+    fn the_lockstep_solve_from_zero_meets_every_phases_tolerance() {
+        let solver = PairSolver::in_glycerin(&Helix::paper_table1(), 0.022).unwrap();
+        let base = solver.base();
+        let lu = flagella::hydro::linear::LuFactor::new(
+            assemble_block(&base.nodes, base, solver.epsilon()),
+            Par::Seq,
+        )
+        .unwrap();
+        let (signs, samples) = ([1.0, -1.0], 8);
+        // Sample 2 is its own half-turn partner (module docs of `pair`); 0 and 5 are not.
+        assert_eq!(half_turn_partner(samples, 2), 2);
+        let chosen = [0, 2, 5];
+        let n3 = 3 * solver.nodes();
+        let mut filaments = Vec::new();
+        let mut axes = Vec::new();
+        let mut blocks = Vec::new();
+        for &m in &chosen {
+            let phase = solver.sample_phases(signs, samples, m);
+            let (f0, a0) = solver.flagellum(0, phase[0]);
+            let (f1, a1) = solver.flagellum(1, phase[1]);
+            blocks.push((
+                assemble_block(&f0.nodes, &f1, solver.epsilon()),
+                assemble_block(&f1.nodes, &f0, solver.epsilon()),
+            ));
+            filaments.push([f0, f1]);
+            axes.push([a0, a1]);
+        }
+        let operators: Vec<PairOperator> = chosen
+            .iter()
+            .zip(&blocks)
+            .map(|(&m, (c01, c10))| {
+                let phase = solver.sample_phases(signs, samples, m);
+                PairOperator {
+                    n3,
+                    rotation: [phase_rotation(1.0, phase[0]), phase_rotation(1.0, phase[1])],
+                    c01: c01.as_ref(),
+                    c10: if m == 2 {
+                        operator::CrossBlock::HalfTurnOf(c01.as_ref())
+                    } else {
+                        operator::CrossBlock::Assembled(c10.as_ref())
+                    },
+                }
+            })
+            .collect();
+        // 8 pi mu u_j of each flagellum spinning at signs[j] about -e_z.
+        let drive = |p: usize| -> Vec<Mat<f64>> {
+            (0..2)
+                .map(|j| {
+                    let spin = signs[j] * -Vec3::z();
+                    Mat::from_fn(n3, 1, |row, _| {
+                        let x = filaments[p][j].nodes[row / 3] - axes[p][j];
+                        8.0 * std::f64::consts::PI * spin.cross(&x)[row % 3]
+                    })
+                })
+                .collect()
+        };
+        let rhs: Vec<[Mat<f64>; 2]> = (0..chosen.len())
+            .map(|p| {
+                let mut u = drive(p);
+                let u1 = u.pop().unwrap();
+                [u.pop().unwrap(), u1]
+            })
+            .collect();
+        let tolerance = 1e-8;
+        let (densities, iterations) = operator::solve_phases(&lu, &operators, &rhs, tolerance).unwrap();
+        assert!(iterations > 0);
+        for (p, density) in densities.iter().enumerate() {
+            let eps = segment_epsilons(&filaments[p], &Regularization::paper()).unwrap();
+            let full = assemble(&filaments[p], &eps);
+            let f = Mat::from_fn(2 * n3, 1, |i, _| density[i / n3][(i % n3, 0)]);
+            let mut residual = Mat::<f64>::zeros(2 * n3, 1);
+            matmul(
+                residual.as_mut(),
+                Accum::Replace,
+                full.as_ref(),
+                f.as_ref(),
+                1.0,
+                Par::Seq,
+            );
+            let mut isolated = Mat::<f64>::zeros(2 * n3, 1);
+            for j in 0..2 {
+                for row in 0..n3 {
+                    residual[(j * n3 + row, 0)] -= rhs[p][j][(row, 0)];
+                    isolated[(j * n3 + row, 0)] = rhs[p][j][(row, 0)];
+                }
+            }
+            // Both through the exact block diagonal P.
+            let mut first_row = 0.0;
+            for j in 0..2 {
+                let block = full.as_ref().submatrix(j * n3, j * n3, n3, n3).to_owned();
+                let lu = flagella::hydro::linear::LuFactor::new(block, Par::Seq).unwrap();
+                lu.solve_in_place(residual.as_mut().subrows_mut(j * n3, n3));
+                lu.solve_in_place(isolated.as_mut().subrows_mut(j * n3, n3));
+                if j == 0 {
+                    first_row = residual.as_ref().subrows(0, n3).norm_l2();
+                }
+            }
+            let relative = residual.norm_l2() / isolated.norm_l2();
+            assert!(
+                relative <= tolerance,
+                "phase {p}: {relative:e} above {tolerance:e}"
+            );
+            assert!(
+                relative > 1e-3 * tolerance,
+                "phase {p}: {relative:e} at {tolerance:e}"
+            );
+            assert!(
+                first_row <= 1e-12 * isolated.norm_l2(),
+                "phase {p}: first block row {first_row:e}"
+            );
+        }
+    }
+
     /// The phases solved in lockstep each converge to their own tolerance: a system whose
     /// Schur right-hand side is mostly coupling (its second flagellum's drive 1000 times
     /// weaker) solved beside the opposite one gives what it gives alone, to rounding, at a

@@ -18,6 +18,16 @@
 //! triangular solves). With `f_0` from the elimination the first block row holds exactly,
 //! so the residual of the whole preconditioned system is that of the Schur complement: the
 //! tolerance keeps its meaning, relative to `|[b_0; b_1]|`.
+//!
+//! **What a solve costs.** The work is the operator's applications (two cross-block products
+//! per phase, each a pass over a `3N x 3N` block in memory, and two triangular solves for
+//! the batch). GMRES starts from `f_1 = 0`, whose residual is the right-hand side itself
+//! (no application): the Krylov space of `b_1 - K_10 b_0` holds the first terms of the
+//! Neumann series, so `k` iterations from zero do at least as well as `k - 1` from
+//! `b_1 - K_10 b_0` plus its residual's application. The recomputed residual that ends the
+//! solve applies `K_01` to the solution; [`solve_phases`] keeps that product for
+//! `f_0 = b_0 - K_01 f_1` instead of applying the blocks again (the same product, bit for
+//! bit).
 
 use super::rotate_nodes;
 use crate::hydro::krylov::{gmres_relative_to, GmresOptions, Identity, LinearOperator};
@@ -25,6 +35,7 @@ use crate::hydro::linear::LuFactor;
 use crate::{Mat3, Result};
 use faer::linalg::matmul::matmul;
 use faer::{Accum, Mat, MatMut, MatRef, Par};
+use std::sync::{Mutex, PoisonError};
 
 /// The full pair matrix applied without forming it.
 #[derive(Debug)]
@@ -92,6 +103,10 @@ pub fn half_turn_nodes(mut v: MatMut<'_, f64>) {
 struct SchurComplements<'a, 'b> {
     phases: &'a [PairOperator<'b>],
     self_block: &'a LuFactor,
+    /// `(x, K_01 x)` of the last application to every phase (columns `0..phases`, in
+    /// order): the residual that ends GMRES is such an application to the solution, and
+    /// `f_0` needs its `K_01 f_1`.
+    last_coupling: Mutex<Option<(Mat<f64>, Mat<f64>)>>,
 }
 
 impl SchurComplements<'_, '_> {
@@ -139,6 +154,10 @@ impl LinearOperator for SchurComplements<'_, '_> {
         let mut on_first = Mat::<f64>::zeros(x.nrows(), x.ncols());
         self.coupling(0, columns, x, on_first.as_mut());
         self.coupling(1, columns, on_first.as_ref(), y.as_mut());
+        if columns.len() == self.phases.len() && columns.iter().enumerate().all(|(c, &p)| c == p) {
+            *self.last_coupling.lock().unwrap_or_else(PoisonError::into_inner) =
+                Some((x.to_owned(), on_first));
+        }
         for col in 0..x.ncols() {
             for row in 0..x.nrows() {
                 y[(row, col)] = x[(row, col)] - y[(row, col)];
@@ -151,10 +170,10 @@ impl LinearOperator for SchurComplements<'_, '_> {
 /// `self_block`) for the force densities of both flagella: `rhs[p][j]` is `8 pi mu` times
 /// flagellum `j`'s node velocities in phase `p`. GMRES (restarted every 60 iterations;
 /// [`crate::hydro::krylov`]) on the Schur complements (module docs), every phase its own
-/// Krylov space but all in lockstep, from the non-interacting solution, each to relative
-/// residual `tolerance` of its whole block-preconditioned system (so a phase's result does
-/// not depend on the others in the batch). Returns the densities of
-/// each phase and the most GMRES iterations any phase needed.
+/// Krylov space but all in lockstep, from zero (module docs), each to relative residual
+/// `tolerance` of its whole block-preconditioned system (so a phase's result does not depend
+/// on the others in the batch). `f_0` reuses the `K_01 f_1` of the last residual. Returns
+/// the densities of each phase and the most GMRES iterations any phase needed.
 pub fn solve_phases(
     self_block: &LuFactor,
     phases: &[PairOperator<'_>],
@@ -165,7 +184,11 @@ pub fn solve_phases(
     let Some(n3) = phases.first().map(|p| p.n3) else {
         return Ok((Vec::new(), 0));
     };
-    let schur = SchurComplements { phases, self_block };
+    let schur = SchurComplements {
+        phases,
+        self_block,
+        last_coupling: Mutex::new(None),
+    };
     let all: Vec<usize> = (0..count).collect();
     // b_j = A_jj^-1 u_j: the non-interacting solutions, one column per phase.
     let isolated = |j: usize| {
@@ -185,7 +208,8 @@ pub fn solve_phases(
         tolerance,
         ..GmresOptions::default()
     };
-    let mut f1 = b1;
+    // From zero: the residual is the right-hand side, with no application (module docs).
+    let mut f1 = Mat::<f64>::zeros(n3, count);
     let iterations = gmres_relative_to(
         &schur,
         &Identity,
@@ -195,8 +219,20 @@ pub fn solve_phases(
         Some(&whole),
     )?
     .iterations;
-    let mut coupled = Mat::<f64>::zeros(n3, count);
-    schur.coupling(0, &all, f1.as_ref(), coupled.as_mut());
+    // K_01 f_1 from the residual that ended GMRES (an application to the solution itself).
+    let last = schur
+        .last_coupling
+        .lock()
+        .unwrap_or_else(PoisonError::into_inner)
+        .take();
+    let coupled = match last {
+        Some((x, coupled)) if x == f1 => coupled,
+        _ => {
+            let mut coupled = Mat::<f64>::zeros(n3, count);
+            schur.coupling(0, &all, f1.as_ref(), coupled.as_mut());
+            coupled
+        }
+    };
     let f0 = &b0 - &coupled;
     let densities = (0..count)
         .map(|p| [f0.subcols(p, 1).to_owned(), f1.subcols(p, 1).to_owned()])
