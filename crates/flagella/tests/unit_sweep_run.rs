@@ -89,6 +89,43 @@ mod driver {
         );
     }
 
+    /// Two workers take the points from one queue in the given order: the `k`-th point to
+    /// start is at most one place behind in the order (the other worker may have taken its
+    /// point a moment earlier without having started it yet). A split of the list in halves
+    /// (a plain `par_iter`) starts the second worker in the middle of the order. Each
+    /// evaluation sleeps 2 ms so that both workers are busy from the start (nothing is
+    /// timed).
+    #[test]
+    fn two_workers_start_the_points_in_the_given_order() {
+        let masses: Vec<String> = (1..=12).map(|i| format!("{}", 0.1 * i as f64)).collect();
+        let plan = SweepPlan::from_toml(&format!(
+            "name = \"x\"\n[[axis]]\nkey = \"head.mass\"\nvalues = [{}]\n",
+            masses.join(", ")
+        ))
+        .unwrap();
+        // Costliest first: 5, 11, 0, 6, ... (a scrambled order, not the index order).
+        let costs: Vec<f64> = (0..12).map(|i| ((i * 7 + 1) % 12) as f64).collect();
+        let order = EvaluationOrder::CostliestFirst(costs);
+        let mut expected: Vec<usize> = (0..12).collect();
+        order.arrange(12, &mut expected).unwrap();
+        let started = std::sync::Mutex::new(Vec::new());
+        let record = |_: &SweepPlan, p: &Point| {
+            started.lock().unwrap().push(p.index);
+            std::thread::sleep(std::time::Duration::from_millis(2));
+            evaluate_plain(p)
+        };
+        let results = evaluate_all_ordered(&plan, Some(2), &order, &record, &|_| {}).unwrap();
+        assert_eq!(results.len(), 12);
+        let started = started.into_inner().unwrap();
+        for (k, i) in started.iter().enumerate() {
+            let place = expected.iter().position(|e| e == i).unwrap();
+            assert!(
+                place <= k + 1,
+                "start {k} was point {i}, place {place} of {expected:?}: {started:?}"
+            );
+        }
+    }
+
     #[test]
     fn the_local_pool_has_the_requested_threads() {
         assert_eq!(local_pool(Some(3)).unwrap().current_num_threads(), 3);

@@ -2,8 +2,9 @@
 //! single-threaded, a panic recorded as the point's error), every result written as soon as
 //! it is known and the points already written skipped, so that an interrupted sweep
 //! resumes; and [`evaluate_all`] / [`evaluate_all_ordered`], the same in memory. An
-//! [`EvaluationOrder`] chooses which points start first (load balance only: results, files
-//! and their contents never depend on it). All stop at the interruption of the caller's
+//! [`EvaluationOrder`] chooses which points start first, the workers taking them from one
+//! queue in that order (load balance only: results, files and their contents never depend
+//! on it). All stop at the interruption of the caller's
 //! [`crate::interrupt`] token (a sweep keeping the points it finished).
 
 use super::evaluate::{evaluate_point, PointResult};
@@ -12,9 +13,8 @@ use super::shard::Shard;
 use super::store::{prepare_directory, read_point, write_point};
 use crate::io::atomic;
 use crate::{FlagellaError, Result};
-use rayon::prelude::*;
 use std::path::Path;
-use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 
 /// Driver options.
 #[derive(Debug, Clone, PartialEq, Default)]
@@ -141,24 +141,22 @@ pub fn run_sweep_with(
     progress(skipped);
     let pool = local_pool(options.threads)?;
     let interrupt = crate::interrupt::current();
-    pool.install(|| {
-        todo.par_iter().with_max_len(1).try_for_each(|&i| -> Result<()> {
-            crate::interrupt::within_option(interrupt.as_ref(), || {
-                crate::interrupt::check()?;
-                let point = plan.point(i);
-                let result = guarded(plan, &point, evaluate);
-                // A point stopped by the interruption is not finished: no file, recomputed
-                // on resume.
-                if result.error.is_some() && crate::interrupt::is_requested() {
-                    return Err(FlagellaError::Interrupted);
-                }
-                if result.error.is_some() {
-                    failed.fetch_add(1, Ordering::Relaxed);
-                }
-                write_point(dir, plan, &result)?;
-                progress(finished.fetch_add(1, Ordering::SeqCst) + 1);
-                Ok(())
-            })
+    for_each_in_order(&pool, &todo, |i| -> Result<()> {
+        crate::interrupt::within_option(interrupt.as_ref(), || {
+            crate::interrupt::check()?;
+            let point = plan.point(i);
+            let result = guarded(plan, &point, evaluate);
+            // A point stopped by the interruption is not finished: no file, recomputed
+            // on resume.
+            if result.error.is_some() && crate::interrupt::is_requested() {
+                return Err(FlagellaError::Interrupted);
+            }
+            if result.error.is_some() {
+                failed.fetch_add(1, Ordering::Relaxed);
+            }
+            write_point(dir, plan, &result)?;
+            progress(finished.fetch_add(1, Ordering::SeqCst) + 1);
+            Ok(())
         })
     })?;
     Ok(SweepReport {
@@ -195,21 +193,55 @@ pub fn evaluate_all_ordered(
     let pool = local_pool(threads)?;
     let finished = AtomicUsize::new(0);
     let interrupt = crate::interrupt::current();
-    let mut results: Vec<(usize, PointResult)> = pool.install(|| {
-        todo.par_iter()
-            .with_max_len(1)
-            .map(|&i| {
-                crate::interrupt::within_option(interrupt.as_ref(), || {
-                    let r = guarded(plan, &plan.point(i), evaluate);
-                    progress(finished.fetch_add(1, Ordering::SeqCst) + 1);
-                    (i, r)
-                })
-            })
-            .collect()
-    });
+    let mut results: Vec<(usize, PointResult)> = for_each_in_order(&pool, &todo, |i| {
+        crate::interrupt::within_option(interrupt.as_ref(), || {
+            let r = guarded(plan, &plan.point(i), evaluate);
+            progress(finished.fetch_add(1, Ordering::SeqCst) + 1);
+            Ok(r)
+        })
+    })?;
     crate::interrupt::check()?;
     results.sort_by_key(|(i, _)| *i);
     Ok(results.into_iter().map(|(_, r)| r).collect())
+}
+
+/// Runs `work(i)` for the entries `i` of `order` on every worker of `pool`, each worker
+/// taking the next entry of the list whenever it is free (one shared queue), and returns
+/// `(i, work(i))` of every entry (in no particular order). The points thus start exactly in
+/// `order`: a costliest-first order is the greedy longest-first schedule, whose tail after
+/// the last start is at most the cost of the point started last, the cheapest. (A
+/// `par_iter` over the list would not keep it: rayon splits the list in halves and a second
+/// worker starts in the middle, so that the costly points of the first half can be the
+/// last ones running.) The first error stops the workers from taking further entries and is
+/// returned.
+fn for_each_in_order<T: Send>(
+    pool: &rayon::ThreadPool,
+    order: &[usize],
+    work: impl Fn(usize) -> Result<T> + Sync,
+) -> Result<Vec<(usize, T)>> {
+    let next = AtomicUsize::new(0);
+    let stop = AtomicBool::new(false);
+    let per_worker: Vec<Result<Vec<(usize, T)>>> = pool.broadcast(|_| {
+        let mut done = Vec::new();
+        while !stop.load(Ordering::SeqCst) {
+            let Some(&i) = order.get(next.fetch_add(1, Ordering::SeqCst)) else {
+                break;
+            };
+            match work(i) {
+                Ok(value) => done.push((i, value)),
+                Err(e) => {
+                    stop.store(true, Ordering::SeqCst);
+                    return Err(e);
+                }
+            }
+        }
+        Ok(done)
+    });
+    let mut all = Vec::with_capacity(order.len());
+    for done in per_worker {
+        all.extend(done?);
+    }
+    Ok(all)
 }
 
 /// A rayon pool of `threads` workers (rayon's default size if `None`); 0 is an error naming
