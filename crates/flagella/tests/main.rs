@@ -51,6 +51,7 @@ mod unit_figures;
 mod unit_geometry;
 mod unit_hydro_kernel;
 mod unit_hydro_operators;
+mod unit_hydro_pair;
 mod unit_hydro_solvers;
 mod unit_io;
 mod unit_io_vtk;

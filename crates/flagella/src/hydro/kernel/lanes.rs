@@ -39,7 +39,9 @@ pub(crate) fn lane_blocks<S: Simd>(
     let far4 = simd.greater_than_f64s(d2, ratio(FAR_FIELD_RATIO_4));
     let far6 = simd.greater_than_f64s(d2, ratio(FAR_FIELD_RATIO));
     let any = |mask: S::m64s| any_lane(simd, mask, len, lanes);
-    // The common case: every lane in one tier, that rule alone and no selects.
+    // The common case: every lane in one tier, that rule alone and no selects. The masks are
+    // tested lazily, in this order: each `any` is a horizontal reduction, and testing all four
+    // for every vector made near and mixed vectors 25-35 % slower (measured, kernel/batch_*).
     if !any(simd.not_m64s(far3)) {
         return gauss(simd, segment, t, &GAUSS_3);
     }
