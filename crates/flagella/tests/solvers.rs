@@ -111,6 +111,10 @@ fn a_warm_start_at_the_solution_needs_no_iteration() {
         ..RssOptions::default()
     });
     let system = HydroSystem::new(&model, &filaments, 1.0, Par::Seq).unwrap();
+    // One block per filament (three congruent helices: one factorisation), so the exact
+    // block form (`coupling::ExactlyPreconditioned`), whose warm start is a correction to the
+    // guess.
+    assert_eq!(system.preconditioner_blocks(), Some((3, 1)));
     let velocities = vec![system.rigid_velocities(&Vec3::z(), &Vec3::x(), &Vec3::zeros())];
     let cold = system.force_densities_multi(&velocities).unwrap();
     let after_cold = system.iterations();

@@ -423,6 +423,18 @@ mod linear {
             let ax: f64 = (0..n).map(|j| a[(i, j)] * x[j]).sum();
             assert!((ax - b[i]).abs() < 1e-13);
         }
+        // The product through the factors, `P^-1 L U x`, is `A x` (pivoting rows: the
+        // matrix below has its largest entries off the diagonal).
+        let pivoting = Mat::from_fn(n, n, |i, j| {
+            ((3 * i + 5 * j) % 11) as f64 - 4.0 + 0.01 * (i * j) as f64
+        });
+        let x = Mat::from_fn(n, 2, |i, j| ((i + 3 * j) as f64 * 0.7).sin());
+        let want = &pivoting * &x;
+        let factors = LuFactor::new(pivoting.clone(), Par::Seq).unwrap();
+        let mut product = x.clone();
+        factors.apply_in_place(product.as_mut());
+        let error = (&product - &want).norm_l2() / want.norm_l2();
+        assert!(error < 1e-13, "|P^-1 L U x - A x| / |A x| = {error:e}");
         // A diagonal matrix has an exactly known condition number.
         let d = Mat::from_fn(n, n, |i, j| if i == j { 1.0 + i as f64 } else { 0.0 });
         let c = LuFactor::new(d, Par::Seq).unwrap().condition_estimate();

@@ -223,4 +223,122 @@ mod coupling {
         assert_eq!(blocks.compressed_cross_blocks(), (4, 6));
         assert_product_on_one_and_two_threads(&blocks, x.as_ref(), want.as_ref(), tolerance);
     }
+
+    /// `I + C D^-1` with the self blocks moved into their factors: the operator is `A D^-1`
+    /// (checked against the dense matrix times the dense blocks' inverse), its solve gives
+    /// the dense LU's solution to `cond(A) tol`, zero right-hand sides give zero, and a
+    /// guess that meets the tolerance comes back unchanged, with no iteration.
+    #[test]
+    fn the_exactly_preconditioned_system_is_a_times_the_block_inverse() {
+        use flagella::geometry::{Helix, Shape};
+        use flagella::hydro::krylov::{GmresOptions, Preconditioner};
+        use flagella::hydro::linear::LuFactor;
+        use flagella::hydro::precondition::BlockJacobi;
+        use flagella::hydro::Par;
+        // Two translated copies and one turned about its axis (congruent by a rotation),
+        // near enough to couple strongly.
+        let filaments: Vec<_> = [(0.0, 0.0), (0.012, 0.0), (0.006, 1.3)]
+            .iter()
+            .map(|&(x, phase)| {
+                let helix = Helix {
+                    origin: Vec3::new(x, 0.0, 0.0),
+                    axial_length: 0.03,
+                    phase,
+                    ..flagella::geometry::Helix::paper_table1()
+                };
+                Shape::Helix(helix).discretize(1e-3, "flagellum").unwrap()
+            })
+            .collect();
+        let epsilon: Vec<Vec<f64>> = filaments
+            .iter()
+            .map(|f| f.segment_radius.iter().map(|r| 1.031 * r).collect())
+            .collect();
+        let found = classes(&filaments, &epsilon);
+        assert_eq!(found[1].0, 0);
+        assert!(
+            found[2].0 == 0 && found[2].1.is_some(),
+            "the third is the first turned"
+        );
+        let a = rss::assemble(&filaments, &epsilon);
+        let n = a.nrows();
+        let offsets = rss::node_offsets(&filaments);
+        let ranges: Vec<_> = (0..3).map(|i| 3 * offsets[i]..3 * offsets[i + 1]).collect();
+        // D from the dense matrix's own diagonal blocks (no sharing between congruent ones).
+        let dense_blocks = BlockJacobi::from_dense(&a, &ranges).unwrap();
+        let mut coupling = FilamentBlocks::new(&filaments, &epsilon, found.clone(), 1e-13);
+        let taken = coupling.take_self_blocks();
+        assert!(taken[0].is_some() && taken[1].is_none() && taken[2].is_none());
+        let shared = BlockJacobi::shared(
+            ranges.clone(),
+            vec![taken[0].clone().unwrap()],
+            found.iter().map(|&(_, q)| (0, q)).collect(),
+            Par::Seq,
+        )
+        .unwrap();
+        let system = ExactlyPreconditioned::new(coupling, shared);
+
+        // The operator: A D^-1 v.
+        let v = Mat::from_fn(n, 2, |i, j| ((i * (j + 2)) as f64 * 0.377).cos());
+        let mut inverse = v.clone();
+        dense_blocks.apply_inverse(inverse.as_mut());
+        let want = &a * &inverse;
+        let mut found_product = Mat::<f64>::zeros(n, 2);
+        system.apply(v.as_ref(), found_product.as_mut());
+        let error = (&found_product - &want).norm_l2() / want.norm_l2();
+        assert!(
+            error < 1e-11,
+            "|(I + C D^-1) v - A D^-1 v| / |A D^-1 v| = {error:e}"
+        );
+
+        // The solve against the dense LU, one zero column among the right-hand sides.
+        let lu = LuFactor::new(a.clone(), Par::Seq).unwrap();
+        let condition = lu.condition_estimate();
+        let b = Mat::from_fn(n, 3, |i, j| {
+            if j == 1 {
+                0.0
+            } else {
+                ((i + 7 * j) as f64 * 0.191).sin()
+            }
+        });
+        let mut exact = b.clone();
+        lu.solve_in_place(exact.as_mut());
+        let options = GmresOptions {
+            tolerance: 1e-10,
+            ..GmresOptions::default()
+        };
+        // |x - x*| / |x*| <= cond(A) |b - A x| / |b| (cond estimated within a factor 3).
+        let bound = 3.0 * condition * options.tolerance;
+        let check = |x: &Mat<f64>, what: &str| {
+            for col in [0, 2] {
+                let error = (x.col(col) - exact.col(col)).norm_l2() / exact.col(col).norm_l2();
+                assert!(error <= bound, "{what}, column {col}: {error:e} > {bound:e}");
+            }
+            assert!(
+                x.col(1).iter().all(|&v| v == 0.0),
+                "{what}: a zero right-hand side"
+            );
+        };
+        let mut cold = Mat::<f64>::zeros(n, 3);
+        let stats = system.solve(b.as_ref(), cold.as_mut(), &options).unwrap();
+        assert!(
+            stats.iterations > 2 && stats.residual <= options.tolerance,
+            "{stats:?}"
+        );
+        check(&cold, "from zero");
+
+        // From a perturbed guess: a correction to the same tolerance.
+        let mut warm = Mat::from_fn(n, 3, |i, j| exact[(i, j)] * (1.0 + 1e-3 * ((i + j) as f64).sin()));
+        let stats = system.solve(b.as_ref(), warm.as_mut(), &options).unwrap();
+        assert!(
+            stats.iterations > 0 && stats.residual <= options.tolerance,
+            "{stats:?}"
+        );
+        check(&warm, "from a perturbed guess");
+
+        // From the solution: returned as it is.
+        let mut again = cold.clone();
+        let stats = system.solve(b.as_ref(), again.as_mut(), &options).unwrap();
+        assert_eq!(stats.iterations, 0);
+        assert!(again == cold, "a converged guess is returned unchanged");
+    }
 }

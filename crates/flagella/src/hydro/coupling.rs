@@ -20,14 +20,18 @@ use super::hmatrix::cluster::Cluster;
 use super::hmatrix::entries::RssEntries;
 use super::hmatrix::ETA;
 use super::kernel::batch::Targets;
-use super::krylov::LinearOperator;
+use super::krylov::{
+    gmres, gmres_relative_to, GmresOptions, GmresStats, Identity, LinearOperator, Preconditioner,
+};
+use super::precondition::BlockJacobi;
 use super::rss::{self, assemble_block};
 use crate::geometry::Filament;
-use crate::{Mat3, Vec3};
+use crate::{Mat3, Result, Vec3};
 use faer::linalg::matmul::matmul;
 use faer::{Accum, Mat, MatMut, MatRef, Par};
 use rayon::prelude::*;
 use std::ops::Range;
+use std::sync::{Mutex, PoisonError};
 
 /// A cross block, dense or compressed.
 #[derive(Debug, Clone)]
@@ -146,6 +150,13 @@ impl FilamentBlocks {
         self.self_blocks[i].as_ref()
     }
 
+    /// Moves the self blocks out (per filament, `Some` for the class representatives): the
+    /// operator then applies the coupling `C = A - diag(A_ii)` between filaments only, for
+    /// [`ExactlyPreconditioned`], whose preconditioner factorises the blocks in place.
+    pub fn take_self_blocks(&mut self) -> Vec<Option<Mat<f64>>> {
+        self.self_blocks.iter_mut().map(Option::take).collect()
+    }
+
     /// Cross blocks stored compressed, and all cross blocks.
     pub fn compressed_cross_blocks(&self) -> (usize, usize) {
         let all = self.cross.iter().flatten();
@@ -167,6 +178,10 @@ impl FilamentBlocks {
         }
         by_class.into_par_iter().enumerate().for_each(|(r, mut outputs)| {
             let Some(block) = self.self_blocks[r].as_ref() else {
+                // Taken (`take_self_blocks`): no self term. (Other filaments have no outputs.)
+                for (_, out) in &mut outputs {
+                    out.fill(0.0);
+                }
                 return;
             };
             let n = block.nrows();
@@ -260,5 +275,128 @@ impl LinearOperator for FilamentBlocks {
                 }
             }
         });
+    }
+}
+
+/// The RSS system right-preconditioned by its exact filament blocks, `A D^-1 = I + C D^-1`
+/// with `D = diag(A_ii)` (one block per filament, each factorised whole) and `C = A - D` the
+/// coupling between filaments: GMRES on `(I + C D^-1) y = b`, then `x = D^-1 y`.
+///
+/// This is the same operator as `A M^-1` with `M = D` (so the same iterations and the same
+/// true residual `|b - A x|`), applied without the self products `A_ii (A_ii^-1 v)`: per
+/// iteration one pass over the factors and one over the cross blocks, where `A M^-1` makes a
+/// third pass over the self blocks (a quarter to a third of the solve for two helices,
+/// docs/benchmarks.md). The self blocks need not be kept beside their factors either: they
+/// are factorised in place. The last application's `D^-1 y` is kept, so the solution of a
+/// converged solve costs no further pass (GMRES ends on the residual of its solution).
+pub struct ExactlyPreconditioned {
+    /// `C`: the filament blocks with their self blocks taken.
+    coupling: FilamentBlocks,
+    /// `D`, factorised.
+    blocks: BlockJacobi,
+    /// `(y, D^-1 y)` of the last application.
+    last: Mutex<Option<(Mat<f64>, Mat<f64>)>>,
+}
+
+impl ExactlyPreconditioned {
+    /// The operator of `coupling` (whose self blocks were taken) and `blocks`, the
+    /// factorisation of exactly those self blocks (one block per filament, in order).
+    pub fn new(coupling: FilamentBlocks, blocks: BlockJacobi) -> Self {
+        assert!(
+            coupling.self_blocks.iter().all(Option::is_none),
+            "the self blocks belong to the factorisation"
+        );
+        assert_eq!(blocks.blocks(), coupling.ranges.len(), "one block per filament");
+        ExactlyPreconditioned {
+            coupling,
+            blocks,
+            last: Mutex::new(None),
+        }
+    }
+
+    /// The factorised blocks `D`.
+    pub fn blocks(&self) -> &BlockJacobi {
+        &self.blocks
+    }
+
+    /// Solves `A x = b` for every column of `b`; `x` holds the initial guesses on entry
+    /// (zeros, or the previous time step's solution) and the solutions on return. From zero,
+    /// GMRES on `(I + C D^-1) y = b` and `x = D^-1 y`; from a guess `x_0`, the same for the
+    /// correction, `(I + C D^-1) z = b - A x_0` and `x = x_0 + D^-1 z`, with the residual
+    /// still relative to `|b|` (so a guess that already meets the tolerance is returned as
+    /// it is). Zero columns of `b` have the zero solution.
+    pub fn solve(
+        &self,
+        b: MatRef<'_, f64>,
+        mut x: MatMut<'_, f64>,
+        options: &GmresOptions,
+    ) -> Result<GmresStats> {
+        let (n, k) = (b.nrows(), b.ncols());
+        let guess = x.as_ref().col_iter().any(|c| c.iter().any(|&v| v != 0.0));
+        let mut correction = Mat::<f64>::zeros(n, k);
+        let stats = if guess {
+            // b - A x_0 = b - D x_0 - C x_0.
+            let mut residual = x.to_owned();
+            self.blocks.multiply(residual.as_mut());
+            let mut coupled = Mat::<f64>::zeros(n, k);
+            self.coupling.apply(x.as_ref(), coupled.as_mut());
+            for col in 0..k {
+                for row in 0..n {
+                    residual[(row, col)] = b[(row, col)] - residual[(row, col)] - coupled[(row, col)];
+                }
+            }
+            let reference: Vec<f64> = b.col_iter().map(|c| c.norm_l2()).collect();
+            gmres_relative_to(
+                self,
+                &Identity,
+                residual.as_ref(),
+                correction.as_mut(),
+                options,
+                Some(&reference),
+            )?
+        } else {
+            gmres(self, &Identity, b, correction.as_mut(), options)?
+        };
+        self.solution(correction.as_mut());
+        for col in 0..k {
+            if b.col(col).iter().all(|&v| v == 0.0) {
+                x.as_mut().col_mut(col).fill(0.0);
+            } else {
+                let mut xc = x.as_mut().col_mut(col);
+                xc += correction.col(col);
+            }
+        }
+        Ok(stats)
+    }
+
+    /// `D^-1 y` in place: the last application's when `y` was its input.
+    fn solution(&self, mut y: MatMut<'_, f64>) {
+        let last = self.last.lock().unwrap_or_else(PoisonError::into_inner);
+        if let Some((input, solved)) = last.as_ref() {
+            if input.as_ref() == y.as_ref() {
+                y.copy_from(solved);
+                return;
+            }
+        }
+        drop(last);
+        self.blocks.apply_inverse(y);
+    }
+}
+
+impl LinearOperator for ExactlyPreconditioned {
+    fn dim(&self) -> usize {
+        self.coupling.dim()
+    }
+
+    fn apply(&self, x: MatRef<'_, f64>, mut y: MatMut<'_, f64>) {
+        let mut solved = x.to_owned();
+        self.blocks.apply_inverse(solved.as_mut());
+        self.coupling.apply(solved.as_ref(), y.as_mut());
+        for col in 0..x.ncols() {
+            for row in 0..x.nrows() {
+                y[(row, col)] += x[(row, col)];
+            }
+        }
+        *self.last.lock().unwrap_or_else(PoisonError::into_inner) = Some((x.to_owned(), solved));
     }
 }

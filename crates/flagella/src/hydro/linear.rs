@@ -104,6 +104,44 @@ impl LuFactor {
         }
     }
 
+    /// Overwrites the columns of `x` with `A x`, the factorised matrix applied through its
+    /// factors: `A x = P^-1 L (U x)` (two triangular products, as cheap as a solve; the
+    /// result equals the product with `A` to rounding, `|A x - P^-1 L U x| <~ n u |L| |U| |x|`).
+    pub fn apply_in_place(&self, mut x: MatMut<'_, f64>) {
+        use faer::linalg::matmul::triangular::{matmul, BlockStructure};
+        let lu = self.lu.as_ref();
+        let mut upper = Mat::<f64>::zeros(x.nrows(), x.ncols());
+        matmul(
+            upper.as_mut(),
+            BlockStructure::Rectangular,
+            faer::Accum::Replace,
+            lu,
+            BlockStructure::TriangularUpper,
+            x.as_ref(),
+            BlockStructure::Rectangular,
+            1.0,
+            Par::Seq,
+        );
+        let mut lower = Mat::<f64>::zeros(x.nrows(), x.ncols());
+        matmul(
+            lower.as_mut(),
+            BlockStructure::Rectangular,
+            faer::Accum::Replace,
+            lu,
+            BlockStructure::UnitTriangularLower,
+            upper.as_ref(),
+            BlockStructure::Rectangular,
+            1.0,
+            Par::Seq,
+        );
+        // Row i of L U is row perm[i] of A.
+        for j in 0..x.ncols() {
+            for (i, &row) in self.perm.iter().enumerate() {
+                x[(row, j)] = lower[(i, j)];
+            }
+        }
+    }
+
     /// Solves `A x = b` for one right-hand side.
     pub fn solve_vec(&self, b: &[f64]) -> Vec<f64> {
         let mut rhs = Mat::from_fn(b.len(), 1, |i, _| b[i]);

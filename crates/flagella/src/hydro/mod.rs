@@ -9,6 +9,7 @@
 //! * [`totals`]: exact integrals of linear force densities (force, torque) and the rotlet
 //!   correction for spin about the tangent.
 //! * [`resistance`]: the 6x6 grand resistance matrix `[F; T] = -K [U; Omega]` and its report.
+//! * [`dense`]: allocation of the large dense matrices (pages populated in one call).
 //! * [`linear`]: LU with partial pivoting and a condition estimate.
 //! * [`scene`]: filaments and rigid bodies (regularized Stokeslet surfaces) in one dense
 //!   solve, optionally above a no-slip plane [`wall`] (regularized image system).
@@ -17,6 +18,7 @@
 
 pub mod congruence;
 pub mod coupling;
+pub mod dense;
 pub mod hmatrix;
 pub mod kernel;
 pub mod krylov;

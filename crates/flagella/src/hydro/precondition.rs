@@ -148,9 +148,27 @@ impl BlockJacobi {
         self.factors.iter().map(|f| 8 * f.dim() * f.dim()).sum()
     }
 
-    /// Solves every block in place: per factor, the right-hand sides of all its blocks
-    /// (rotated by `Q^T`) side by side in one solve, rotated back by `Q`.
-    fn solve_blocks(&self, mut x: MatMut<'_, f64>) {
+    /// Overwrites every column of `x` with `M x`, the block diagonal applied through its
+    /// factors ([`LuFactor::apply_in_place`]; the blocks must not overlap, nor be permuted).
+    /// With `M = diag(A_ii)` this is the self part `D x_0` of the residual `b - A x_0` of a
+    /// guess (`coupling::ExactlyPreconditioned`).
+    pub fn multiply(&self, x: MatMut<'_, f64>) {
+        assert!(
+            self.kept.is_none() && self.permutation.is_none(),
+            "multiply needs disjoint blocks in the unknowns' order"
+        );
+        self.each_block(x, LuFactor::apply_in_place);
+    }
+
+    /// Solves every block in place.
+    fn solve_blocks(&self, x: MatMut<'_, f64>) {
+        self.each_block(x, LuFactor::solve_in_place);
+    }
+
+    /// `operation` (a solve or a product with a factor) on every block of `x`: per factor, the
+    /// parts of all its blocks (rotated by `Q^T`) side by side in one call, rotated back by
+    /// `Q`; of overlapping blocks only the kept unknowns are written back.
+    fn each_block(&self, mut x: MatMut<'_, f64>, operation: fn(&LuFactor, MatMut<'_, f64>)) {
         let k = x.ncols();
         let solved: Vec<Mat<f64>> = (0..self.factors.len())
             .into_par_iter()
@@ -165,7 +183,7 @@ impl BlockJacobi {
                         rotate_nodes(part, &q.transpose());
                     }
                 }
-                self.factors[f].solve_in_place(rhs.as_mut());
+                operation(&self.factors[f], rhs.as_mut());
                 for (slot, &b) in members.iter().enumerate() {
                     if let Some(q) = &self.uses[b].1 {
                         rotate_nodes(rhs.as_mut().subcols_mut(slot * k, k), q);

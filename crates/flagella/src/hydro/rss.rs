@@ -29,7 +29,7 @@ pub fn node_offsets(filaments: &[Filament]) -> Vec<usize> {
 /// velocities at `targets` (`3 targets x 3 source nodes`), `epsilon[k]` the regularization
 /// of segment `k` of `source`.
 pub fn assemble_block(targets: &[Vec3], source: &Filament, epsilon: &[f64]) -> Mat<f64> {
-    let mut block = Mat::zeros(3 * targets.len(), 3 * source.node_count());
+    let mut block = super::dense::zeroed_matrix(3 * targets.len(), 3 * source.node_count());
     write_node_columns(
         block.as_mut(),
         0..source.node_count(),
@@ -182,7 +182,7 @@ pub fn assemble_into(a: &mut Mat<f64>, filaments: &[Filament], epsilon: &[Vec<f6
     let nodes: Vec<Vec3> = filaments.iter().flat_map(|f| f.nodes.iter().copied()).collect();
     let targets = Targets::new(&nodes);
     if a.nrows() != 3 * n || a.ncols() != 3 * n {
-        *a = Mat::zeros(3 * n, 3 * n);
+        *a = super::dense::zeroed_matrix(3 * n, 3 * n);
     }
     let block_nodes = column_block_nodes(n);
     let mut blocks = Vec::with_capacity(n.div_ceil(block_nodes.max(1)));

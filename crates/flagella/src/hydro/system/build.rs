@@ -4,11 +4,11 @@
 //! matrix, cluster block-Jacobi preconditioner), with their memory and condition checks
 //! (`docs/hydrodynamics.md`, section 1.3a).
 
-use super::{min_length_over_epsilon, RssOptions, Solver};
+use super::{min_length_over_epsilon, KrylovForm, RssOptions, Solver};
 use crate::error::SolveError;
 use crate::geometry::Filament;
 use crate::hydro::congruence;
-use crate::hydro::coupling::FilamentBlocks;
+use crate::hydro::coupling::{ExactlyPreconditioned, FilamentBlocks};
 use crate::hydro::hmatrix::entries::RssEntries;
 use crate::hydro::hmatrix::{dense_block, HMatrix, HMatrixPlan};
 use crate::hydro::krylov::GmresOptions;
@@ -144,9 +144,50 @@ pub(super) fn iterative_solver(
 ) -> Result<Solver> {
     let start = Instant::now();
     let classes = congruence::classes(filaments, epsilon);
-    let operator = FilamentBlocks::new(filaments, epsilon, classes.clone(), options.tolerance);
+    let mut operator = FilamentBlocks::new(filaments, epsilon, classes.clone(), options.tolerance);
     timing.assemble = solver::seconds_since(start);
     let start = Instant::now();
+    let stretches: Vec<Vec<stretch::Stretch>> = filaments
+        .iter()
+        .zip(epsilon)
+        .map(|(f, e)| preconditioner_stretches(f, e))
+        .collect();
+    let whole = stretches.iter().zip(filaments).all(|(pieces, f)| {
+        let all = 0..f.node_count();
+        matches!(pieces.as_slice(), [s] if s.block == all && s.kept == all)
+    });
+    if whole {
+        // Every block a whole filament: the preconditioner is the exact block diagonal `D`,
+        // its factors the self blocks themselves (factorised in place), and GMRES runs on
+        // `I + C D^-1` (`coupling::ExactlyPreconditioned`).
+        let mut self_blocks = operator.take_self_blocks();
+        let mut distinct = Vec::new();
+        let mut factor_of = vec![usize::MAX; filaments.len()];
+        let mut uses = Vec::with_capacity(filaments.len());
+        for (fi, &(representative, rotation)) in classes.iter().enumerate() {
+            if representative == fi {
+                let Some(block) = self_blocks[fi].take() else {
+                    unreachable!("a class representative holds its self block");
+                };
+                factor_of[fi] = distinct.len();
+                distinct.push(block);
+            }
+            uses.push((factor_of[representative], rotation));
+        }
+        let ranges = (0..filaments.len())
+            .map(|fi| 3 * offsets[fi]..3 * offsets[fi + 1])
+            .collect();
+        let blocks = BlockJacobi::shared(ranges, distinct, uses, par)?;
+        let condition = block_condition(&blocks, filaments, epsilon, options)?;
+        timing.factor = solver::seconds_since(start);
+        return Ok(Solver::Krylov {
+            kind: SolverKind::Iterative,
+            condition,
+            form: KrylovForm::ExactBlocks(Box::new(ExactlyPreconditioned::new(operator, blocks))),
+            options: gmres_options(options),
+            compression: None,
+        });
+    }
     // Per class representative: the factor and rotation of each of its stretches; every
     // member's stretch `p` is its representative's stretch `p`, rotated.
     let mut ranges = Vec::new();
@@ -155,12 +196,12 @@ pub(super) fn iterative_solver(
     let mut own_uses: Vec<Vec<(usize, Option<crate::Mat3>)>> = vec![Vec::new(); filaments.len()];
     let mut uses = Vec::new();
     for (fi, &(representative, rotation)) in classes.iter().enumerate() {
-        let pieces = preconditioner_stretches(&filaments[fi], &epsilon[fi]);
+        let pieces = &stretches[fi];
         if representative == fi {
             let Some(block) = operator.self_block(fi) else {
                 unreachable!("a class representative holds its self block");
             };
-            let found = stretch::stretch_classes(&filaments[fi], &epsilon[fi], &pieces);
+            let found = stretch::stretch_classes(&filaments[fi], &epsilon[fi], pieces);
             let mut factor_of = vec![usize::MAX; pieces.len()];
             for (p, s) in pieces.iter().enumerate() {
                 let (first, q) = found[p];
@@ -190,8 +231,10 @@ pub(super) fn iterative_solver(
     Ok(Solver::Krylov {
         kind: SolverKind::Iterative,
         condition,
-        operator: Box::new(operator),
-        preconditioner,
+        form: KrylovForm::Preconditioned {
+            operator: Box::new(operator),
+            preconditioner,
+        },
         options: gmres_options(options),
         compression: None,
     })
@@ -283,8 +326,10 @@ pub(super) fn fast_solver(
     Ok(Solver::Krylov {
         kind: SolverKind::Fast,
         condition,
-        operator: Box::new(operator),
-        preconditioner,
+        form: KrylovForm::Preconditioned {
+            operator: Box::new(operator),
+            preconditioner,
+        },
         options: gmres_options(options),
         compression,
     })

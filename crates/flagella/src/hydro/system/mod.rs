@@ -8,6 +8,7 @@
 
 mod build;
 
+use super::coupling::ExactlyPreconditioned;
 use super::hmatrix::HMatrixStats;
 use super::krylov::{self, GmresOptions, LinearOperator};
 use super::linear::LuFactor;
@@ -23,7 +24,7 @@ pub use build::{
     FAST_PRECONDITIONER_NODES, MAX_PRECONDITIONER_BLOCK_NODES, OVER_RESOLVED_LENGTH_OVER_EPSILON,
     STRETCH_MIN_LENGTH_OVER_EPSILON, STRETCH_NODES, STRETCH_OVERLAP_EPSILONS,
 };
-use faer::{Mat, Par};
+use faer::{Mat, MatMut, MatRef, Par};
 use std::f64::consts::PI;
 use std::sync::Mutex;
 use std::time::Instant;
@@ -128,14 +129,51 @@ enum Solver {
     Krylov {
         kind: SolverKind,
         condition: Option<f64>,
-        operator: Box<dyn LinearOperator + Send + Sync>,
-        preconditioner: BlockJacobi,
+        form: KrylovForm,
         options: GmresOptions,
         compression: Option<HMatrixStats>,
     },
     Rft {
         drag: Vec<Mat3>,
     },
+}
+
+/// The system GMRES solves.
+enum KrylovForm {
+    /// `A` and a preconditioner `M`: GMRES on `A M^-1`.
+    Preconditioned {
+        operator: Box<dyn LinearOperator + Send + Sync>,
+        preconditioner: BlockJacobi,
+    },
+    /// `A D^-1 = I + C D^-1` with the exact filament blocks `D` (whole filaments, each
+    /// factorised): the same operator without the self products.
+    ExactBlocks(Box<ExactlyPreconditioned>),
+}
+
+impl KrylovForm {
+    /// The preconditioner's blocks.
+    fn blocks(&self) -> &BlockJacobi {
+        match self {
+            KrylovForm::Preconditioned { preconditioner, .. } => preconditioner,
+            KrylovForm::ExactBlocks(operator) => operator.blocks(),
+        }
+    }
+
+    /// Solves `A x = b` by GMRES; `x` holds the initial guesses on entry.
+    fn solve(
+        &self,
+        b: MatRef<'_, f64>,
+        x: MatMut<'_, f64>,
+        options: &GmresOptions,
+    ) -> Result<krylov::GmresStats> {
+        match self {
+            KrylovForm::Preconditioned {
+                operator,
+                preconditioner,
+            } => krylov::gmres(operator.as_ref(), preconditioner, b, x, options),
+            KrylovForm::ExactBlocks(operator) => operator.solve(b, x, options),
+        }
+    }
 }
 
 /// A model prepared for one configuration of filaments.
@@ -246,7 +284,8 @@ impl HydroSystem {
     /// (fewer when blocks are congruent); None for the other solvers.
     pub fn preconditioner_blocks(&self) -> Option<(usize, usize)> {
         match &self.solver {
-            Solver::Krylov { preconditioner, .. } => {
+            Solver::Krylov { form, .. } => {
+                let preconditioner = form.blocks();
                 Some((preconditioner.blocks(), preconditioner.factorisations()))
             }
             _ => None,
@@ -305,11 +344,7 @@ impl HydroSystem {
                 Ok(self.unstack(&rhs))
             }
             Solver::Krylov {
-                kind,
-                operator,
-                preconditioner,
-                options,
-                ..
+                kind, form, options, ..
             } => {
                 let rhs = self.stack(velocities, 8.0 * PI * self.viscosity);
                 let mut x = Mat::<f64>::zeros(rhs.nrows(), rhs.ncols());
@@ -320,32 +355,27 @@ impl HydroSystem {
                         .subcols_mut(0, columns)
                         .copy_from(guess.as_ref().subcols(0, columns));
                 }
-                let stats = krylov::gmres(
-                    operator.as_ref(),
-                    preconditioner,
-                    rhs.as_ref(),
-                    x.as_mut(),
-                    options,
-                )
-                .map_err(|e| match e {
-                    FlagellaError::Solve(SolveError::NotConverged {
-                        iterations,
-                        residual,
-                        tolerance,
-                        ..
-                    }) => SolveError::NotConverged {
-                        method: format!(
-                            "GMRES of the {} RSS solver (discretization.solver; try \"dense\", a larger \
+                let stats = form
+                    .solve(rhs.as_ref(), x.as_mut(), options)
+                    .map_err(|e| match e {
+                        FlagellaError::Solve(SolveError::NotConverged {
+                            iterations,
+                            residual,
+                            tolerance,
+                            ..
+                        }) => SolveError::NotConverged {
+                            method: format!(
+                                "GMRES of the {} RSS solver (discretization.solver; try \"dense\", a larger \
                                  discretization.tolerance, or segments at least as long as epsilon)",
-                            kind.name()
-                        ),
-                        iterations,
-                        residual,
-                        tolerance,
-                    }
-                    .into(),
-                    other => other,
-                })?;
+                                kind.name()
+                            ),
+                            iterations,
+                            residual,
+                            tolerance,
+                        }
+                        .into(),
+                        other => other,
+                    })?;
                 if let Ok(mut i) = self.iterations.lock() {
                     *i += stats.iterations;
                 }
