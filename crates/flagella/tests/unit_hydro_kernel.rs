@@ -104,6 +104,59 @@ mod rss {
     }
 }
 
+/// `flagella::hydro::dense` and the filament blocks' assembly (`rss::assemble_block`).
+mod dense {
+    use crate::common::hydro::{on_threads, paper_helices};
+    use flagella::hydro::dense::zeroed_matrix;
+    use flagella::hydro::rss::{assemble, assemble_block, node_offsets};
+    use flagella::Vec3;
+
+    #[test]
+    fn a_large_matrix_comes_zeroed_on_any_number_of_threads() {
+        // 1200 x 1100 doubles, 10.6 MB: over the size whose pages are populated up front.
+        for threads in [1, 2, 3] {
+            let m = on_threads(threads, || zeroed_matrix(1200, 1100));
+            assert_eq!((m.nrows(), m.ncols()), (1200, 1100));
+            assert!(
+                m.col_iter().all(|c| c.iter().all(|&v| v == 0.0)),
+                "{threads} threads"
+            );
+        }
+        let small = zeroed_matrix(7, 3);
+        assert!(small.col_iter().all(|c| c.iter().all(|&v| v == 0.0)));
+    }
+
+    #[test]
+    fn filament_blocks_are_the_assembled_submatrices_on_any_number_of_threads() {
+        let origins = [Vec3::zeros(), Vec3::new(0.02, 0.003, 0.0)];
+        let (filaments, epsilon) = paper_helices(&origins, 0.1, 2e-3);
+        let whole = assemble(&filaments, &epsilon);
+        let scale = whole
+            .col_iter()
+            .flat_map(|c| c.iter().map(|v| v.abs()).collect::<Vec<_>>())
+            .fold(0.0, f64::max);
+        let offsets = node_offsets(&filaments);
+        for (i, target) in filaments.iter().enumerate() {
+            for (j, source) in filaments.iter().enumerate() {
+                let on = |threads| on_threads(threads, || assemble_block(&target.nodes, source, &epsilon[j]));
+                let (one, two, five) = (on(1), on(2), on(5));
+                let (rows, cols) = (3 * offsets[i], 3 * offsets[j]);
+                for c in 0..one.ncols() {
+                    for r in 0..one.nrows() {
+                        assert_eq!(one[(r, c)].to_bits(), two[(r, c)].to_bits(), "({r}, {c})");
+                        assert_eq!(one[(r, c)].to_bits(), five[(r, c)].to_bits(), "({r}, {c})");
+                        let error = (one[(r, c)] - whole[(rows + r, cols + c)]).abs();
+                        assert!(
+                            error <= 1e-14 * scale,
+                            "block ({i}, {j}), entry ({r}, {c}): {error:e}"
+                        );
+                    }
+                }
+            }
+        }
+    }
+}
+
 /// `flagella::hydro::totals`
 mod totals {
     use flagella::geometry::Filament;

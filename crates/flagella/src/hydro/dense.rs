@@ -15,6 +15,8 @@
 //! compaction, docs/benchmarks.md.)
 
 use faer::Mat;
+#[cfg(target_os = "linux")]
+use rayon::prelude::*;
 
 /// Matrices smaller than this are allocated as usual (the faults are cheap next to their
 /// assembly, and small buffers may reuse memory the allocator already holds).
@@ -31,23 +33,33 @@ pub fn zeroed_matrix(rows: usize, cols: usize) -> Mat<f64> {
     matrix
 }
 
-/// Asks the kernel to allocate the whole 4 KiB pages of `[start, start + bytes)` now.
+/// Asks the kernel to allocate the whole 4 KiB pages of `[start, start + bytes)` now, in
+/// parallel pieces.
 #[cfg(target_os = "linux")]
 fn populate(start: *mut u8, bytes: usize) {
     const PAGE: usize = 4096;
     let first = (start as usize).next_multiple_of(PAGE);
     let end = (start as usize + bytes) / PAGE * PAGE;
-    if end > first {
-        // SAFETY: `[first, end)` lies inside one live allocation owned by the caller (the
+    if end <= first {
+        return;
+    }
+    // One piece per thread of rayon's current pool, populated in parallel (as the threads'
+    // first writes would fault the pages in parallel).
+    let pages = (end - first) / PAGE;
+    let pieces = rayon::current_num_threads().clamp(1, pages);
+    (0..pieces).into_par_iter().for_each(|p| {
+        let from = first + p * pages / pieces * PAGE;
+        let to = first + (p + 1) * pages / pieces * PAGE;
+        // SAFETY: `[from, to)` lies inside one live allocation owned by the caller (the
         // matrix's buffer of `bytes` bytes from `start`), and MADV_POPULATE_WRITE neither
         // frees, moves nor changes the contents of memory: it only makes the kernel back the
         // pages now instead of at their first write (as a write fault would, so private
         // anonymous pages read as zero and allocated pages keep their data). A failure (an
         // older kernel, memory short) leaves the memory as it was; it is ignored.
         unsafe {
-            libc::madvise(first as *mut libc::c_void, end - first, libc::MADV_POPULATE_WRITE);
+            libc::madvise(from as *mut libc::c_void, to - from, libc::MADV_POPULATE_WRITE);
         }
-    }
+    });
 }
 
 /// Elsewhere the pages are allocated at their first write, as usual.

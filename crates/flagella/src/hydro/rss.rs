@@ -27,16 +27,26 @@ pub fn node_offsets(filaments: &[Filament]) -> Vec<usize> {
 
 /// Assembles the block of `A` mapping the nodal force densities of `source` to the
 /// velocities at `targets` (`3 targets x 3 source nodes`), `epsilon[k]` the regularization
-/// of segment `k` of `source`.
+/// of segment `k` of `source`. The columns are assembled by blocks of nodes in parallel
+/// (rayon's current pool), bit-identical on any number of threads as in [`assemble_into`].
 pub fn assemble_block(targets: &[Vec3], source: &Filament, epsilon: &[f64]) -> Mat<f64> {
-    let mut block = super::dense::zeroed_matrix(3 * targets.len(), 3 * source.node_count());
-    write_node_columns(
-        block.as_mut(),
-        0..source.node_count(),
-        source,
-        epsilon,
-        &Targets::new(targets),
-    );
+    let n = source.node_count();
+    let mut block = super::dense::zeroed_matrix(3 * targets.len(), 3 * n);
+    let targets = Targets::new(targets);
+    let block_nodes = column_block_nodes(n);
+    let mut pieces = Vec::with_capacity(n.div_ceil(block_nodes));
+    let mut rest = block.as_mut();
+    let mut first = 0;
+    while first < n {
+        let last = (first + block_nodes).min(n);
+        let (piece, remaining) = rest.split_at_col_mut(3 * (last - first));
+        pieces.push((first..last, piece));
+        rest = remaining;
+        first = last;
+    }
+    pieces.into_par_iter().for_each(|(nodes, piece)| {
+        write_node_columns(piece, nodes, source, epsilon, &targets);
+    });
     block
 }
 
