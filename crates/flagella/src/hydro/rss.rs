@@ -33,20 +33,11 @@ pub fn assemble_block(targets: &[Vec3], source: &Filament, epsilon: &[f64]) -> M
     let n = source.node_count();
     let mut block = super::dense::zeroed_matrix(3 * targets.len(), 3 * n);
     let targets = Targets::new(targets);
-    let block_nodes = column_block_nodes(n);
-    let mut pieces = Vec::with_capacity(n.div_ceil(block_nodes));
-    let mut rest = block.as_mut();
-    let mut first = 0;
-    while first < n {
-        let last = (first + block_nodes).min(n);
-        let (piece, remaining) = rest.split_at_col_mut(3 * (last - first));
-        pieces.push((first..last, piece));
-        rest = remaining;
-        first = last;
-    }
-    pieces.into_par_iter().for_each(|(nodes, piece)| {
-        write_node_columns(piece, nodes, source, epsilon, &targets);
-    });
+    node_column_blocks(block.as_mut(), n)
+        .into_par_iter()
+        .for_each(|(nodes, piece)| {
+            write_node_columns(piece, nodes, source, epsilon, &targets);
+        });
     block
 }
 
@@ -194,20 +185,28 @@ pub fn assemble_into(a: &mut Mat<f64>, filaments: &[Filament], epsilon: &[Vec<f6
     if a.nrows() != 3 * n || a.ncols() != 3 * n {
         *a = super::dense::zeroed_matrix(3 * n, 3 * n);
     }
-    let block_nodes = column_block_nodes(n);
-    let mut blocks = Vec::with_capacity(n.div_ceil(block_nodes.max(1)));
-    let mut rest = a.as_mut();
+    node_column_blocks(a.as_mut(), n)
+        .into_par_iter()
+        .for_each(|(range, block)| {
+            assemble_columns(block, range, filaments, &offsets, epsilon, &targets);
+        });
+}
+
+/// The columns of `matrix` (three per node of `nodes` nodes) split into consecutive blocks
+/// of [`column_block_nodes`] nodes, each with its node range, for the parallel assembly.
+fn node_column_blocks(matrix: MatMut<'_, f64>, nodes: usize) -> Vec<(Range<usize>, MatMut<'_, f64>)> {
+    let block_nodes = column_block_nodes(nodes);
+    let mut blocks = Vec::with_capacity(nodes.div_ceil(block_nodes));
+    let mut rest = matrix;
     let mut first = 0;
-    while first < n {
-        let last = (first + block_nodes).min(n);
+    while first < nodes {
+        let last = (first + block_nodes).min(nodes);
         let (block, remaining) = rest.split_at_col_mut(3 * (last - first));
         blocks.push((first..last, block));
         rest = remaining;
         first = last;
     }
-    blocks.into_par_iter().for_each(|(range, block)| {
-        assemble_columns(block, range, filaments, &offsets, epsilon, &targets);
-    });
+    blocks
 }
 
 /// The columns of the nodes `range` (global node indices) of `A` into `block`.
