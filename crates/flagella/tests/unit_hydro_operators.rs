@@ -326,8 +326,11 @@ mod coupling {
         );
         check(&cold, "from zero");
 
-        // From a perturbed guess: a correction to the same tolerance.
-        let mut warm = Mat::from_fn(n, 3, |i, j| exact[(i, j)] * (1.0 + 1e-3 * ((i + j) as f64).sin()));
+        // From a perturbed guess (nonzero for the zero right-hand side too): a correction to
+        // the same tolerance.
+        let mut warm = Mat::from_fn(n, 3, |i, j| {
+            exact[(i, j)] * (1.0 + 1e-3 * ((i + j) as f64).sin()) + if j == 1 { 1e-3 } else { 0.0 }
+        });
         let stats = system.solve(b.as_ref(), warm.as_mut(), &options).unwrap();
         assert!(
             stats.iterations > 0 && stats.residual <= options.tolerance,

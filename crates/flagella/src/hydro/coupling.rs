@@ -13,6 +13,11 @@
 //! more than the batched dense assembly (measured on two helices 0.1 of their length apart,
 //! docs/benchmarks.md). Products run filament by filament in parallel, each
 //! sequentially in a fixed order, so the result does not depend on the thread count.
+//!
+//! When the preconditioner's blocks are the whole self blocks, [`ExactlyPreconditioned`]
+//! solves the system as `(I + C D^-1) y = b`, `x = D^-1 y`, with the self blocks moved into
+//! their factorisation ([`FilamentBlocks::take_self_blocks`]) and only the coupling `C`
+//! applied.
 
 use super::congruence::rotate_nodes;
 use super::hmatrix::aca::{self, LowRank};
@@ -340,12 +345,17 @@ impl ExactlyPreconditioned {
             self.blocks.multiply(residual.as_mut());
             let mut coupled = Mat::<f64>::zeros(n, k);
             self.coupling.apply(x.as_ref(), coupled.as_mut());
+            let reference: Vec<f64> = b.col_iter().map(|c| c.norm_l2()).collect();
             for col in 0..k {
                 for row in 0..n {
-                    residual[(row, col)] = b[(row, col)] - residual[(row, col)] - coupled[(row, col)];
+                    // A zero right-hand side needs no correction: its solution is set to zero below.
+                    residual[(row, col)] = if reference[col] == 0.0 {
+                        0.0
+                    } else {
+                        b[(row, col)] - residual[(row, col)] - coupled[(row, col)]
+                    };
                 }
             }
-            let reference: Vec<f64> = b.col_iter().map(|c| c.norm_l2()).collect();
             gmres_relative_to(
                 self,
                 &Identity,
