@@ -255,7 +255,7 @@ mod wall {
 /// `flagella::hydro::kernel::batch`
 mod batch {
     use flagella::hydro::kernel::batch::*;
-    use flagella::hydro::kernel::segment_kernel;
+    use flagella::hydro::kernel::{segment_kernel, SegmentKernel};
     use flagella::Vec3;
     use pulp::Simd;
 
@@ -277,6 +277,30 @@ mod batch {
         out
     }
 
+    /// Lane `lane` of the batched blocks `out` equals the scalar kernel's `reference` to
+    /// 1e-14 of its largest entry (rounding of the same formulas in another order).
+    fn assert_lane_is_scalar(
+        out: &BlockEntries,
+        lane: usize,
+        reference: &SegmentKernel,
+        what: &dyn Fn() -> String,
+    ) {
+        let scale = reference.a1.abs().max().max(reference.a2.abs().max());
+        for i in 0..3 {
+            for j in 0..3 {
+                let (a1, a2) = (out.a1[entry(i, j)][lane], out.a2[entry(i, j)][lane]);
+                assert!(
+                    (a1 - reference.a1[(i, j)]).abs() <= 1e-14 * scale
+                        && (a2 - reference.a2[(i, j)]).abs() <= 1e-14 * scale,
+                    "{}, entry ({i}, {j}): {a1} {a2} vs {} {}",
+                    what(),
+                    reference.a1[(i, j)],
+                    reference.a2[(i, j)]
+                );
+            }
+        }
+    }
+
     fn check<S: Simd>(simd: S, name: &str) {
         let (start, end, eps) = (Vec3::new(0.001, -0.002, 0.0), Vec3::new(0.0, 0.0, 0.01), 1.6e-3);
         let all = targets();
@@ -288,19 +312,7 @@ mod batch {
             segment_blocks_with(simd, &t, &start, &end, eps, &mut out);
             for (m, p) in points.iter().enumerate() {
                 let reference = segment_kernel(p, &start, &end, eps);
-                for i in 0..3 {
-                    for j in 0..3 {
-                        let (a1, a2) = (out.a1[entry(i, j)][m], out.a2[entry(i, j)][m]);
-                        let scale = reference.a1.abs().max().max(reference.a2.abs().max());
-                        assert!(
-                            (a1 - reference.a1[(i, j)]).abs() <= 1e-14 * scale
-                                && (a2 - reference.a2[(i, j)]).abs() <= 1e-14 * scale,
-                            "{name}: target {m} entry ({i}, {j}): {a1} {a2} vs {} {}",
-                            reference.a1[(i, j)],
-                            reference.a2[(i, j)]
-                        );
-                    }
-                }
+                assert_lane_is_scalar(&out, m, &reference, &|| format!("{name}: target {m}"));
             }
         }
     }
@@ -327,17 +339,7 @@ mod batch {
             target_blocks_with(simd, &target, &segments, &mut out);
             for (k, (start, end, eps)) in all[..count].iter().enumerate() {
                 let reference = segment_kernel(&target, start, end, *eps);
-                let scale = reference.a1.abs().max().max(reference.a2.abs().max());
-                for i in 0..3 {
-                    for j in 0..3 {
-                        let (a1, a2) = (out.a1[entry(i, j)][k], out.a2[entry(i, j)][k]);
-                        assert!(
-                            (a1 - reference.a1[(i, j)]).abs() <= 1e-14 * scale
-                                && (a2 - reference.a2[(i, j)]).abs() <= 1e-14 * scale,
-                            "{name}: segment {k} of {count}, entry ({i}, {j})"
-                        );
-                    }
-                }
+                assert_lane_is_scalar(&out, k, &reference, &|| format!("{name}: segment {k} of {count}"));
             }
         }
     }
@@ -374,17 +376,9 @@ mod batch {
             segment_blocks_with(simd, &Targets::new(&points), &start, &end, eps, &mut out);
             for (m, p) in points.iter().enumerate() {
                 let reference = segment_kernel(p, &start, &end, eps);
-                let scale = reference.a1.abs().max().max(reference.a2.abs().max());
-                for i in 0..3 {
-                    for j in 0..3 {
-                        let (a1, a2) = (out.a1[entry(i, j)][m], out.a2[entry(i, j)][m]);
-                        assert!(
-                            (a1 - reference.a1[(i, j)]).abs() <= 1e-14 * scale
-                                && (a2 - reference.a2[(i, j)]).abs() <= 1e-14 * scale,
-                            "{name}: {distance} segment lengths, target {m}, entry ({i}, {j})"
-                        );
-                    }
-                }
+                assert_lane_is_scalar(&out, m, &reference, &|| {
+                    format!("{name}: {distance} segment lengths, target {m}")
+                });
             }
         }
     }

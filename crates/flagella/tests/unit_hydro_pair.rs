@@ -19,6 +19,46 @@ mod pair {
     use flagella::hydro::pair::*;
     use flagella::hydro::rss::assemble;
 
+    /// The paper's pair in glycerin (Table I helices 22 mm apart) and the LU factorisation
+    /// of its base helix's self block.
+    fn paper_pair_and_self_factor() -> (PairSolver, flagella::hydro::linear::LuFactor) {
+        let solver = PairSolver::in_glycerin(&Helix::paper_table1(), 0.022).unwrap();
+        let base = solver.base();
+        let block = assemble_block(&base.nodes, base, solver.epsilon());
+        let lu = flagella::hydro::linear::LuFactor::new(block, Par::Seq).unwrap();
+        (solver, lu)
+    }
+
+    /// The pair system's residual through its exact block diagonal `P` (the blocks of
+    /// `full`, factorised here): `|P^-1 (A f - u)| / |P^-1 u|` for the stacked densities `f`
+    /// and drive `u` (`8 pi mu` times the node velocities), and the first block row's part of
+    /// it on the same scale.
+    fn preconditioned_residual(full: &Mat<f64>, f: &Mat<f64>, drive: &Mat<f64>) -> (f64, f64) {
+        let n3 = full.nrows() / 2;
+        let mut residual = Mat::<f64>::zeros(2 * n3, 1);
+        matmul(
+            residual.as_mut(),
+            Accum::Replace,
+            full.as_ref(),
+            f.as_ref(),
+            1.0,
+            Par::Seq,
+        );
+        residual -= drive;
+        let mut isolated = drive.clone();
+        for j in 0..2 {
+            let block = full.as_ref().submatrix(j * n3, j * n3, n3, n3).to_owned();
+            let lu = flagella::hydro::linear::LuFactor::new(block, Par::Seq).unwrap();
+            lu.solve_in_place(residual.as_mut().subrows_mut(j * n3, n3));
+            lu.solve_in_place(isolated.as_mut().subrows_mut(j * n3, n3));
+        }
+        let scale = isolated.norm_l2();
+        (
+            residual.norm_l2() / scale,
+            residual.as_ref().subrows(0, n3).norm_l2() / scale,
+        )
+    }
+
     #[test]
     fn hierarchical_pair_matches_the_self_block_solve() {
         // A long helix (about 320 nodes per flagellum, so that the hierarchical matrix has
@@ -220,46 +260,22 @@ mod pair {
             let eps = segment_epsilons(&filaments, &Regularization::paper()).unwrap();
             let full = assemble(&filaments, &eps);
             let f = Mat::from_fn(2 * n3, 1, |i, _| density[i / n3][(i % n3) / 3][i % 3]);
-            let mut residual = Mat::<f64>::zeros(2 * n3, 1);
-            matmul(
-                residual.as_mut(),
-                Accum::Replace,
-                full.as_ref(),
-                f.as_ref(),
-                1.0,
-                Par::Seq,
-            );
-            let mut isolated = Mat::<f64>::zeros(2 * n3, 1);
+            let mut drive = Mat::<f64>::zeros(2 * n3, 1);
             for j in 0..2 {
                 let axis = solver.flagellum(j, phase[j]).1;
                 let spin = omega[j] * -Vec3::z();
                 for (k, x) in filaments[j].nodes.iter().enumerate() {
                     let u = 8.0 * std::f64::consts::PI * spin.cross(&(x - axis));
                     for c in 0..3 {
-                        residual[(j * n3 + 3 * k + c, 0)] -= u[c];
-                        isolated[(j * n3 + 3 * k + c, 0)] = u[c];
+                        drive[(j * n3 + 3 * k + c, 0)] = u[c];
                     }
                 }
             }
-            // Both through the exact block diagonal P.
-            let mut first_row = 0.0;
-            for j in 0..2 {
-                let block = full.as_ref().submatrix(j * n3, j * n3, n3, n3).to_owned();
-                let lu = flagella::hydro::linear::LuFactor::new(block, Par::Seq).unwrap();
-                lu.solve_in_place(residual.as_mut().subrows_mut(j * n3, n3));
-                lu.solve_in_place(isolated.as_mut().subrows_mut(j * n3, n3));
-                if j == 0 {
-                    first_row = residual.as_ref().subrows(0, n3).norm_l2();
-                }
-            }
-            let relative = residual.norm_l2() / isolated.norm_l2();
+            let (relative, first_row) = preconditioned_residual(&full, &f, &drive);
             assert!(relative <= tolerance, "{relative:e} above {tolerance:e}");
             // Met, not overshot by orders: one GMRES iteration gains about a decade here.
             assert!(relative > 1e-3 * tolerance, "{relative:e} at {tolerance:e}");
-            assert!(
-                first_row <= 1e-12 * isolated.norm_l2(),
-                "first block row {first_row:e}"
-            );
+            assert!(first_row <= 1e-12, "first block row {first_row:e}");
             assert!(
                 iterations > 0 && (previous_iterations == usize::MAX || iterations > previous_iterations)
             );
@@ -274,13 +290,7 @@ mod pair {
     /// would break it by the size of the coupling).
     #[test]
     fn the_lockstep_solve_from_zero_meets_every_phases_tolerance() {
-        let solver = PairSolver::in_glycerin(&Helix::paper_table1(), 0.022).unwrap();
-        let base = solver.base();
-        let lu = flagella::hydro::linear::LuFactor::new(
-            assemble_block(&base.nodes, base, solver.epsilon()),
-            Par::Seq,
-        )
-        .unwrap();
+        let (solver, lu) = paper_pair_and_self_factor();
         let (signs, samples) = ([1.0, -1.0], 8);
         // Sample 2 is its own half-turn partner (module docs of `pair`); 0 and 5 are not.
         assert_eq!(half_turn_partner(samples, 2), 2);
@@ -343,34 +353,8 @@ mod pair {
             let eps = segment_epsilons(&filaments[p], &Regularization::paper()).unwrap();
             let full = assemble(&filaments[p], &eps);
             let f = Mat::from_fn(2 * n3, 1, |i, _| density[i / n3][(i % n3, 0)]);
-            let mut residual = Mat::<f64>::zeros(2 * n3, 1);
-            matmul(
-                residual.as_mut(),
-                Accum::Replace,
-                full.as_ref(),
-                f.as_ref(),
-                1.0,
-                Par::Seq,
-            );
-            let mut isolated = Mat::<f64>::zeros(2 * n3, 1);
-            for j in 0..2 {
-                for row in 0..n3 {
-                    residual[(j * n3 + row, 0)] -= rhs[p][j][(row, 0)];
-                    isolated[(j * n3 + row, 0)] = rhs[p][j][(row, 0)];
-                }
-            }
-            // Both through the exact block diagonal P.
-            let mut first_row = 0.0;
-            for j in 0..2 {
-                let block = full.as_ref().submatrix(j * n3, j * n3, n3, n3).to_owned();
-                let lu = flagella::hydro::linear::LuFactor::new(block, Par::Seq).unwrap();
-                lu.solve_in_place(residual.as_mut().subrows_mut(j * n3, n3));
-                lu.solve_in_place(isolated.as_mut().subrows_mut(j * n3, n3));
-                if j == 0 {
-                    first_row = residual.as_ref().subrows(0, n3).norm_l2();
-                }
-            }
-            let relative = residual.norm_l2() / isolated.norm_l2();
+            let drive = Mat::from_fn(2 * n3, 1, |i, _| rhs[p][i / n3][(i % n3, 0)]);
+            let (relative, first_row) = preconditioned_residual(&full, &f, &drive);
             assert!(
                 relative <= tolerance,
                 "phase {p}: {relative:e} above {tolerance:e}"
@@ -379,10 +363,7 @@ mod pair {
                 relative > 1e-3 * tolerance,
                 "phase {p}: {relative:e} at {tolerance:e}"
             );
-            assert!(
-                first_row <= 1e-12 * isolated.norm_l2(),
-                "phase {p}: first block row {first_row:e}"
-            );
+            assert!(first_row <= 1e-12, "phase {p}: first block row {first_row:e}");
         }
     }
 
@@ -392,13 +373,7 @@ mod pair {
     /// loose 1e-6 where a stopping rule shared by the batch would move it by far more.
     #[test]
     fn a_phase_solved_in_a_batch_equals_it_solved_alone() {
-        let solver = PairSolver::in_glycerin(&Helix::paper_table1(), 0.022).unwrap();
-        let base = solver.base();
-        let lu = flagella::hydro::linear::LuFactor::new(
-            assemble_block(&base.nodes, base, solver.epsilon()),
-            Par::Seq,
-        )
-        .unwrap();
+        let (solver, lu) = paper_pair_and_self_factor();
         let phase = [0.4, -0.9];
         let (f0, _) = solver.flagellum(0, phase[0]);
         let (f1, _) = solver.flagellum(1, phase[1]);
