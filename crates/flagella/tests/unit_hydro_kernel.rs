@@ -90,6 +90,76 @@ mod rss {
         }
     }
 
+    /// Whether two matrices are equal bit for bit (shape included).
+    fn bit_identical(a: &Mat<f64>, b: &Mat<f64>) -> bool {
+        (a.nrows(), a.ncols()) == (b.nrows(), b.ncols())
+            && (0..a.ncols()).all(|j| (0..a.nrows()).all(|i| a[(i, j)].to_bits() == b[(i, j)].to_bits()))
+    }
+
+    #[test]
+    fn streaming_and_cached_stores_write_the_same_matrix() {
+        use flagella::hydro::columns::Stores;
+        // 9, 2 x 19 and 3 x 40 nodes: columns of 9, 38 and 120 targets, with and without a
+        // remainder after the groups of eight targets that the streaming stores interleave.
+        for (count, segment) in [(1, 2e-2), (2, 9e-3), (3, 4e-3)] {
+            let (filaments, epsilon) = helices(count, segment);
+            let with = |stores: Stores, threads: usize| {
+                // Start from garbage (NaN included): every entry must be written.
+                let n: usize = filaments.iter().map(Filament::node_count).sum();
+                let mut a = Mat::from_fn(3 * n, 3 * n, |i, j| if (i + j) % 5 == 0 { f64::NAN } else { 1.5 });
+                on_threads(threads, || {
+                    assemble_into_with(&mut a, &filaments, &epsilon, stores)
+                });
+                a
+            };
+            let cached = with(Stores::Cached, 1);
+            for threads in [1, 2] {
+                assert!(
+                    bit_identical(&with(Stores::Streaming, threads), &cached),
+                    "{count} helices, {threads} threads"
+                );
+            }
+            // And both are the definition's matrix.
+            let want = reference(&filaments, &epsilon);
+            let scale = want
+                .col_iter()
+                .flat_map(|c| c.iter().map(|v| v.abs()).collect::<Vec<_>>())
+                .fold(0.0, f64::max);
+            for j in 0..want.ncols() {
+                for i in 0..want.nrows() {
+                    assert!(
+                        (cached[(i, j)] - want[(i, j)]).abs() <= 1e-14 * scale,
+                        "({i}, {j})"
+                    );
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn a_matrix_past_the_streaming_size_is_the_cached_one() {
+        use flagella::hydro::columns::{Stores, STREAMING_MIN_BYTES};
+        // Two helices of 385 nodes: a 43 MB matrix and 11 MB blocks, which `assemble` and
+        // `assemble_block` write with streaming stores.
+        let (filaments, epsilon) = helices(2, 4e-4);
+        let nodes = filaments[0].node_count();
+        assert!(9 * nodes * nodes * 8 >= STREAMING_MIN_BYTES, "{nodes} nodes");
+        let mut cached = Mat::new();
+        assemble_into_with(&mut cached, &filaments, &epsilon, Stores::Cached);
+        assert!(bit_identical(&assemble(&filaments, &epsilon), &cached));
+        let block = assemble_block(&filaments[1].nodes, &filaments[0], &epsilon[0]);
+        let scale = cached
+            .col_iter()
+            .flat_map(|c| c.iter().map(|v| v.abs()).collect::<Vec<_>>())
+            .fold(0.0, f64::max);
+        for c in 0..block.ncols() {
+            for r in 0..block.nrows() {
+                let error = (block[(r, c)] - cached[(3 * nodes + r, c)]).abs();
+                assert!(error <= 1e-14 * scale, "({r}, {c}): {error:e}");
+            }
+        }
+    }
+
     #[test]
     fn assembly_is_bit_identical_on_any_number_of_threads() {
         let (filaments, epsilon) = helices(2, 3e-3);

@@ -9,6 +9,8 @@
 //! * [`totals`]: exact integrals of linear force densities (force, torque) and the rotlet
 //!   correction for spin about the tangent.
 //! * [`resistance`]: the 6x6 grand resistance matrix `[F; T] = -K [U; Omega]` and its report.
+//! * [`columns`]: the kernel's blocks written into matrix columns (plain or non-temporal
+//!   stores).
 //! * [`dense`]: allocation of the large dense matrices (pages populated in one call).
 //! * [`linear`]: LU with partial pivoting and a condition estimate.
 //! * [`scene`]: filaments and rigid bodies (regularized Stokeslet surfaces) in one dense
@@ -16,6 +18,7 @@
 //! * [`pair`]: a fast solver for two identical helices on parallel axes (block-preconditioned
 //!   GMRES with one factorised, rotated self block).
 
+pub mod columns;
 pub mod congruence;
 pub mod coupling;
 pub mod dense;

@@ -6,6 +6,7 @@
 //! segment of every filament: the interaction between filaments is exact, not approximated.
 //! `A` is dense and not symmetric.
 
+use super::columns::{self, ColumnStores, Stores};
 use super::kernel::batch::{self, BlockEntries, Targets};
 use crate::geometry::Filament;
 use crate::Vec3;
@@ -33,10 +34,11 @@ pub fn assemble_block(targets: &[Vec3], source: &Filament, epsilon: &[f64]) -> M
     let n = source.node_count();
     let mut block = super::dense::zeroed_matrix(3 * targets.len(), 3 * n);
     let targets = Targets::new(targets);
+    let stores = Stores::for_matrix_bytes(matrix_bytes(block.as_ref()));
     node_column_blocks(block.as_mut(), n)
         .into_par_iter()
         .for_each(|(nodes, piece)| {
-            write_node_columns(piece, nodes, source, epsilon, &targets);
+            write_node_columns(piece, nodes, source, epsilon, &targets, stores);
         });
     block
 }
@@ -69,6 +71,7 @@ pub fn assemble_block_into(
         source,
         epsilon,
         &Targets::new(targets),
+        Stores::Cached,
     );
     (rows, cols)
 }
@@ -78,77 +81,112 @@ pub fn assemble_block_into(
 /// node `k`'s columns are `A1` of segment `k` plus `A2` of segment `k - 1` (the ends have
 /// one of the two). Each column is written once, from the kernel's buffers, with no pass to
 /// zero or accumulate into the matrix; a segment whose two nodes lie in different calls is
-/// evaluated by both, with identical results.
+/// evaluated by both, with identical results. `stores` says how the columns are written
+/// ([`columns`]); the values are the same either way.
 fn write_node_columns(
-    mut block: MatMut<'_, f64>,
+    block: MatMut<'_, f64>,
     nodes: Range<usize>,
     source: &Filament,
     epsilon: &[f64],
     targets: &Targets,
+    stores: Stores,
 ) {
-    let segments = source.segment_count();
-    let evaluate = |k: usize, out: &mut BlockEntries| {
-        batch::segment_blocks(targets, &source.nodes[k], &source.nodes[k + 1], epsilon[k], out);
-    };
-    // `previous` holds segment `k - 1` when node `k` is written, `current` segment `k`.
-    let mut previous = BlockEntries::default();
-    let mut current = BlockEntries::default();
-    if nodes.start > 0 {
-        evaluate(nodes.start - 1, &mut previous);
-    }
-    for k in nodes.clone() {
-        let after = k < segments;
-        if after {
-            evaluate(k, &mut current);
-        }
-        for j in 0..3 {
-            let column = block.as_mut().col_mut(3 * (k - nodes.start) + j);
-            let Some(column) = column.try_as_col_major_mut() else {
-                unreachable!("a column of a column-major block is contiguous");
+    #[cfg(target_arch = "x86_64")]
+    if stores == Stores::Streaming {
+        if let Some(v4) = pulp::x86::V4::try_new() {
+            let columns = NodeColumns {
+                stores: columns::StreamingStores(v4),
+                block,
+                nodes,
+                source,
+                epsilon,
+                targets,
             };
-            let column = column.as_slice_mut();
-            match (k > 0, after) {
-                (true, true) => write_block_column_sum(column, j, &current.a1, &previous.a2),
-                (false, true) => write_block_column(column, j, &current.a1),
-                (true, false) => write_block_column(column, j, &previous.a2),
-                (false, false) => column.fill(0.0),
-            }
+            return pulp::Simd::vectorize(v4, columns);
         }
-        std::mem::swap(&mut previous, &mut current);
+    }
+    // Elsewhere (or without AVX-512) every matrix gets plain stores.
+    #[cfg(not(target_arch = "x86_64"))]
+    let _ = stores;
+    pulp::Arch::new().dispatch(NodeColumns {
+        stores: columns::CachedStores,
+        block,
+        nodes,
+        source,
+        epsilon,
+        targets,
+    });
+}
+
+/// [`write_node_columns`] as one SIMD dispatch: the kernel and the column writes are compiled
+/// for this processor's instruction set together, so the stride-3 column writes are
+/// vectorised too.
+struct NodeColumns<'a, W> {
+    stores: W,
+    block: MatMut<'a, f64>,
+    nodes: Range<usize>,
+    source: &'a Filament,
+    epsilon: &'a [f64],
+    targets: &'a Targets,
+}
+
+impl<W: ColumnStores> pulp::WithSimd for NodeColumns<'_, W> {
+    type Output = ();
+
+    #[inline(always)]
+    fn with_simd<S: pulp::Simd>(self, simd: S) {
+        let NodeColumns {
+            stores,
+            mut block,
+            nodes,
+            source,
+            epsilon,
+            targets,
+        } = self;
+        let segments = source.segment_count();
+        // `previous` holds segment `k - 1` when node `k` is written, `current` segment `k`.
+        let mut previous = BlockEntries::default();
+        let mut current = BlockEntries::default();
+        if nodes.start > 0 {
+            segment_blocks(simd, source, epsilon, targets, nodes.start - 1, &mut previous);
+        }
+        for k in nodes.clone() {
+            let after = k < segments;
+            if after {
+                segment_blocks(simd, source, epsilon, targets, k, &mut current);
+            }
+            for j in 0..3 {
+                let column = block.as_mut().col_mut(3 * (k - nodes.start) + j);
+                let Some(column) = column.try_as_col_major_mut() else {
+                    unreachable!("a column of a column-major block is contiguous");
+                };
+                let column = column.as_slice_mut();
+                match (k > 0, after) {
+                    (true, true) => stores.write(column, j, &current.a1, Some(&previous.a2)),
+                    (false, true) => stores.write(column, j, &current.a1, None),
+                    (true, false) => stores.write(column, j, &previous.a2, None),
+                    (false, false) => column.fill(0.0),
+                }
+            }
+            std::mem::swap(&mut previous, &mut current);
+        }
+        stores.finish();
     }
 }
 
-/// Writes column `j` of the symmetric 3x3 blocks `entries` (one block per target, entries by
-/// [`batch::entry`]) into `column` (three rows per target).
-fn write_block_column(column: &mut [f64], j: usize, entries: &[Vec<f64>; 6]) {
-    let [e0, e1, e2] = [batch::entry(0, j), batch::entry(1, j), batch::entry(2, j)];
-    for (m, node_rows) in column.chunks_exact_mut(3).enumerate() {
-        node_rows[0] = entries[e0][m];
-        node_rows[1] = entries[e1][m];
-        node_rows[2] = entries[e2][m];
-    }
-}
-
-/// Writes column `j` of the sum of the blocks `first` and `second` into `column`.
-fn write_block_column_sum(column: &mut [f64], j: usize, first: &[Vec<f64>; 6], second: &[Vec<f64>; 6]) {
-    let [e0, e1, e2] = [batch::entry(0, j), batch::entry(1, j), batch::entry(2, j)];
-    for (m, node_rows) in column.chunks_exact_mut(3).enumerate() {
-        node_rows[0] = first[e0][m] + second[e0][m];
-        node_rows[1] = first[e1][m] + second[e1][m];
-        node_rows[2] = first[e2][m] + second[e2][m];
-    }
-}
-
-/// Adds column `j` of the symmetric 3x3 blocks `entries` (one block per target, entries by
-/// [`batch::entry`]) into `column` (three rows per target).
-#[inline]
-pub(crate) fn add_block_column(column: &mut [f64], j: usize, entries: &[Vec<f64>; 6]) {
-    let [e0, e1, e2] = [batch::entry(0, j), batch::entry(1, j), batch::entry(2, j)];
-    for (m, node_rows) in column.chunks_exact_mut(3).enumerate() {
-        node_rows[0] += entries[e0][m];
-        node_rows[1] += entries[e1][m];
-        node_rows[2] += entries[e2][m];
-    }
+/// The kernel's blocks of segment `k` of `source` for every target (a function inlined into
+/// the SIMD dispatch: a closure would be compiled without its instruction set).
+#[inline(always)]
+fn segment_blocks<S: pulp::Simd>(
+    simd: S,
+    source: &Filament,
+    epsilon: &[f64],
+    targets: &Targets,
+    k: usize,
+    out: &mut BlockEntries,
+) {
+    let (start, end) = (&source.nodes[k], &source.nodes[k + 1]);
+    batch::segment_blocks_with(simd, targets, start, end, epsilon[k], out);
 }
 
 /// Nodes per column block of the parallel assembly: enough blocks to balance the threads,
@@ -176,8 +214,17 @@ pub fn assemble(filaments: &[Filament], epsilon: &[Vec<f64>]) -> Mat<f64> {
 /// `k - 1`; each block evaluates every segment touching its nodes, so a segment on a block
 /// boundary is evaluated by both blocks, with identical results. Every entry is the same
 /// sum of the same two terms however the columns are split: the matrix is bit-identical on
-/// any number of threads.
+/// any number of threads. Matrices of [`columns::STREAMING_MIN_BYTES`] or more are written
+/// with non-temporal stores where the processor has them ([`Stores::Streaming`]).
 pub fn assemble_into(a: &mut Mat<f64>, filaments: &[Filament], epsilon: &[Vec<f64>]) {
+    let nodes: usize = filaments.iter().map(Filament::node_count).sum();
+    let bytes = (3 * nodes).pow(2) * std::mem::size_of::<f64>();
+    assemble_into_with(a, filaments, epsilon, Stores::for_matrix_bytes(bytes));
+}
+
+/// [`assemble_into`] with the given [`Stores`] (the same matrix, bit for bit, either way;
+/// the choice only changes the speed).
+pub fn assemble_into_with(a: &mut Mat<f64>, filaments: &[Filament], epsilon: &[Vec<f64>], stores: Stores) {
     let offsets = node_offsets(filaments);
     let n = *offsets.last().unwrap_or(&0);
     let nodes: Vec<Vec3> = filaments.iter().flat_map(|f| f.nodes.iter().copied()).collect();
@@ -188,8 +235,13 @@ pub fn assemble_into(a: &mut Mat<f64>, filaments: &[Filament], epsilon: &[Vec<f6
     node_column_blocks(a.as_mut(), n)
         .into_par_iter()
         .for_each(|(range, block)| {
-            assemble_columns(block, range, filaments, &offsets, epsilon, &targets);
+            assemble_columns(block, range, filaments, &offsets, epsilon, &targets, stores);
         });
+}
+
+/// The bytes of the entries of `matrix`.
+fn matrix_bytes(matrix: faer::MatRef<'_, f64>) -> usize {
+    matrix.nrows() * matrix.ncols() * std::mem::size_of::<f64>()
 }
 
 /// The columns of `matrix` (three per node of `nodes` nodes) split into consecutive blocks
@@ -217,6 +269,7 @@ fn assemble_columns(
     offsets: &[usize],
     epsilon: &[Vec<f64>],
     targets: &Targets,
+    stores: Stores,
 ) {
     for (fi, filament) in filaments.iter().enumerate() {
         let offset = offsets[fi];
@@ -235,6 +288,7 @@ fn assemble_columns(
             filament,
             &epsilon[fi],
             targets,
+            stores,
         );
     }
 }

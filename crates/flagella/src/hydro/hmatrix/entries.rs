@@ -6,8 +6,9 @@
 //! kernel, and scatters each segment's blocks into the columns of the nodes it touches.
 
 use crate::geometry::Filament;
+use crate::hydro::columns::add_block_column;
 use crate::hydro::kernel::batch::{self, BlockEntries, Segments, Targets};
-use crate::hydro::rss::{add_block_column, node_offsets};
+use crate::hydro::rss::node_offsets;
 use crate::Vec3;
 use faer::MatMut;
 

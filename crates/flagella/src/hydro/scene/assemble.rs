@@ -22,8 +22,8 @@
 use super::Scene;
 use crate::hydro::kernel::batch::{self, BlockEntries, Targets};
 use crate::hydro::kernel::GAUSS_6;
-use crate::hydro::rss;
 use crate::hydro::wall::{stokeslet, Wall};
+use crate::hydro::{columns, rss};
 use crate::{Mat3, Vec3};
 use faer::Mat;
 use rayon::prelude::*;
@@ -117,7 +117,7 @@ fn filament_column_on_bodies(
         let blocks = if second { &entries.a2 } else { &entries.a1 };
         for j in 0..3 {
             let col = &mut block[j * rows + 3 * filament_nodes..(j + 1) * rows];
-            rss::add_block_column(col, j, blocks);
+            columns::add_block_column(col, j, blocks);
         }
     };
     if node < f.segment_count() {
