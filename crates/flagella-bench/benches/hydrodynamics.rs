@@ -5,9 +5,10 @@
 //!   baseline of one point regularized Stokeslet.
 //! * `kernel/batch_*`: the batched SIMD kernel (`hydro::kernel::batch`) on the same targets.
 //! * `assemble` and `lu`: assembly (on 1 and 2 threads; into a fresh matrix and, `reused_*`,
-//!   into the matrix of the previous assembly) and LU factorisation (sequential) of
-//!   the dense RSS system for 64, 256, 1024 and 4096 nodes. The `lu` throughput is reported in elements/s where
-//!   one element is one floating-point operation (`2/3 n^3` for `n = 3N`), i.e. FLOP/s.
+//!   into the matrix of the previous assembly; `reused_plain_stores_*` without the streaming
+//!   stores of large matrices) and LU factorisation (sequential) of the dense RSS system for
+//!   64, 256, 1024 and 4096 nodes. The `lu` throughput is reported in elements/s where one
+//!   element is one floating-point operation (`2/3 n^3` for `n = 3N`), i.e. FLOP/s.
 //! * `gemm_ceiling`: a dense matrix product (`2 n^3` flop) in the same run: the practical
 //!   floating-point ceiling of the machine that the LU rate is compared with.
 //!
@@ -16,10 +17,11 @@
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
 use faer::{Mat, Par};
 use flagella::geometry::{Helix, Shape};
+use flagella::hydro::columns::{Stores, STREAMING_MIN_BYTES};
 use flagella::hydro::kernel::batch::{segment_blocks, BlockEntries, Targets};
 use flagella::hydro::kernel::{regularized_stokeslet, segment_kernel};
 use flagella::hydro::linear::LuFactor;
-use flagella::hydro::rss::{assemble, assemble_into};
+use flagella::hydro::rss::{assemble, assemble_into, assemble_into_with};
 use flagella::hydro::system::segment_epsilons;
 use flagella::hydro::Regularization;
 use flagella::Vec3;
@@ -144,6 +146,18 @@ fn assembly_and_lu(c: &mut Criterion) {
             assemble_group.bench_with_input(id, &n, |b, _| {
                 b.iter(|| pool.install(|| assemble_into(black_box(&mut reused), &filaments, &eps)))
             });
+            // The same with plain stores, the baseline of the streaming stores that matrices
+            // of 8 MB or more get (1024 nodes and up here).
+            if reused.nrows() * reused.ncols() * 8 >= STREAMING_MIN_BYTES {
+                let id = BenchmarkId::new(format!("reused_plain_stores_{threads}_threads"), nodes);
+                assemble_group.bench_with_input(id, &n, |b, _| {
+                    b.iter(|| {
+                        pool.install(|| {
+                            assemble_into_with(black_box(&mut reused), &filaments, &eps, Stores::Cached)
+                        })
+                    })
+                });
+            }
         }
     }
     assemble_group.finish();
