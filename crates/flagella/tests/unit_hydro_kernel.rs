@@ -49,10 +49,7 @@ mod rss {
         let (filaments, epsilon) = helices(3, 4e-3);
         let want = reference(&filaments, &epsilon);
         let got = assemble(&filaments, &epsilon);
-        let scale = (0..want.ncols())
-            .flat_map(|j| (0..want.nrows()).map(move |i| (i, j)))
-            .map(|(i, j)| want[(i, j)].abs())
-            .fold(0.0, f64::max);
+        let scale = largest_entry(&want);
         for j in 0..want.ncols() {
             for i in 0..want.nrows() {
                 let err = (got[(i, j)] - want[(i, j)]).abs();
@@ -90,6 +87,13 @@ mod rss {
         }
     }
 
+    /// The largest magnitude of an entry of `m`.
+    fn largest_entry(m: &Mat<f64>) -> f64 {
+        m.col_iter()
+            .flat_map(|c| c.iter().map(|v| v.abs()).collect::<Vec<_>>())
+            .fold(0.0, f64::max)
+    }
+
     /// Whether two matrices are equal bit for bit (shape included).
     fn bit_identical(a: &Mat<f64>, b: &Mat<f64>) -> bool {
         (a.nrows(), a.ncols()) == (b.nrows(), b.ncols())
@@ -121,10 +125,7 @@ mod rss {
             }
             // And both are the definition's matrix.
             let want = reference(&filaments, &epsilon);
-            let scale = want
-                .col_iter()
-                .flat_map(|c| c.iter().map(|v| v.abs()).collect::<Vec<_>>())
-                .fold(0.0, f64::max);
+            let scale = largest_entry(&want);
             for j in 0..want.ncols() {
                 for i in 0..want.nrows() {
                     assert!(
@@ -148,10 +149,7 @@ mod rss {
         assemble_into_with(&mut cached, &filaments, &epsilon, Stores::Cached);
         assert!(bit_identical(&assemble(&filaments, &epsilon), &cached));
         let block = assemble_block(&filaments[1].nodes, &filaments[0], &epsilon[0]);
-        let scale = cached
-            .col_iter()
-            .flat_map(|c| c.iter().map(|v| v.abs()).collect::<Vec<_>>())
-            .fold(0.0, f64::max);
+        let scale = largest_entry(&cached);
         for c in 0..block.ncols() {
             for r in 0..block.nrows() {
                 let error = (block[(r, c)] - cached[(3 * nodes + r, c)]).abs();
