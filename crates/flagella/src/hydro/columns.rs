@@ -34,7 +34,7 @@ pub enum Stores {
 /// Matrices of at least this many bytes are written with [`Stores::Streaming`] (the size from
 /// which [`super::dense`] populates pages up front). Smaller ones keep plain stores: they fit
 /// the caches, where the factorisation that follows finds them.
-pub const STREAMING_MIN_BYTES: usize = 8 << 20;
+pub const STREAMING_MIN_BYTES: usize = super::dense::POPULATE_MIN_BYTES;
 
 impl Stores {
     /// The stores for a matrix of `bytes` bytes.

@@ -338,6 +338,7 @@ impl ExactlyPreconditioned {
     ) -> Result<GmresStats> {
         let (n, k) = (b.nrows(), b.ncols());
         let guess = x.as_ref().col_iter().any(|c| c.iter().any(|&v| v != 0.0));
+        let reference: Vec<f64> = b.col_iter().map(|c| c.norm_l2()).collect();
         let mut correction = Mat::<f64>::zeros(n, k);
         let stats = if guess {
             // b - A x_0 = b - D x_0 - C x_0.
@@ -345,7 +346,6 @@ impl ExactlyPreconditioned {
             self.blocks.multiply(residual.as_mut());
             let mut coupled = Mat::<f64>::zeros(n, k);
             self.coupling.apply(x.as_ref(), coupled.as_mut());
-            let reference: Vec<f64> = b.col_iter().map(|c| c.norm_l2()).collect();
             for col in 0..k {
                 for row in 0..n {
                     // A zero right-hand side needs no correction: its solution is set to zero below.
@@ -369,7 +369,7 @@ impl ExactlyPreconditioned {
         };
         self.solution(correction.as_mut());
         for col in 0..k {
-            if b.col(col).iter().all(|&v| v == 0.0) {
+            if reference[col] == 0.0 {
                 x.as_mut().col_mut(col).fill(0.0);
             } else {
                 let mut xc = x.as_mut().col_mut(col);

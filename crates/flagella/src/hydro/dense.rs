@@ -20,7 +20,7 @@ use rayon::prelude::*;
 
 /// Matrices smaller than this are allocated as usual (the faults are cheap next to their
 /// assembly, and small buffers may reuse memory the allocator already holds).
-const POPULATE_MIN_BYTES: usize = 8 << 20;
+pub(crate) const POPULATE_MIN_BYTES: usize = 8 << 20;
 
 /// A `rows x cols` matrix of zeros, its memory populated in one call when it is large.
 pub fn zeroed_matrix(rows: usize, cols: usize) -> Mat<f64> {

@@ -16,7 +16,7 @@ use crate::{FlagellaError, Result};
 use dyn_stack::{MemBuffer, MemStack};
 use faer::linalg::lu::partial_pivoting::{factor, solve};
 use faer::perm::PermRef;
-use faer::{Mat, MatMut, Par};
+use faer::{Mat, MatMut, MatRef, Par};
 
 /// An LU factorisation `P A = L U` held in place.
 #[derive(Debug, Clone)]
@@ -108,38 +108,38 @@ impl LuFactor {
     /// factors: `A x = P^-1 L (U x)` (two triangular products, as cheap as a solve; the
     /// result equals the product with `A` to rounding, `|A x - P^-1 L U x| <~ n u |L| |U| |x|`).
     pub fn apply_in_place(&self, mut x: MatMut<'_, f64>) {
-        use faer::linalg::matmul::triangular::{matmul, BlockStructure};
-        let lu = self.lu.as_ref();
-        let mut upper = Mat::<f64>::zeros(x.nrows(), x.ncols());
-        matmul(
-            upper.as_mut(),
-            BlockStructure::Rectangular,
-            faer::Accum::Replace,
-            lu,
-            BlockStructure::TriangularUpper,
-            x.as_ref(),
-            BlockStructure::Rectangular,
-            1.0,
-            Par::Seq,
-        );
-        let mut lower = Mat::<f64>::zeros(x.nrows(), x.ncols());
-        matmul(
-            lower.as_mut(),
-            BlockStructure::Rectangular,
-            faer::Accum::Replace,
-            lu,
-            BlockStructure::UnitTriangularLower,
-            upper.as_ref(),
-            BlockStructure::Rectangular,
-            1.0,
-            Par::Seq,
-        );
+        use faer::linalg::matmul::triangular::BlockStructure;
+        let upper = self.triangular_product(BlockStructure::TriangularUpper, x.as_ref());
+        let lower = self.triangular_product(BlockStructure::UnitTriangularLower, upper.as_ref());
         // Row i of L U is row perm[i] of A.
         for j in 0..x.ncols() {
             for (i, &row) in self.perm.iter().enumerate() {
                 x[(row, j)] = lower[(i, j)];
             }
         }
+    }
+
+    /// The product of the `structure` part of the packed factors (`U`, or `L` with its unit
+    /// diagonal) with `x`.
+    fn triangular_product(
+        &self,
+        structure: faer::linalg::matmul::triangular::BlockStructure,
+        x: MatRef<'_, f64>,
+    ) -> Mat<f64> {
+        use faer::linalg::matmul::triangular::{matmul, BlockStructure};
+        let mut product = Mat::<f64>::zeros(x.nrows(), x.ncols());
+        matmul(
+            product.as_mut(),
+            BlockStructure::Rectangular,
+            faer::Accum::Replace,
+            self.lu.as_ref(),
+            structure,
+            x,
+            BlockStructure::Rectangular,
+            1.0,
+            Par::Seq,
+        );
+        product
     }
 
     /// Solves `A x = b` for one right-hand side.
