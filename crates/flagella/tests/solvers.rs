@@ -127,3 +127,40 @@ fn a_warm_start_at_the_solution_needs_no_iteration() {
     );
     assert_eq!(warm, cold);
 }
+
+#[test]
+fn the_fast_solver_shares_the_blocks_of_congruent_pairs_and_keeps_the_dense_resistance() {
+    // Four translated copies in a row: 7 distinct pair blocks of 16, so the fast solver
+    // takes the matrix by congruent pairs (`hmatrix::pairs`).
+    let filaments: Vec<Filament> = (0..4)
+        .map(|i| {
+            Shape::Helix(Helix {
+                origin: Vec3::new(0.02 * i as f64, 0.0, 0.0),
+                ..Helix::paper_table1()
+            })
+            .discretize(2e-3, "flagellum")
+            .unwrap()
+        })
+        .collect();
+    let (dense, _) = resistance(&filaments, SolverChoice::Dense, 1e-8);
+    for tolerance in [1e-6, 1e-10] {
+        let (k, system) = resistance(&filaments, SolverChoice::Fast, tolerance);
+        let stats = system
+            .compression()
+            .expect("the fast solver reports its compression");
+        assert_eq!(stats.pair_blocks, 7, "{stats:?}");
+        let error = relative(&k, &dense);
+        assert!(error <= 100.0 * tolerance, "at {tolerance:e}: {error:e}");
+    }
+    let on = |threads: usize| {
+        rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap()
+            .install(|| resistance(&filaments, SolverChoice::Fast, 1e-8).0)
+    };
+    let (one, two) = (on(1), on(2));
+    for (a, b) in one.iter().zip(two.iter()) {
+        assert_eq!(a.to_bits(), b.to_bits());
+    }
+}

@@ -142,14 +142,20 @@ mod hmatrix {
         paper_helices(&origins, 0.3, segment)
     }
 
-    #[test]
-    fn the_product_matches_the_dense_matrix_to_the_tolerance_on_any_thread_count() {
-        let (filaments, epsilon) = helices(3, 4e-3);
-        let dense = DenseOperator::new(assemble(&filaments, &epsilon));
+    /// Two test columns `x` and the dense matrix's product `A x`.
+    fn dense_product(filaments: &[Filament], epsilon: &[Vec<f64>]) -> (Mat<f64>, Mat<f64>) {
+        let dense = DenseOperator::new(assemble(filaments, epsilon));
         let n = dense.dim();
         let x = Mat::from_fn(n, 2, |i, j| ((i * (j + 3)) as f64 * 0.123).sin());
         let mut want = Mat::<f64>::zeros(n, 2);
         dense.apply(x.as_ref(), want.as_mut());
+        (x, want)
+    }
+
+    #[test]
+    fn the_product_matches_the_dense_matrix_to_the_tolerance_on_any_thread_count() {
+        let (filaments, epsilon) = helices(3, 4e-3);
+        let (x, want) = dense_product(&filaments, &epsilon);
         for tolerance in [1e-6, 1e-10] {
             let h = HMatrix::new(HMatrixPlan::new(&filaments), &filaments, &epsilon, tolerance).unwrap();
             assert!(
@@ -184,6 +190,81 @@ mod hmatrix {
                         }
                     }
                 }
+            }
+        }
+    }
+
+    #[test]
+    fn a_pair_block_is_the_dense_cross_block_to_the_tolerance() {
+        // Long enough for clusters of the pair's leaves (64 nodes) to be well separated.
+        let (filaments, epsilon) = paper_helices(&[Vec3::zeros(), Vec3::new(0.02, 0.0, 0.0)], 1.0, 5e-3);
+        let a = assemble(&filaments, &epsilon);
+        let nodes: Vec<Vec3> = filaments.iter().flat_map(|f| f.nodes.iter().copied()).collect();
+        let n0 = filaments[0].node_count();
+        let (rows, cols) = (n0..nodes.len(), 0..n0);
+        let cross = a.as_ref().submatrix(3 * n0, 0, 3 * rows.len(), 3 * n0).to_owned();
+        let x = Mat::from_fn(3 * n0, 3, |i, j| ((i * (j + 2)) as f64 * 0.071).cos());
+        let want = &cross * &x;
+        let entries = RssEntries::new(&filaments, &epsilon);
+        for tolerance in [1e-6, 1e-10] {
+            let h = HMatrix::from_entries(
+                HMatrixPlan::between(&nodes, rows.clone(), cols.clone()),
+                &entries,
+                tolerance,
+            )
+            .unwrap();
+            assert_eq!(h.shape(), (3 * rows.len(), 3 * n0));
+            assert!(h.stats().low_rank_blocks > 0, "{:?}", h.stats());
+            let mut got = Mat::<f64>::zeros(3 * rows.len(), 3);
+            h.product(x.as_ref(), got.as_mut());
+            for j in 0..3 {
+                let error = (got.col(j) - want.col(j)).norm_l2() / want.col(j).norm_l2();
+                assert!(error < 10.0 * tolerance, "tolerance {tolerance:e}: {error:e}");
+            }
+        }
+    }
+
+    #[test]
+    fn the_matrix_by_congruent_pairs_is_the_dense_matrix_on_any_thread_count() {
+        use flagella::hydro::congruence::pair_classes;
+        use flagella::hydro::hmatrix::pairs::{plans, PairHMatrix};
+        // Four translated copies in a row (7 distinct pair blocks of 16), and three copies
+        // turned by 120 degrees about the z axis (3 of 9), whose shared blocks are applied
+        // rotated.
+        let origins: Vec<Vec3> = (0..4).map(|i| Vec3::new(0.02 * i as f64, 0.0, 0.0)).collect();
+        let (row, epsilon) = paper_helices(&origins, 0.3, 6e-3);
+        let turned: Vec<Filament> = (0..3)
+            .map(|k| {
+                let q = nalgebra::Rotation3::from_axis_angle(
+                    &Vec3::z_axis(),
+                    2.0 * std::f64::consts::PI * k as f64 / 3.0,
+                );
+                let mut f = row[1].clone();
+                for x in f.nodes.iter_mut() {
+                    *x = q * *x;
+                }
+                f
+            })
+            .collect();
+        for (filaments, distinct) in [(row, 7), (turned, 3)] {
+            let count = filaments.len();
+            let epsilon = vec![epsilon[0].clone(); count];
+            let pairs = pair_classes(&filaments, &epsilon);
+            assert_eq!(
+                pairs.representatives.len(),
+                distinct,
+                "{:?}",
+                pairs.representatives
+            );
+            let rotated = pairs.of_pair.iter().filter(|p| p.1.is_some()).count();
+            assert_eq!(rotated, if count == 3 { 6 } else { 0 });
+            let (x, want) = dense_product(&filaments, &epsilon);
+            for tolerance in [1e-6, 1e-10] {
+                let h = PairHMatrix::new(&filaments, &epsilon, &pairs, plans(&filaments, &pairs), tolerance)
+                    .unwrap();
+                assert_eq!(h.distinct_blocks(), (distinct, count * count));
+                assert_eq!(h.stats().pair_blocks, pairs.representatives.len());
+                assert_product_on_one_and_two_threads(&h, x.as_ref(), want.as_ref(), tolerance);
             }
         }
     }

@@ -18,6 +18,17 @@ mod congruence {
         g
     }
 
+    /// `Q_blk a Q_blk^T` equals `b` to `1e-12` of its largest entry (rounding of the
+    /// kernel's sums).
+    fn assert_rotated_block(a: &faer::Mat<f64>, q: &Mat3, b: &faer::Mat<f64>) {
+        let mut rotated = a.clone();
+        rotate_nodes(rotated.as_mut(), q);
+        let mut rotated = rotated.transpose().to_owned();
+        rotate_nodes(rotated.as_mut(), q);
+        let error = (rotated.transpose() - b).norm_max() / b.norm_max();
+        assert!(error < 1e-12, "{error:e}");
+    }
+
     #[test]
     fn translated_and_rotated_copies_are_detected_and_a_perturbed_copy_is_not() {
         let (filaments, epsilon) = paper_helices(&[Vec3::zeros()], 0.05, 4e-3);
@@ -48,12 +59,89 @@ mod congruence {
         // The rotated self block is the moved filament's own self block.
         let a = assemble_block(&f.nodes, f, e);
         let b = assemble_block(&all[2].nodes, &all[2], e);
-        let mut rotated = a.clone();
-        rotate_nodes(rotated.as_mut(), &q);
-        let mut rotated = rotated.transpose().to_owned();
-        rotate_nodes(rotated.as_mut(), &q);
-        let error = (rotated.transpose() - &b).norm_max() / b.norm_max();
-        assert!(error < 1e-12, "{error:e}");
+        assert_rotated_block(&a, &q, &b);
+    }
+
+    /// Translated copies on a `columns x rows` grid, `spacing` apart.
+    fn grid(columns: usize, rows: usize, spacing: f64) -> (Vec<Filament>, Vec<Vec<f64>>) {
+        let origins: Vec<Vec3> = (0..rows)
+            .flat_map(|r| (0..columns).map(move |c| Vec3::new(spacing * c as f64, spacing * r as f64, 0.0)))
+            .collect();
+        paper_helices(&origins, 0.05, 4e-3)
+    }
+
+    #[test]
+    fn translated_copies_side_by_side_are_congruent_by_the_identity() {
+        // Two parallel helices side by side, diagonally: two singular values of the joint
+        // covariance nearly coincide, where the SVD alone missed the translation.
+        let (f, e) = grid(2, 2, 0.02);
+        let join = |i: usize, j: usize| {
+            let nodes: Vec<Vec3> = f[i].nodes.iter().chain(&f[j].nodes).copied().collect();
+            let eps: Vec<f64> = e[i].iter().chain(&e[j]).copied().collect();
+            (nodes, eps)
+        };
+        let ((a, ea), (b, eb)) = (join(0, 3), join(1, 2));
+        assert!(congruent_nodes(&a, &ea, &b, &eb).is_none(), "different offsets");
+        let ((a, ea), (b, eb)) = (join(0, 3), join(0, 3));
+        assert_eq!(congruent_nodes(&a, &ea, &b, &eb), Some(Mat3::identity()));
+        let (g, _) = grid(3, 3, 0.02);
+        let shift = g[4].nodes[0] - f[0].nodes[0];
+        let moved: Vec<Vec3> = a.iter().map(|x| x + shift).collect();
+        assert_eq!(congruent_nodes(&a, &ea, &moved, &ea), Some(Mat3::identity()));
+    }
+
+    #[test]
+    fn the_pairs_of_a_grid_of_copies_fall_into_one_class_per_relative_position() {
+        let (columns, rows) = (3, 2);
+        let (filaments, epsilon) = grid(columns, rows, 0.02);
+        let n = filaments.len();
+        let found = pair_classes(&filaments, &epsilon);
+        // (2 columns - 1)(2 rows - 1) relative positions, the self pairs' among them.
+        assert_eq!(found.representatives.len(), (2 * columns - 1) * (2 * rows - 1));
+        let offset = |i: usize, j: usize| {
+            (
+                (j % columns) as i64 - (i % columns) as i64,
+                (j / columns) as i64 - (i / columns) as i64,
+            )
+        };
+        for (p, &(class, rotation)) in found.of_pair.iter().enumerate() {
+            let (i, j) = (p / n, p % n);
+            let (i0, j0) = found.representatives[class];
+            assert_eq!(offset(i, j), offset(i0, j0), "pair ({i}, {j})");
+            assert!(rotation.is_none(), "a translation needs no rotation");
+        }
+        // A node moved by 1 nm makes its filament's pairs its own.
+        let mut moved = filaments.clone();
+        moved[5].nodes[7].x += 1e-9;
+        let found = pair_classes(&moved, &epsilon);
+        assert_eq!(found.of_pair[5 * n + 5].0, found.representatives.len() - 1);
+        assert!((0..n).all(|j| found.representatives.contains(&(5, j))));
+    }
+
+    #[test]
+    fn rotated_copies_around_an_axis_share_their_pair_blocks_rotated() {
+        // Three copies turned by 120 degrees about the z axis, 20 mm from it: the cyclic
+        // symmetry leaves the self pairs, the pairs (i, i + 1) and the pairs (i, i + 2).
+        let (one, e) = paper_helices(&[Vec3::new(0.02, 0.0, 0.0)], 0.05, 4e-3);
+        let turn = |k: usize| {
+            *nalgebra::Rotation3::from_axis_angle(
+                &Vec3::z_axis(),
+                2.0 * std::f64::consts::PI * k as f64 / 3.0,
+            )
+            .matrix()
+        };
+        let filaments: Vec<Filament> = (0..3).map(|k| moved(&one[0], &turn(k), Vec3::zeros())).collect();
+        let epsilon = vec![e[0].clone(); 3];
+        let found = pair_classes(&filaments, &epsilon);
+        assert_eq!(found.representatives, vec![(0, 0), (0, 1), (0, 2)]);
+        let (class, rotation) = found.of_pair[3 + 2];
+        assert_eq!(class, 1, "(1, 2) is (0, 1) turned");
+        let q = rotation.expect("a turned pair");
+        assert!((q - turn(1)).norm() < 1e-12, "{q} vs {}", turn(1));
+        // A_12 = Q_blk A_01 Q_blk^T.
+        let a = assemble_block(&filaments[0].nodes, &filaments[1], &epsilon[1]);
+        let b = assemble_block(&filaments[1].nodes, &filaments[2], &epsilon[2]);
+        assert_rotated_block(&a, &q, &b);
     }
 }
 

@@ -23,6 +23,7 @@ use super::congruence::rotate_nodes;
 use super::hmatrix::aca::{self, LowRank};
 use super::hmatrix::cluster::Cluster;
 use super::hmatrix::entries::RssEntries;
+use super::hmatrix::pairs::filament_rows;
 use super::hmatrix::ETA;
 use super::kernel::batch::Targets;
 use super::krylov::{
@@ -259,13 +260,7 @@ impl LinearOperator for FilamentBlocks {
     }
 
     fn apply(&self, x: MatRef<'_, f64>, y: MatMut<'_, f64>) {
-        let mut parts: Vec<MatMut<'_, f64>> = Vec::with_capacity(self.ranges.len());
-        let mut rest = y;
-        for range in &self.ranges {
-            let (part, remaining) = rest.split_at_row_mut(range.len());
-            parts.push(part);
-            rest = remaining;
-        }
+        let mut parts = filament_rows(y, &self.ranges);
         self.self_products(x, &mut parts);
         parts.into_par_iter().enumerate().for_each(|(i, mut part)| {
             for (j, block) in &self.cross[i] {

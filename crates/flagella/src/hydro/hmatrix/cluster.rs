@@ -12,6 +12,13 @@ use std::ops::Range;
 /// Largest number of nodes in a leaf cluster.
 pub const LEAF_NODES: usize = 32;
 
+/// Largest number of nodes in a leaf cluster of a filament-pair block (`pairs`): between
+/// neighbouring filaments the near field is a dense band along the pair, and larger leaves
+/// store it in fewer, larger blocks. Measured on the twenty helices
+/// (`examples/twenty_helices.toml`, docs/benchmarks.md): 64 nodes took the assembly from
+/// 17.5 to 13.3 s and the solve from 40.4 to 38.8 s against 32, for 4 % more memory.
+pub const PAIR_LEAF_NODES: usize = 64;
+
 /// One cluster: a consecutive range of the renumbered nodes and its bounding box.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Cluster {

@@ -10,8 +10,10 @@ use crate::geometry::Filament;
 use crate::hydro::congruence;
 use crate::hydro::coupling::{ExactlyPreconditioned, FilamentBlocks};
 use crate::hydro::hmatrix::entries::RssEntries;
+use crate::hydro::hmatrix::pairs::{self, PairHMatrix};
 use crate::hydro::hmatrix::{dense_block, HMatrix, HMatrixPlan};
 use crate::hydro::krylov::GmresOptions;
+use crate::hydro::krylov::LinearOperator;
 use crate::hydro::linear::LuFactor;
 use crate::hydro::precondition::BlockJacobi;
 use crate::hydro::rss;
@@ -250,9 +252,27 @@ pub const OVER_RESOLVED_LENGTH_OVER_EPSILON: f64 = 1.0;
 /// many nodes, each block factorised.
 pub const FAST_PRECONDITIONER_NODES: usize = 256;
 
+/// Most filaments for which the fast path looks for congruent pairs (the search compares
+/// every ordered pair with the classes found so far).
+pub const MAX_PAIR_FILAMENTS: usize = 64;
+
+/// The congruent pair classes of `filaments` when they pay: two filaments or more (at most
+/// [`MAX_PAIR_FILAMENTS`]) whose `n^2` pair blocks fall into at most `n^2 / 2` classes.
+fn shared_pairs(filaments: &[Filament], epsilon: &[Vec<f64>]) -> Option<congruence::PairClasses> {
+    let n = filaments.len();
+    if !(2..=MAX_PAIR_FILAMENTS).contains(&n) {
+        return None;
+    }
+    let pairs = congruence::pair_classes(filaments, epsilon);
+    (2 * pairs.representatives.len() <= n * n).then_some(pairs)
+}
+
 /// The hierarchical matrix as an operator, preconditioned by the dense diagonal blocks of
-/// clusters of about [`FAST_PRECONDITIONER_NODES`] nodes. The memory of the dense parts is
-/// checked before any entry is computed.
+/// clusters of about [`FAST_PRECONDITIONER_NODES`] nodes. When congruent filaments repeat
+/// their pair blocks ([`shared_pairs`]), the operator is the matrix by filament pairs, one
+/// hierarchical block per class of congruent pairs ([`PairHMatrix`]); otherwise one
+/// hierarchical matrix over all the nodes. The memory of the dense parts is checked before
+/// any entry is computed.
 pub(super) fn fast_solver(
     filaments: &[Filament],
     epsilon: &[Vec<f64>],
@@ -274,7 +294,13 @@ pub(super) fn fast_solver(
                 .map(|r| 8.0 * (r.len() as f64).powi(2))
                 .sum(),
         );
-    let bytes = plan.dense_bytes() + preconditioner_bytes;
+    let shared = shared_pairs(filaments, epsilon);
+    let pair_plans = shared.as_ref().map(|p| pairs::plans(filaments, p));
+    let near_field_bytes = match &pair_plans {
+        Some(plans) => plans.iter().map(HMatrixPlan::dense_bytes).sum(),
+        None => plan.dense_bytes(),
+    };
+    let bytes = near_field_bytes + preconditioner_bytes;
     let limit = options.max_memory.unwrap_or_else(crate::limits::memory_limit);
     crate::limits::require_memory(
         "the near-field blocks of the hierarchical RSS matrix",
@@ -313,8 +339,19 @@ pub(super) fn fast_solver(
             .collect();
         (blocks, Some(order))
     };
-    let operator = HMatrix::new(plan, filaments, epsilon, options.tolerance)?;
-    let compression = Some(operator.stats());
+    let (operator, compression): (Box<dyn LinearOperator + Send + Sync>, _) = match (shared, pair_plans) {
+        (Some(shared), Some(plans)) => {
+            let operator = PairHMatrix::new(filaments, epsilon, &shared, plans, options.tolerance)?;
+            let stats = operator.stats();
+            (Box::new(operator), stats)
+        }
+        _ => {
+            let operator = HMatrix::new(plan, filaments, epsilon, options.tolerance)?;
+            let stats = operator.stats();
+            (Box::new(operator), stats)
+        }
+    };
+    let compression = Some(compression);
     timing.assemble = solver::seconds_since(start);
     let start = Instant::now();
     let preconditioner = match order {
@@ -327,7 +364,7 @@ pub(super) fn fast_solver(
         kind: SolverKind::Fast,
         condition,
         form: KrylovForm::Preconditioned {
-            operator: Box::new(operator),
+            operator,
             preconditioner,
         },
         options: gmres_options(options),
