@@ -11,6 +11,7 @@
 //! magnitude.
 
 use flagella::geometry::{Filament, Helix, Shape};
+use flagella::hydro::resistance::ResistanceReport;
 use flagella::hydro::solver::{SolverChoice, SolverKind};
 use flagella::hydro::{resistance_matrix, HydroModel, HydroSystem, Par, RssOptions};
 use flagella::{Mat6, Vec3};
@@ -163,4 +164,22 @@ fn the_fast_solver_shares_the_blocks_of_congruent_pairs_and_keeps_the_dense_resi
     for (a, b) in one.iter().zip(two.iter()) {
         assert_eq!(a.to_bits(), b.to_bits());
     }
+    // The resistance report says what the fast solver stored.
+    let model = HydroModel::Rss(RssOptions {
+        solver: SolverChoice::Fast,
+        ..RssOptions::default()
+    });
+    let report = ResistanceReport::compute(&model, &filaments, 1.0, &Vec3::zeros()).unwrap();
+    let stored = report.hierarchical_matrix.expect("the fast solver's matrix");
+    assert_eq!(stored.pair_blocks, 7);
+    assert!(stored.bytes > 0.0 && stored.compression > 0.0, "{stored:?}");
+    let json = serde_json::to_value(&report).unwrap();
+    assert_eq!(json["hierarchical_matrix"]["pair_blocks"], 7);
+    let dense = ResistanceReport::compute(
+        &HydroModel::Rss(RssOptions::default()),
+        &filaments[..1],
+        1.0,
+        &Vec3::zeros(),
+    );
+    assert!(dense.unwrap().hierarchical_matrix.is_none());
 }

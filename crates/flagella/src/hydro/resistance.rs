@@ -11,6 +11,7 @@
 //! [`ResistanceReport`] is the matrix as `flagella resistance` (and Python's
 //! `flagella.resistance`) report it, with its units, axial coefficients and diagnostics.
 
+use super::hmatrix::HMatrixStats;
 use super::solver::HydroTiming;
 use super::system::{HydroModel, HydroSystem};
 use crate::geometry::Filament;
@@ -156,6 +157,8 @@ pub struct ResistanceReport {
     pub body_cells: usize,
     /// Whether a no-slip plane wall is in the solve.
     pub wall: bool,
+    /// What the fast solver's hierarchical matrix holds (`None` for the other solvers).
+    pub hierarchical_matrix: Option<HMatrixStats>,
     /// Wall-clock seconds of assembly, factorisation and solves (volatile: not a result).
     #[serde(rename = "timing_s")]
     pub timing: HydroTiming,
@@ -185,6 +188,7 @@ impl ResistanceReport {
             unknowns: system.unknowns(),
             solver: system.solver().map(|s| s.name()),
             gmres_iterations: system.iterations(),
+            hierarchical_matrix: system.compression(),
             timing: system.timing(),
             ..Self::of_matrix(&k, model, filaments.len(), viscosity, scale)
         })
@@ -226,6 +230,7 @@ impl ResistanceReport {
             bodies: 0,
             body_cells: 0,
             wall: false,
+            hierarchical_matrix: None,
             timing: HydroTiming::default(),
         }
     }
