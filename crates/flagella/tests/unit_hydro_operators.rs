@@ -208,7 +208,7 @@ mod hmatrix {
         let entries = RssEntries::new(&filaments, &epsilon);
         for tolerance in [1e-6, 1e-10] {
             let h = HMatrix::from_entries(
-                HMatrixPlan::between(&nodes, rows.clone(), cols.clone()),
+                HMatrixPlan::between(&nodes, rows.clone(), cols.clone(), cluster::PAIR_LEAF_NODES),
                 &entries,
                 tolerance,
             )

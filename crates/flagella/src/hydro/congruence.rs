@@ -168,11 +168,12 @@ pub fn pair_classes(filaments: &[Filament], epsilon: &[Vec<f64>]) -> PairClasses
                     && key.2.iter().zip(&marks).all(|(a, b)| (a - b).abs() <= near)
             });
             let mut found = None;
+            let mut this_pair = None;
             for (c, _) in candidates {
                 let (i0, j0) = representatives[c];
                 let (a, eps_a) = joined(i0, j0);
-                let (b, eps_b) = joined(i, j);
-                if let Some(q) = congruent_nodes(&a, &eps_a, &b, &eps_b) {
+                let (b, eps_b) = this_pair.get_or_insert_with(|| joined(i, j));
+                if let Some(q) = congruent_nodes(&a, &eps_a, b, eps_b) {
                     // A translation needs no rotation.
                     found = Some((c, (q != Mat3::identity()).then_some(q)));
                     break;

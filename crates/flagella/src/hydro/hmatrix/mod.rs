@@ -144,19 +144,13 @@ impl HMatrixPlan {
     /// Clusters the nodes of `filaments` and partitions the matrix.
     pub fn new(filaments: &[Filament]) -> Self {
         let nodes: Vec<_> = filaments.iter().flat_map(|f| f.nodes.iter().copied()).collect();
-        Self::between(&nodes, 0..nodes.len(), 0..nodes.len())
+        Self::between(&nodes, 0..nodes.len(), 0..nodes.len(), cluster::LEAF_NODES)
     }
 
     /// The partition of the block of rows at the global nodes `rows` and columns at `cols`
     /// (of all the system's `nodes`), each side clustered on its own (one tree when the two
-    /// ranges are the same), with leaves of [`cluster::PAIR_LEAF_NODES`] unless the block is
-    /// the whole matrix.
-    pub fn between(nodes: &[Vec3], rows: Range<usize>, cols: Range<usize>) -> Self {
-        let leaf = if rows.len() == nodes.len() && cols == rows {
-            cluster::LEAF_NODES
-        } else {
-            cluster::PAIR_LEAF_NODES
-        };
+    /// ranges are the same), with leaves of at most `leaf` nodes.
+    pub fn between(nodes: &[Vec3], rows: Range<usize>, cols: Range<usize>, leaf: usize) -> Self {
         let row_tree = ClusterTree::new(&nodes[rows.clone()], leaf);
         let col_tree = (cols != rows).then(|| ClusterTree::new(&nodes[cols.clone()], leaf));
         let sides = Sides {

@@ -17,6 +17,7 @@
 //! A product is deterministic on any number of threads: each class's product is computed on
 //! its own, then each filament's rows sum their pairs' contributions in the order of `j`.
 
+use super::cluster::PAIR_LEAF_NODES;
 use super::{HMatrix, HMatrixPlan, HMatrixStats};
 use crate::geometry::Filament;
 use crate::hydro::congruence::{rotate_nodes, PairClasses};
@@ -59,7 +60,10 @@ pub fn plans(filaments: &[Filament], pairs: &PairClasses) -> Vec<HMatrixPlan> {
     pairs
         .representatives
         .par_iter()
-        .map(|&(i, j)| HMatrixPlan::between(&nodes, offsets[i]..offsets[i + 1], offsets[j]..offsets[j + 1]))
+        .map(|&(i, j)| {
+            let (rows, cols) = (offsets[i]..offsets[i + 1], offsets[j]..offsets[j + 1]);
+            HMatrixPlan::between(&nodes, rows, cols, PAIR_LEAF_NODES)
+        })
         .collect()
 }
 

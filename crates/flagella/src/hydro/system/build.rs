@@ -294,10 +294,12 @@ pub(super) fn fast_solver(
                 .map(|r| 8.0 * (r.len() as f64).powi(2))
                 .sum(),
         );
-    let shared = shared_pairs(filaments, epsilon);
-    let pair_plans = shared.as_ref().map(|p| pairs::plans(filaments, p));
-    let near_field_bytes = match &pair_plans {
-        Some(plans) => plans.iter().map(HMatrixPlan::dense_bytes).sum(),
+    let shared = shared_pairs(filaments, epsilon).map(|p| {
+        let plans = pairs::plans(filaments, &p);
+        (p, plans)
+    });
+    let near_field_bytes = match &shared {
+        Some((_, plans)) => plans.iter().map(HMatrixPlan::dense_bytes).sum(),
         None => plan.dense_bytes(),
     };
     let bytes = near_field_bytes + preconditioner_bytes;
@@ -339,13 +341,13 @@ pub(super) fn fast_solver(
             .collect();
         (blocks, Some(order))
     };
-    let (operator, compression): (Box<dyn LinearOperator + Send + Sync>, _) = match (shared, pair_plans) {
-        (Some(shared), Some(plans)) => {
+    let (operator, compression): (Box<dyn LinearOperator + Send + Sync>, _) = match shared {
+        Some((shared, plans)) => {
             let operator = PairHMatrix::new(filaments, epsilon, &shared, plans, options.tolerance)?;
             let stats = operator.stats();
             (Box::new(operator), stats)
         }
-        _ => {
+        None => {
             let operator = HMatrix::new(plan, filaments, epsilon, options.tolerance)?;
             let stats = operator.stats();
             (Box::new(operator), stats)
